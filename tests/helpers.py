@@ -1,0 +1,47 @@
+"""Helpers for tests that run real processes over DDS."""
+import itertools
+import os
+import subprocess
+import sys
+import time
+
+_next = itertools.count(1)
+
+
+def fresh_domain() -> str:
+    """A ROS_DOMAIN_ID for one test's own graph, distinct from the session's and from other tests of this run."""
+    base = int(os.environ["ROS_DOMAIN_ID"])
+    return str((base + next(_next)) % 100 + 1)
+
+
+def env_for(domain: str | None = None) -> dict:
+    env = dict(os.environ)
+    if domain is not None:
+        env["ROS_DOMAIN_ID"] = domain
+    return env
+
+
+def spawn(args, domain=None, **kw) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, *args] if args[0].endswith(".py") or args[0] == "-c" or args[0] == "-m" else args,
+                            env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+
+
+def stop(proc: subprocess.Popen, timeout=10.0) -> str:
+    """SIGINT, then SIGKILL if needed; return what the process printed."""
+    if proc.poll() is None:
+        proc.send_signal(2)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    return proc.stdout.read() if proc.stdout else ""
+
+
+def wait_until(pred, timeout, period=0.02):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if pred():
+            return True
+        time.sleep(period)
+    return bool(pred())
