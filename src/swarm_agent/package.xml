@@ -12,6 +12,7 @@
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>nav_msgs</depend>
   <exec_depend>python3-numpy</exec_depend>
   <export><build_type>ament_python</build_type></export>
 </package>

@@ -1,0 +1,431 @@
+"""The paper's artificial-potential controller of one foot-bot, as a pure state machine.
+
+``Controller.step(sensors) -> (left, right)`` wheel speeds in m/s. The controller sees only its own sensors: the
+24-ray proximity ring and the range-and-bearing readings (other robots and the payload's CoM beacon, with the bytes
+they broadcast). It never sees the ground truth.
+
+States (the paper's Fig. 1, and two of this project's):
+
+ALIGN -> APPROACH -> READY -> DISPERSE -> WALL_FOLLOW -> STEP -> (APPROACH ... N loops) -> DONE
+                                                                         \\-> REFINE (option ``refine``)
+GOTO_SLOT -> HOLD [-> READY -> REFINE]            planned methods (``goal`` set; needs the positioning sensor)
+
+Eq. 1 (repulsion): ``F_i = b / d_ip^2 * v_pi + sum_j a / d_ij^2 * v_ji`` with ``v_pi`` the unit vector from the
+payload beacon to robot i and ``v_ji`` from robot j to robot i, all from range-and-bearing readings.
+Eq. 2 (wall following, ARGoS cm/s): outer wheel ``v_o``, inner wheel ``v_i = c_t * (p_s - o) + 1``; the inside is
+the side with the larger summed proximity, ``p_s`` the highest reading.
+
+Design choices where the paper is silent are the defaults of :class:`Params`, explained in docs/controller.md.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import NamedTuple, Sequence
+
+from swarm_core import footbot
+from swarm_core.units import cm_s_to_m_s
+
+from . import protocol
+
+# state ids: the same numbers as the constants of swarm_msgs/AgentStatus
+ALIGN, APPROACH, READY, DISPERSE, WALL_FOLLOW, STEP, REFINE, DONE, GOTO_SLOT, HOLD, FAILED = range(11)
+STATE_NAMES = ("ALIGN", "APPROACH", "READY", "DISPERSE", "WALL_FOLLOW", "STEP", "REFINE", "DONE", "GOTO_SLOT",
+               "HOLD", "FAILED")
+BEACON = "payload"
+
+
+class Reading(NamedTuple):
+    """One range-and-bearing reading: emitter name, range [m], bearing in base_link [rad], broadcast bytes."""
+    sender: str
+    range: float
+    bearing: float
+    data: bytes = b""
+
+
+@dataclass
+class Sensors:
+    t: float                                  # sim time of the tick [s]
+    proximity: Sequence[float]                # 24 ARGoS readings in [0, 1], ray i at footbot.PROXIMITY_ANGLES[i]
+    rab: Sequence[Reading]                    # this tick's range-and-bearing readings
+    pose: tuple | None = None                 # (x, y, yaw) from the positioning sensor, planned methods only
+
+
+@dataclass
+class Params:
+    """Every constant of the controller. Paper values where it gives them; see docs/controller.md for the rest."""
+    swarm_size: int = 0               # robots to wait for in READY (0 = every robot heard)
+    loops: int = 2                    # N: wall-follow excursions; the (N+1)-th dispersion ends in DONE (or REFINE)
+    refine: bool = False              # beyond the paper: decentralized refinement of the support centroid after the loops
+    # approach
+    approach_speed: float = 0.10      # [m/s]
+    turn_gain: float = 2.0            # [rad/s per rad] heading controller
+    align_tolerance: float = 0.2      # [rad] ALIGN ends when the beacon is this close to the front
+    contact_threshold: float = 0.5    # proximity reading that counts as touching (0.5 = 2 cm from the rim)
+    avoid_range: float = 0.12         # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
+    # Eq. 1 (repulsion), in m^2-scaled units
+    a: float = 1.0                    # robot-robot repulsion gain
+    b: float = 0.1                    # payload-beacon repulsion gain
+    disperse_time: float = 10.0       # t_d [s] (paper: 10 s)
+    disperse_max_speed: float = 0.10  # [m/s] speed = max * tanh(|F_t| / force_scale)
+    force_scale: float = 1.0          # tangential force that gives 76 % of the top speed
+    force_deadband: float = 0.05      # tangential force below which the robot stays put
+    # Eq. 2 (wall following), ARGoS units
+    outer_speed_cm_s: float = 3.0     # v_o (paper: 3 cm/s)
+    inner_base_cm_s: float = 1.0      # the "+1" of Eq. 2 [cm/s]
+    turning_coefficient: float = 15.0  # c_t [cm/s per unit of reading]
+    offset: float = 0.7               # o, desired highest reading (0.7 = 1.4 cm from the payload)
+    wall_follow_time: float = 3.0     # t_f [s]
+    slide_gap: float = 0.005          # [m] rim-to-payload gap kept while sliding (DISPERSE, STEP, REFINE, GOTO_SLOT)
+    slide_gap_gain: float = 20.0      # [rad/m] heading bend per metre of gap error
+    step_time: float = 2.0            # the "another step along the repulsion force" [s]
+    # READY
+    peer_timeout: float = 2.0         # [s] a robot not heard for this long is no longer waited for
+    ready_timeout: float = 30.0       # [s] stop waiting for robots never heard (swarm_size not reached)
+    # refinement (beyond the paper)
+    refine_gain: float = 1.0          # tangential speed per metre of centroid error along the tangent [1/s]
+    refine_max_speed: float = 0.03    # [m/s]
+    refine_deadband: float = 0.0015   # [m] centroid error (along the tangent) below which the robot stays put
+    # planned methods
+    goal: tuple = ()                  # (x, y) world-frame slot for GOTO_SLOT; empty = potential methods
+    goal_tolerance: float = 0.004     # [m]
+    hold_then_refine: bool = False    # hybrid: after every robot holds its slot, refine
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Params":
+        names = {f.name for f in fields(cls)}
+        unknown = set(d) - names
+        if unknown:
+            raise ValueError(f"unknown controller parameter(s): {', '.join(sorted(unknown))}")
+        return cls(**d)
+
+
+@dataclass
+class Peer:
+    heard: float
+    range: float
+    bearing: float
+    data: protocol.PeerData | None
+
+
+def wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def repulsion(rab: Sequence[Reading], a: float, b: float) -> tuple[float, float]:
+    """Eq. 1 in the robot's frame: b/d_ip^2 away from the beacon plus a/d_ij^2 away from every robot heard."""
+    fx = fy = 0.0
+    for r in rab:
+        if r.range <= 1e-6:
+            continue
+        gain = b if r.sender == BEACON else a
+        k = gain / (r.range * r.range)
+        fx -= k * math.cos(r.bearing)
+        fy -= k * math.sin(r.bearing)
+    return fx, fy
+
+
+def wall_follow_wheels(inside_left: bool, p_s: float, outer_cm_s: float, inner_base_cm_s: float, c_t: float,
+                       offset: float, scale: float = 1.0) -> tuple[float, float]:
+    """Eq. 2: outer wheel v_o, inner wheel c_t * (p_s - o) + 1 (cm/s), both scaled by ``scale``; -> (left, right) m/s."""
+    outer = cm_s_to_m_s(outer_cm_s) * scale
+    inner = cm_s_to_m_s(c_t * (p_s - offset) + inner_base_cm_s) * scale
+    return (inner, outer) if inside_left else (outer, inner)
+
+
+class Controller:
+    def __init__(self, name: str, params: Params | None = None):
+        self.name = name
+        self.p = params or Params()
+        self.state = GOTO_SLOT if self.p.goal else ALIGN
+        self.cycle = 0
+        self.ready = False
+        self.since = None          # sim time the current state began
+        self.ready_since = 0.0
+        self.peers: dict[str, Peer] = {}
+        self.contact = False
+        self.com_error_estimate = float("nan")
+        self._side = 0             # current travel direction along the payload: +1 ccw, -1 cw, 0 none
+        self.transitions: list[tuple[float, str]] = []
+
+    # ---- perception -------------------------------------------------------------------------------------------
+    def _payload_rays(self, proximity, rab) -> list[tuple[float, float]]:
+        """(angle, reading) of the rays that see the payload: hits not explained by a nearby robot (RAB)."""
+        robots = [(r.bearing, math.asin(min(1.0, footbot.RADIUS / max(r.range, 1e-6))) + 0.15)
+                  for r in rab if r.sender != BEACON and r.range < 2 * footbot.RADIUS + footbot.PROXIMITY_RANGE + 0.03]
+        out = []
+        for ang, val in zip(footbot.PROXIMITY_ANGLES, proximity):
+            if val <= 0.0:
+                continue
+            if any(abs(wrap(ang - b)) < half for b, half in robots):
+                continue
+            out.append((ang, val))
+        return out
+
+    @staticmethod
+    def _direction(rays) -> float | None:
+        """Direction of the payload surface (angle in base_link) from the rays that see it."""
+        if not rays:
+            return None
+        sx = sum(v * v * math.cos(a) for a, v in rays)
+        sy = sum(v * v * math.sin(a) for a, v in rays)
+        return math.atan2(sy, sx)
+
+    def _update_peers(self, s: Sensors) -> tuple[Reading | None, list[Reading]]:
+        beacon, robots = None, []
+        for r in s.rab:
+            if r.sender == BEACON:
+                beacon = r
+            else:
+                robots.append(r)
+                self.peers[r.sender] = Peer(s.t, r.range, r.bearing, protocol.decode(bytes(r.data)))
+        return beacon, robots
+
+    def live_peers(self, t: float) -> dict[str, Peer]:
+        return {n: p for n, p in self.peers.items() if t - p.heard <= self.p.peer_timeout}
+
+    # ---- state machine ----------------------------------------------------------------------------------------
+    def _enter(self, state: int, t: float) -> None:
+        if state != self.state or self.since is None:
+            self.transitions.append((t, STATE_NAMES[state]))
+        self.state = state
+        self.since = t
+        if state == READY:
+            self.ready = True
+            self.ready_since = t
+
+    def broadcast(self) -> bytes:
+        """What this robot puts in its range-and-bearing data this tick."""
+        return protocol.encode(self.state, self.cycle, self.ready, self.contact)
+
+    def step(self, s: Sensors) -> tuple[float, float]:
+        """One control step: the wheel speeds (left, right) [m/s] for this tick."""
+        if self.since is None:
+            self._enter(self.state, s.t)
+        beacon, robots = self._update_peers(s)
+        rays = self._payload_rays(s.proximity, s.rab)
+        p_max = max((v for _, v in rays), default=0.0)
+        self.contact = p_max >= self.p.contact_threshold
+        surface = self._direction(rays)
+        self.com_error_estimate = self._centroid_error(beacon, robots)[2] if beacon else float("nan")
+        dt = s.t - self.since
+        st = self.state
+        p = self.p
+
+        if st == ALIGN:
+            if beacon is None:
+                return self._turn(1.0)
+            if abs(beacon.bearing) < p.align_tolerance:
+                self._enter(APPROACH, s.t)
+                return self._approach(beacon, robots)
+            return self._turn(beacon.bearing)
+        if st == APPROACH:
+            if self.contact:
+                self._enter(READY, s.t)
+                return 0.0, 0.0
+            return self._approach(beacon, robots)
+        if st == READY:
+            if self._all_ready(s.t):
+                self._enter(REFINE if self.p.hold_then_refine else DISPERSE, s.t)
+            return 0.0, 0.0
+        if st == DISPERSE or st == STEP:
+            limit = p.disperse_time if st == DISPERSE else p.step_time
+            if dt >= limit:
+                if st == STEP:
+                    return self._end_loop(s.t)
+                if self.cycle >= p.loops:      # the last dispersion ends the run
+                    self._enter(REFINE if p.refine else DONE, s.t)
+                    return 0.0, 0.0
+                self._enter(WALL_FOLLOW, s.t)
+            return self._disperse(beacon, robots, rays, surface, s.t)
+        if st == WALL_FOLLOW:
+            if dt >= p.wall_follow_time:
+                self._enter(STEP, s.t)
+                return self._disperse(beacon, robots, rays, surface, s.t)
+            return self._wall_follow(rays, beacon)
+        if st == REFINE:
+            return self._refine(beacon, robots, rays, surface)
+        if st == GOTO_SLOT:
+            return self._goto(s, beacon, robots, rays, surface)
+        if st == HOLD:
+            if p.hold_then_refine and self._hold_done(s.t):
+                self._enter(READY, s.t)
+            return self._hold(s)
+        return 0.0, 0.0  # DONE, FAILED
+
+    def _end_loop(self, t):
+        """After STEP: the next cycle starts with APPROACH (usually in contact already, so READY at once)."""
+        self.cycle += 1
+        self.ready = False
+        self._enter(APPROACH, t)
+        return 0.0, 0.0
+
+    def _all_ready(self, t: float) -> bool:
+        """Every live peer has reached READY in this cycle (or is past it) and the swarm is complete; or we have
+        waited ``ready_timeout`` (a robot that cannot reach the payload must not block the others forever)."""
+        if t - self.ready_since >= self.p.ready_timeout:
+            return True
+        peers = self.live_peers(t)
+        for peer in peers.values():
+            d = peer.data
+            if d is None:
+                return False
+            if not (d.cycle > self.cycle or (d.cycle == self.cycle and d.ready)):
+                return False
+        return self.p.swarm_size <= 0 or len(peers) + 1 >= self.p.swarm_size
+
+    # ---- behaviours -------------------------------------------------------------------------------------------
+    def _turn(self, error: float) -> tuple[float, float]:
+        w = max(-1.5, min(1.5, self.p.turn_gain * error))
+        return footbot.twist_to_wheels(0.0, w)
+
+    def _drive(self, heading_error: float, speed: float) -> tuple[float, float]:
+        w = max(-2.0, min(2.0, self.p.turn_gain * heading_error))
+        v = speed * max(0.0, math.cos(heading_error))
+        return footbot.twist_to_wheels(v, w)
+
+    def _approach(self, beacon, robots) -> tuple[float, float]:
+        """Head for the beacon; a robot closer than ``avoid_range`` (rim to rim) pushes this one away and round it."""
+        if beacon is None:
+            return self._turn(1.0)
+        gx, gy = math.cos(beacon.bearing), math.sin(beacon.bearing)
+        for r in robots:
+            gap = r.range - 2 * footbot.RADIUS
+            if gap >= self.p.avoid_range or abs(wrap(r.bearing - beacon.bearing)) > math.pi / 2:
+                continue
+            w = 2.0 * ((self.p.avoid_range - gap) / self.p.avoid_range) ** 2
+            slip = r.bearing - math.pi / 2 if wrap(r.bearing - beacon.bearing) > 0 else r.bearing + math.pi / 2
+            gx += w * (0.5 * math.cos(r.bearing + math.pi) + math.cos(slip))
+            gy += w * (0.5 * math.sin(r.bearing + math.pi) + math.sin(slip))
+        return self._drive(math.atan2(gy, gx), self.p.approach_speed)
+
+    def _tangent(self, surface: float, side: int) -> float:
+        """Heading (base_link) that moves along the payload: ccw (+1) keeps it on the left, cw (-1) on the right."""
+        return wrap(surface - side * math.pi / 2)
+
+    def _slide(self, side: int, speed: float, rays, surface) -> tuple[float, float]:
+        """Move along the payload in direction ``side`` at ``speed`` m/s, steering to keep ``slide_gap`` from it.
+
+        The heading set-point is the tangent, bent towards the payload when the gap (from the highest proximity
+        reading, inverting the sensor model) is too large and away when too small."""
+        p_s = max(v for _, v in rays)
+        gap = footbot.proximity_distance(p_s) if p_s < 1.0 else 0.0
+        bend = max(-0.5, min(0.5, self.p.slide_gap_gain * (gap - self.p.slide_gap)))
+        err = wrap(self._tangent(surface, side) + side * bend)
+        if abs(err) > 0.7:   # facing the wrong way: turn in place first
+            return self._turn(err)
+        return self._drive(err, speed)
+
+    def _blocked(self, robots, heading: float) -> bool:
+        """Another robot right ahead along ``heading`` (closer than 2 cm rim to rim)."""
+        return any(r.range < 2 * footbot.RADIUS + 0.02 and abs(wrap(r.bearing - heading)) < math.pi / 3
+                   for r in robots)
+
+    def _disperse(self, beacon, robots, rays, surface, t) -> tuple[float, float]:
+        """Eq. 1 projected on the payload's tangent: slide the way the repulsion pushes, staying in contact."""
+        if surface is None:
+            return self._approach(beacon, robots)
+        fx, fy = repulsion(list(robots) + ([beacon] if beacon else []), self.p.a, self.p.b)
+        t_ccw = self._tangent(surface, +1)
+        f_t = fx * math.cos(t_ccw) + fy * math.sin(t_ccw)
+        if abs(f_t) < self.p.force_deadband * (0.5 if self._side else 1.0):   # hysteresis
+            self._side = 0
+            return 0.0, 0.0
+        self._side = 1 if f_t > 0 else -1
+        speed = self.p.disperse_max_speed * math.tanh(abs(f_t) / self.p.force_scale)
+        return self._slide(self._side, speed, rays, surface)
+
+    def _wall_follow(self, rays, beacon) -> tuple[float, float]:
+        """Eq. 2 as the paper states it: the inside is the side with the larger summed proximity."""
+        if not rays:
+            return self._approach(beacon, [])
+        left = sum(v for a, v in rays if 0 < wrap(a) < math.pi)
+        right = sum(v for a, v in rays if wrap(a) < 0)
+        inside_left = left >= right
+        if self._side == 0:
+            self._side = 1 if inside_left else -1
+        p_s = max(v for _, v in rays)
+        return wall_follow_wheels(inside_left, p_s, self.p.outer_speed_cm_s, self.p.inner_base_cm_s,
+                                  self.p.turning_coefficient, self.p.offset)
+
+    def _centroid_error(self, beacon, robots) -> tuple[float, float, float]:
+        """Support-centroid error estimated on board: mean position of the robots touching the payload (self
+        included, at the origin) minus the beacon position, in base_link. -> (ex, ey, |e|)."""
+        xs, ys = [0.0] if self.contact else [], [0.0] if self.contact else []
+        for r in robots:
+            peer = self.peers.get(r.sender)
+            if peer and peer.data and peer.data.contact:
+                xs.append(r.range * math.cos(r.bearing))
+                ys.append(r.range * math.sin(r.bearing))
+        if not xs or beacon is None:
+            return 0.0, 0.0, float("nan")
+        ex = sum(xs) / len(xs) - beacon.range * math.cos(beacon.bearing)
+        ey = sum(ys) / len(ys) - beacon.range * math.sin(beacon.bearing)
+        return ex, ey, math.hypot(ex, ey)
+
+    def _refine(self, beacon, robots, rays, surface) -> tuple[float, float]:
+        """Beyond the paper: slide along the payload against the estimated centroid error (a distributed gradient
+        step on |centroid - CoM|^2: moving robot i by d moves the centroid by d/n)."""
+        if surface is None or beacon is None:
+            return self._approach(beacon, robots)
+        ex, ey, _ = self._centroid_error(beacon, robots)
+        t_ccw = self._tangent(surface, +1)
+        g = ex * math.cos(t_ccw) + ey * math.sin(t_ccw)    # error along the ccw tangent
+        if abs(g) < self.p.refine_deadband:
+            self._side = 0
+            return 0.0, 0.0
+        side = -1 if g > 0 else 1
+        if self._blocked(robots, self._tangent(surface, side)):
+            return 0.0, 0.0
+        self._side = side
+        speed = min(self.p.refine_max_speed, self.p.refine_gain * abs(g))
+        return self._slide(side, max(speed, 0.004), rays, surface)
+
+    # ---- planned methods: go to a world-frame slot (positioning sensor) ----------------------------------------
+    def _goto(self, s: Sensors, beacon, robots, rays, surface) -> tuple[float, float]:
+        if s.pose is None:
+            return 0.0, 0.0
+        x, y, yaw = s.pose
+        gx, gy = self.p.goal
+        dx, dy = gx - x, gy - y
+        dist = math.hypot(dx, dy)
+        if dist < self.p.goal_tolerance:
+            self._enter(HOLD, s.t)
+            return 0.0, 0.0
+        to_goal = wrap(math.atan2(dy, dx) - yaw)
+        if beacon is not None and dist > 0.06:
+            # go round the payload: the goal's angle about the CoM beacon decides the way
+            bx = x + beacon.range * math.cos(yaw + beacon.bearing)
+            by = y + beacon.range * math.sin(yaw + beacon.bearing)
+            around = wrap(math.atan2(gy - by, gx - bx) - math.atan2(y - by, x - bx))
+            if surface is not None and self.contact or (surface is not None and abs(around) > 0.3):
+                side = 1 if around > 0 else -1
+                if abs(around) > 0.05:
+                    if self._blocked(robots, self._tangent(surface, side)):
+                        return 0.0, 0.0
+                    return self._slide(side, self.p.approach_speed * min(1.0, abs(around) * 3 + 0.2), rays, surface)
+            if surface is None and abs(around) > 0.3:
+                return self._approach(beacon, robots)
+        speed = min(self.p.approach_speed, 0.5 * dist + 0.005)
+        if abs(to_goal) > 0.6:
+            return self._turn(to_goal)
+        return self._drive(to_goal, speed)
+
+    def _hold(self, s: Sensors) -> tuple[float, float]:
+        if s.pose is None:
+            return 0.0, 0.0
+        x, y, yaw = s.pose
+        dx, dy = self.p.goal[0] - x, self.p.goal[1] - y
+        dist = math.hypot(dx, dy)
+        if dist < 2 * self.p.goal_tolerance:
+            return 0.0, 0.0
+        to_goal = wrap(math.atan2(dy, dx) - yaw)
+        if abs(to_goal) > 0.6 and dist > 0.01:
+            return self._turn(to_goal)
+        # small errors: creep forwards or backwards without turning round
+        v = max(-0.01, min(0.01, 0.5 * dist * math.cos(to_goal)))
+        return footbot.twist_to_wheels(v, self.p.turn_gain * wrap(to_goal if v >= 0 else to_goal + math.pi) * 0.3)
+
+    def _hold_done(self, t: float) -> bool:
+        peers = self.live_peers(t)
+        return all(p.data is not None and p.data.state in (HOLD, READY, REFINE) for p in peers.values())

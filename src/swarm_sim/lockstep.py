@@ -1,0 +1,70 @@
+"""Lockstep bookkeeping (pure): which robots have answered tick k, who went silent, who is failed.
+
+A robot answers tick k with two messages stamped with tick k's time: its ``cmd_vel`` and its ``rab_data``. The
+simulator steps once every live robot has sent both. A robot silent for longer than the timeout (wall clock) is
+marked failed: its robot stops and the run goes on without it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+KINDS = ("cmd", "data")
+
+
+@dataclass
+class Barrier:
+    names: list
+    timeout: float = 5.0            # wall seconds a started agent may stay silent
+    startup_timeout: float = 60.0   # wall seconds before the first answer of an agent
+    tick: int = -1
+    failed: dict = field(default_factory=dict)      # name -> reason
+    started: set = field(default_factory=set)       # robots that have answered at least once
+    _got: dict = field(default_factory=dict)        # name -> set of kinds for the current tick
+    _since: float = 0.0
+    _last: dict = field(default_factory=dict)       # name -> wall time of its last useful message
+
+    def begin(self, tick: int, now: float) -> None:
+        self.tick = tick
+        self._got = {n: set() for n in self.names if n not in self.failed}
+        self._since = now
+        for n in self.names:
+            self._last.setdefault(n, now)
+
+    def answer(self, name: str, kind: str, tick: int, now: float) -> bool:
+        """Record a message; True if it was the one awaited (right robot, right tick, first of its kind)."""
+        got = self._got.get(name)
+        if got is None or tick != self.tick or kind in got:
+            return False
+        got.add(kind)
+        self._last[name] = now
+        if len(got) == len(KINDS):
+            self.started.add(name)
+        return True
+
+    def live(self) -> list:
+        return [n for n in self.names if n not in self.failed]
+
+    def waiting(self) -> list:
+        """Live robots that have not yet sent both answers for the current tick."""
+        return [n for n, got in self._got.items() if n not in self.failed and len(got) < len(KINDS)]
+
+    def complete(self) -> bool:
+        return not self.waiting()
+
+    def expire(self, now: float) -> list:
+        """Mark the robots that exceeded their timeout as failed; return the newly failed (name, reason)."""
+        out = []
+        for n in self.waiting():
+            limit = self.timeout if n in self.started else self.startup_timeout
+            silent = now - max(self._last.get(n, self._since), self._since)
+            if silent > limit:
+                reason = (f"no answer to tick {self.tick} for {silent:.1f} s" if n in self.started
+                          else f"never answered within the {limit:.0f} s start-up timeout")
+                out.append((n, reason))
+        for n, reason in out:
+            self.fail(n, reason)
+        return out
+
+    def fail(self, name: str, reason: str) -> None:
+        self.failed.setdefault(name, reason)
+        self._got.pop(name, None)

@@ -1,0 +1,277 @@
+"""ROS 2 node of the simulator: a thin adapter between :class:`swarm_sim.world.World` and the graph.
+
+Per robot (namespace ``/<robot>``): publishes ``proximity`` (sensor_msgs/LaserScan) and ``rab``
+(swarm_msgs/RangeAndBearing); subscribes ``cmd_vel`` (geometry_msgs/TwistStamped) and ``rab_data``
+(swarm_msgs/RabData). Global: ``/clock``, ``/swarm/state`` (swarm_msgs/SwarmState), and the latched
+``/payload/polygon`` (geometry_msgs/PolygonStamped) and ``/payload/com`` (geometry_msgs/PointStamped).
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import Point32, PointStamped, PolygonStamped, Pose2D, TwistStamped
+from rclpy.node import Node
+from rclpy.task import Future
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
+from swarm_msgs.msg import RabData, RabReading, RangeAndBearing, SwarmState
+
+from swarm_core import footbot
+from swarm_core.payload import PayloadError, load_payload_file, preset
+from swarm_util import LATCHED, RELIABLE, fail, make_executor, run_nodes, tick_of, to_time_msg
+
+from .lockstep import Barrier
+from .placement import initial_poses
+from .world import World, WorldConfig
+
+WORLD_FIELDS = {k: v for k, v in WorldConfig().__dict__.items() if k not in ("tick", "seed")}
+
+
+class SimNode(Node):
+    def __init__(self, **kw):
+        super().__init__("swarm_sim", **kw)
+        p = self.declare_parameter
+        p("robots", [""])                 # robot names; [""] = num_robots names "<prefix><i>"
+        p("num_robots", 3)
+        p("robot_prefix", "fb")
+        p("payload_shape", "cross")       # circle | square | cross | peanut
+        p("payload_file", "")             # JSON/YAML outline; overrides payload_shape
+        p("com", [float("nan")])          # [x, y] CoM in the payload frame; NaN = area centroid / file's value
+        p("placement", "cluster")         # cluster | ring
+        p("initial_poses", [float("nan")])  # explicit [x0, y0, yaw0, x1, ...] (overrides placement)
+        p("seed", 0)
+        p("tick_rate", 10.0)              # ticks per simulated second [Hz]
+        p("mode", "lockstep")             # lockstep | realtime
+        p("rate_factor", 1.0)             # realtime: simulated seconds per wall second
+        p("duration", 0.0)                # simulated seconds to run; 0 = until stopped
+        p("agent_timeout", 5.0)           # lockstep: wall seconds an agent may stay silent before it is failed
+        p("startup_timeout", 60.0)        # lockstep: wall seconds to wait for agents to appear and first answer
+        p("resend_period", 0.5)           # lockstep: wall seconds before sensors are resent to silent agents
+        p("executor", "single")           # single | events
+        p("publish_odom", False)          # positioning sensor /<robot>/odom (planned methods need it)
+        for k, v in WORLD_FIELDS.items():
+            p(k, v)
+        g = lambda k: self.get_parameter(k).value  # noqa: E731
+        names = [n for n in g("robots") if n]
+        if not names:
+            if g("num_robots") < 1:
+                raise ValueError(f"num_robots must be at least 1, got {g('num_robots')}")
+            names = [f"{g('robot_prefix')}{i}" for i in range(g("num_robots"))]
+        if len(set(names)) != len(names):
+            raise ValueError(f"robot names must be unique: {names}")
+        com = g("com")
+        com = None if len(com) < 2 or any(math.isnan(c) for c in com) else com[:2]
+        payload = load_payload_file(g("payload_file")) if g("payload_file") else preset(g("payload_shape"), com)
+        if com is not None and g("payload_file"):
+            from swarm_core.payload import make_payload
+            payload = make_payload(payload.vertices, com, payload.name)
+        if g("tick_rate") <= 0:
+            raise ValueError("tick_rate must be positive")
+        cfg = WorldConfig(tick=1.0 / g("tick_rate"), seed=g("seed"), **{k: g(k) for k in WORLD_FIELDS})
+        ip = g("initial_poses")
+        placement = g("placement") if len(ip) < 3 or any(math.isnan(x) for x in ip) else \
+            np.asarray(ip, float).reshape(-1, 3)
+        self.world = World(payload, names, initial_poses(payload, len(names), placement, g("seed")), cfg)
+        self.names = names
+        self.mode = g("mode")
+        if self.mode not in ("lockstep", "realtime"):
+            raise ValueError(f"mode must be lockstep or realtime, got {self.mode!r}")
+        self.duration = g("duration")
+        self.resend_period = g("resend_period")
+        self.rate_factor = g("rate_factor")
+        self.executor_kind = g("executor")
+        self.publish_odom = g("publish_odom")
+        self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"))
+        self._future: Future | None = None
+        self._data_tick = {}
+
+        self.clock_pub = self.create_publisher(Clock, "/clock", RELIABLE)
+        self.state_pub = self.create_publisher(SwarmState, "/swarm/state", RELIABLE)
+        self.poly_pub = self.create_publisher(PolygonStamped, "/payload/polygon", LATCHED)
+        self.com_pub = self.create_publisher(PointStamped, "/payload/com", LATCHED)
+        self.prox_pub, self.rab_pub, self.odom_pub = {}, {}, {}
+        for name in names:
+            self.prox_pub[name] = self.create_publisher(LaserScan, f"/{name}/proximity", RELIABLE)
+            self.rab_pub[name] = self.create_publisher(RangeAndBearing, f"/{name}/rab", RELIABLE)
+            if self.publish_odom:
+                self.odom_pub[name] = self.create_publisher(Odometry, f"/{name}/odom", RELIABLE)
+            self.create_subscription(TwistStamped, f"/{name}/cmd_vel", lambda m, n=name: self._on_cmd(n, m), RELIABLE)
+            self.create_subscription(RabData, f"/{name}/rab_data", lambda m, n=name: self._on_data(n, m), RELIABLE)
+        self._scan = {}
+        for name in names:
+            s = LaserScan()
+            s.header.frame_id = f"{name}/base_link"
+            s.angle_min = footbot.PROXIMITY_ANGLES[0]
+            s.angle_increment = math.pi / 12
+            s.angle_max = footbot.PROXIMITY_ANGLES[-1]
+            s.range_min, s.range_max = 0.0, footbot.PROXIMITY_RANGE
+            s.scan_time = cfg.tick
+            self._scan[name] = s
+        self._publish_payload()
+        self.get_logger().info(
+            f"{len(names)} robots around '{payload.name}' ({self.mode}, {1 / cfg.tick:g} Hz, seed {cfg.seed})")
+
+    # ---- inputs -----------------------------------------------------------------------------------------------
+    def _on_cmd(self, name, msg: TwistStamped):
+        if self.mode == "realtime":
+            self.world.set_command(name, msg.twist.linear.x, msg.twist.angular.z)
+            return
+        k = tick_of(msg.header.stamp, self.world.config.tick)
+        if self.barrier.answer(name, "cmd", k, time.monotonic()):
+            self.world.set_command(name, msg.twist.linear.x, msg.twist.angular.z)
+            self._check_complete()
+
+    def _on_data(self, name, msg: RabData):
+        if self.mode == "realtime":
+            self.world.set_rab_data(name, bytes(msg.data))
+            return
+        k = tick_of(msg.header.stamp, self.world.config.tick)
+        if self.barrier.answer(name, "data", k, time.monotonic()):
+            # takes effect for the next tick's readings: same for every robot, whatever the arrival order
+            self._data_tick[name] = bytes(msg.data)
+            self._check_complete()
+
+    def _check_complete(self):
+        if self._future is not None and not self._future.done() and self.barrier.complete():
+            self._future.set_result(True)
+
+    # ---- outputs ----------------------------------------------------------------------------------------------
+    def _publish_payload(self):
+        poly = PolygonStamped()
+        poly.header.frame_id = "payload"
+        poly.polygon.points = [Point32(x=float(x), y=float(y)) for x, y in self.world.payload.vertices]
+        com = PointStamped()
+        com.header.frame_id = "payload"
+        com.point.x, com.point.y = map(float, self.world.payload.com)
+        self.poly_pub.publish(poly)
+        self.com_pub.publish(com)
+
+    def _publish_tick(self, sensed, only=None):
+        stamp = to_time_msg(sensed.t)
+        if only is None:
+            self.clock_pub.publish(Clock(clock=stamp))
+            self._publish_state(stamp)
+        poses = self.last_state.poses if self.publish_odom else None
+        for i, name in enumerate(self.names):
+            if self.world.failed[i] or (only is not None and name not in only):
+                continue
+            if poses is not None:
+                o = Odometry()
+                o.header.stamp, o.header.frame_id, o.child_frame_id = stamp, "world", f"{name}/base_link"
+                o.pose.pose.position.x, o.pose.pose.position.y = float(poses[i, 0]), float(poses[i, 1])
+                o.pose.pose.orientation.z = math.sin(poses[i, 2] / 2)
+                o.pose.pose.orientation.w = math.cos(poses[i, 2] / 2)
+                self.odom_pub[name].publish(o)
+            scan = self._scan[name]
+            scan.header.stamp = stamp
+            scan.ranges = sensed.distances[i].tolist()
+            scan.intensities = sensed.proximity[i].tolist()
+            self.prox_pub[name].publish(scan)
+            rab = RangeAndBearing()
+            rab.header.stamp = stamp
+            rab.header.frame_id = scan.header.frame_id
+            rab.readings = [RabReading(sender=s.sender, range=s.range, bearing=s.bearing, data=s.data)
+                            for s in sensed.rab[i]]
+            self.rab_pub[name].publish(rab)
+
+    def _publish_state(self, stamp):
+        g = self.world.state()
+        m = SwarmState()
+        m.header.stamp, m.header.frame_id = stamp, "world"
+        m.tick = g.tick
+        m.robots = list(g.names)
+        m.poses = [Pose2D(x=float(x), y=float(y), theta=float(a)) for x, y, a in g.poses]
+        m.contact = [bool(c) for c in g.contact]
+        m.failed = [bool(f) for f in g.failed]
+        m.payload_pose = Pose2D(x=float(g.payload_pose[0]), y=float(g.payload_pose[1]), theta=float(g.payload_pose[2]))
+        m.com.x, m.com.y = float(g.com[0]), float(g.com[1])
+        m.com_error = float(g.com_error)
+        m.viable = bool(g.viable)
+        m.stability_margin = float(g.metrics.stability_margin) if g.metrics else float("nan")
+        m.load_shares = [float(s) for s in g.load_shares]
+        self.state_pub.publish(m)
+        self.last_state = g
+
+    # ---- loops ------------------------------------------------------------------------------------------------
+    def _finished(self) -> bool:
+        return self.duration > 0 and self.world.t >= self.duration - 1e-9
+
+    def _fail(self, name, reason):
+        self.barrier.fail(name, reason)
+        self.world.set_failed(name)
+        self.get_logger().warning(f"robot {name} failed: {reason}; it is stopped and the run goes on")
+
+    def _wait_for_agents(self, executor):
+        end = time.monotonic() + self.barrier.startup_timeout
+        def present(n):
+            return (self.count_publishers(f"/{n}/cmd_vel") > 0 and self.prox_pub[n].get_subscription_count() > 0
+                    and self.rab_pub[n].get_subscription_count() > 0)
+        while rclpy.ok() and time.monotonic() < end:
+            missing = [n for n in self.names if not present(n)]
+            if not missing:
+                return
+            executor.spin_once(timeout_sec=0.05)
+        self.get_logger().warning(f"start-up: no agent for {missing} after {self.barrier.startup_timeout:.0f} s")
+
+    def run_lockstep(self, executor) -> int:
+        self._wait_for_agents(executor)
+        while rclpy.ok():
+            sensed = self.world.sense()
+            self.barrier.begin(self.world.tick, time.monotonic())
+            self._future = Future()
+            self._publish_tick(sensed)
+            if self._finished():
+                break
+            while not self.barrier.complete() and rclpy.ok():
+                executor.spin_until_future_complete(self._future, timeout_sec=self.resend_period)
+                if self.barrier.complete():
+                    break
+                for n, reason in self.barrier.expire(time.monotonic()):
+                    self._fail(n, reason)
+                for n in self.barrier.waiting():
+                    if n in self.barrier.started and self.count_publishers(f"/{n}/cmd_vel") == 0:
+                        self._fail(n, "its agent left the graph (no cmd_vel publisher)")
+                waiting = self.barrier.waiting()
+                if waiting:
+                    self._publish_tick(sensed, only=set(waiting))
+            for n, d in self._data_tick.items():
+                self.world.set_rab_data(n, d)
+            self._data_tick.clear()
+            self.world.step()
+        self.get_logger().info(f"finished at t = {self.world.t:.1f} s: CoM error {self.last_state.com_error:.4f} m, "
+                               f"viable {self.last_state.viable}")
+        return 0
+
+    def run_realtime(self, executor) -> int:
+        period = self.world.config.tick / max(self.rate_factor, 1e-6)
+        nxt = time.monotonic()
+        while rclpy.ok():
+            self._publish_tick(self.world.sense())
+            if self._finished():
+                break
+            nxt += period
+            idle = Future()
+            executor.spin_until_future_complete(idle, timeout_sec=max(0.0, nxt - time.monotonic()))
+            self.world.step()
+        return 0
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    try:
+        node = SimNode()
+    except (PayloadError, ValueError) as exc:
+        rclpy.try_shutdown()
+        fail(f"swarm_sim: {exc}")
+    executor = make_executor(node.executor_kind)
+    loop = (lambda: node.run_lockstep(executor)) if node.mode == "lockstep" else (lambda: node.run_realtime(executor))
+    sys.exit(run_nodes([node], executor, loop))
+
+
+if __name__ == "__main__":
+    main()

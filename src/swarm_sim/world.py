@@ -1,0 +1,228 @@
+"""The simulated world: a pymunk space with a payload resting on the ground and differential-drive foot-bots.
+
+Pure Python (no rclpy). ``World.step(commands)`` advances one tick; ``World.sense()`` returns every robot's sensor
+readings; ``World.state()`` the ground truth with the support metrics of :mod:`swarm_core.support`.
+Same payload, poses, seed and commands give bit-identical trajectories.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pymunk
+import pymunk.autogeometry
+import shapely
+from shapely import affinity
+
+from swarm_core import footbot, support
+from swarm_core.payload import Payload
+
+from . import sensors
+
+
+@dataclass
+class WorldConfig:
+    """Every physical and sensor setting; the node exposes each as a ROS parameter of the same name."""
+    tick: float = 0.1                    # control period [s] (10 Hz, like the ARGoS examples)
+    substeps: int = 10                   # physics steps per tick
+    payload_mass: float = 20.0           # [kg]
+    payload_friction_force: float = 200.0   # ground friction bound on the payload [N] (> 10 foot-bots x 15 N)
+    payload_friction_torque: float = 100.0  # ground friction torque bound on the payload [N m]
+    robot_surface_friction: float = 0.2  # pymunk friction coefficient of robot shapes (pairs multiply)
+    payload_surface_friction: float = 0.2
+    max_force: float = footbot.MAX_FORCE
+    max_torque: float = footbot.MAX_TORQUE
+    max_wheel_speed: float = footbot.MAX_WHEEL_SPEED   # [m/s]
+    proximity_noise: float = 0.0         # amplitude of uniform noise added to proximity readings
+    rab_range: float = footbot.RAB_RANGE  # [m]
+    rab_range_noise: float = 0.0         # std of Gaussian range noise [m]
+    rab_bearing_noise: float = 0.0       # std of Gaussian bearing noise [rad]
+    rab_drop: float = 0.0                # probability that one RAB packet is lost
+    rab_occlusion: bool = False          # the payload blocks robot-to-robot RAB lines of sight
+    contact_tolerance: float = 0.02      # rim-to-payload distance that still counts as carrying (gripper reach) [m]
+    collision_slop: float = 0.001        # pymunk's default 0.1 is 10 cm in metre units
+    seed: int = 0
+
+
+@dataclass
+class Sensed:
+    """All robots' sensor readings of one tick (row i = robot i)."""
+    t: float
+    tick: int
+    distances: np.ndarray        # n x 24, rim to obstacle [m], inf = nothing within range
+    proximity: np.ndarray        # n x 24 ARGoS readings in [0, 1]
+    rab: list                    # per robot: list of sensors.RabSample
+
+
+@dataclass
+class GroundTruth:
+    t: float
+    tick: int
+    names: list
+    poses: np.ndarray            # n x 3 (x, y, yaw) world frame
+    contact: np.ndarray          # n bool
+    failed: np.ndarray           # n bool
+    payload_pose: np.ndarray     # (x, y, yaw) of the payload frame
+    com: np.ndarray              # CoM in the world frame
+    metrics: support.SupportMetrics | None
+    load_shares: np.ndarray      # per robot, 0 when not in contact
+
+    @property
+    def com_error(self) -> float:
+        return self.metrics.com_error if self.metrics else float("nan")
+
+    @property
+    def viable(self) -> bool:
+        return bool(self.metrics.viable) if self.metrics else False
+
+
+class World:
+    def __init__(self, payload: Payload, names, poses, config: WorldConfig | None = None):
+        self.config = cfg = config or WorldConfig()
+        if cfg.tick <= 0 or cfg.substeps < 1:
+            raise ValueError("tick must be > 0 and substeps >= 1")
+        self.payload = payload
+        self.names = list(names)
+        poses = np.asarray(poses, dtype=float)
+        if len(poses) != len(self.names):
+            raise ValueError(f"{len(poses)} poses for {len(self.names)} robots")
+        self.n = len(self.names)
+        self.index = {name: i for i, name in enumerate(self.names)}
+        self.rng = np.random.default_rng(cfg.seed)
+        self.tick = 0
+        self.failed = np.zeros(self.n, bool)
+        self.rab_data = [b""] * self.n
+        self._cmd = np.zeros((self.n, 2))
+
+        self.space = space = pymunk.Space()
+        space.gravity = (0.0, 0.0)
+        space.collision_slop = cfg.collision_slop
+        static = space.static_body
+
+        # payload: convex parts (pymunk's decomposition of a non-convex outline), CoM as given
+        com = tuple(payload.com)
+        parts = [payload.vertices.tolist()] if payload.is_convex else \
+            pymunk.autogeometry.convex_decomposition([tuple(v) for v in payload.vertices] +
+                                                     [tuple(payload.vertices[0])], 1e-4)
+        area = sum(shapely.Polygon(p).area for p in parts)
+        moment = sum(pymunk.moment_for_poly(cfg.payload_mass * shapely.Polygon(p).area / area, [tuple(q) for q in p],
+                                            (-com[0], -com[1])) for p in parts)
+        self.payload_body = body = pymunk.Body(cfg.payload_mass, moment)
+        body.center_of_gravity = com
+        shapes = [pymunk.Poly(body, [tuple(q) for q in p]) for p in parts]
+        for s in shapes:
+            s.friction, s.elasticity = cfg.payload_surface_friction, 0.0
+        space.add(body, *shapes)
+        fr = pymunk.PivotJoint(static, body, com, com)
+        fr.max_bias, fr.max_force = 0.0, cfg.payload_friction_force
+        tr = pymunk.GearJoint(static, body, 0.0, 1.0)
+        tr.max_bias, tr.max_force = 0.0, cfg.payload_friction_torque
+        space.add(fr, tr)
+
+        # foot-bots: a disc driven through velocity constraints to a kinematic control body (ARGoS dynamics2d)
+        self.bodies, self.controls = [], []
+        for x, y, yaw in poses:
+            b = pymunk.Body(footbot.MASS, pymunk.moment_for_circle(footbot.MASS, 0, footbot.RADIUS))
+            b.position, b.angle = (x, y), yaw
+            s = pymunk.Circle(b, footbot.RADIUS)
+            s.friction, s.elasticity = cfg.robot_surface_friction, 0.0
+            c = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            c.position, c.angle = b.position, yaw
+            piv = pymunk.PivotJoint(c, b, (0, 0), (0, 0))
+            piv.max_bias, piv.max_force = 0.0, cfg.max_force
+            gear = pymunk.GearJoint(c, b, 0.0, 1.0)
+            gear.max_bias, gear.max_force = 0.0, cfg.max_torque
+            space.add(b, s, c, piv, gear)
+            self.bodies.append(b)
+            self.controls.append(c)
+
+    # ---- commands ---------------------------------------------------------------------------------------------
+    def set_command(self, name: str, linear: float, angular: float) -> None:
+        """Body twist (m/s, rad/s); clamped to the wheel speed limit keeping the turning radius."""
+        i = self.index[name]
+        if self.failed[i] or not (math.isfinite(linear) and math.isfinite(angular)):
+            linear, angular = 0.0, 0.0
+        left, right = footbot.clamp_wheels(*footbot.twist_to_wheels(linear, angular), self.config.max_wheel_speed)
+        self._cmd[i] = footbot.wheels_to_twist(left, right)
+
+    def set_rab_data(self, name: str, data: bytes) -> None:
+        self.rab_data[self.index[name]] = bytes(data[:footbot.RAB_DATA_SIZE])
+
+    def set_failed(self, name: str) -> None:
+        """The robot's agent is gone: stop it and silence its range-and-bearing emitter."""
+        i = self.index[name]
+        self.failed[i] = True
+        self._cmd[i] = 0.0
+
+    # ---- time -------------------------------------------------------------------------------------------------
+    @property
+    def t(self) -> float:
+        return self.tick * self.config.tick
+
+    def step(self, commands: dict | None = None) -> None:
+        """Apply ``commands`` ({name: (linear, angular)}, others keep their last command) and advance one tick."""
+        for name, (v, w) in (commands or {}).items():
+            self.set_command(name, v, w)
+        dt = self.config.tick / self.config.substeps
+        for _ in range(self.config.substeps):
+            for i, (b, c) in enumerate(zip(self.bodies, self.controls)):
+                v, w = self._cmd[i]
+                c.position = b.position
+                c.angle = b.angle
+                c.velocity = (v * math.cos(b.angle), v * math.sin(b.angle))
+                c.angular_velocity = w
+            self.space.step(dt)
+        self.tick += 1
+
+    # ---- readings ---------------------------------------------------------------------------------------------
+    def poses(self) -> np.ndarray:
+        return np.array([(b.position.x, b.position.y, math.atan2(math.sin(b.angle), math.cos(b.angle)))
+                         for b in self.bodies]).reshape(-1, 3)
+
+    def payload_pose(self) -> np.ndarray:
+        b = self.payload_body
+        return np.array([b.position.x, b.position.y, b.angle])
+
+    def payload_world(self):
+        """(outline vertices in the world frame, shapely polygon in the world frame, CoM in the world frame)."""
+        x, y, a = self.payload_pose()
+        ca, sa = math.cos(a), math.sin(a)
+        v = self.payload.vertices @ np.array([[ca, sa], [-sa, ca]]) + (x, y)
+        com = np.array([ca * self.payload.com[0] - sa * self.payload.com[1] + x,
+                        sa * self.payload.com[0] + ca * self.payload.com[1] + y])
+        poly = affinity.translate(affinity.rotate(self.payload.polygon, a, origin=(0, 0), use_radians=True), x, y)
+        return v, poly, com
+
+    def rim_distances(self, poses=None, poly=None) -> np.ndarray:
+        """Distance from each robot's rim to the payload [m] (negative when overlapping)."""
+        poses = self.poses() if poses is None else poses
+        poly = self.payload_world()[1] if poly is None else poly
+        return shapely.distance(poly, shapely.points(poses[:, :2])) - footbot.RADIUS
+
+    def sense(self) -> Sensed:
+        poses = self.poses()
+        outline, poly, com = self.payload_world()
+        rim = self.rim_distances(poses, poly)
+        dist = sensors.proximity(poses, outline, poly, rim < footbot.PROXIMITY_RANGE + 1e-3)
+        prox = sensors.readings_from_distances(dist)
+        if self.config.proximity_noise > 0:
+            prox = np.clip(prox + self.rng.uniform(-self.config.proximity_noise, self.config.proximity_noise,
+                                                   prox.shape), 0.0, 1.0)
+        rab = sensors.range_and_bearing(
+            self.names, poses, ~self.failed, self.rab_data, com, self.rng, self.config.rab_range,
+            self.config.rab_range_noise, self.config.rab_bearing_noise, self.config.rab_drop,
+            poly if self.config.rab_occlusion else None)
+        return Sensed(self.t, self.tick, dist, prox, rab)
+
+    def state(self) -> GroundTruth:
+        poses = self.poses()
+        _, poly, com = self.payload_world()
+        contact = self.rim_distances(poses, poly) <= self.config.contact_tolerance
+        shares = np.zeros(self.n)
+        metrics = None
+        if contact.any():
+            metrics = support.evaluate(poses[contact, :2], com)
+            shares[contact] = metrics.load_shares
+        return GroundTruth(self.t, self.tick, self.names, poses, contact, self.failed.copy(), self.payload_pose(),
+                           com, metrics, shares)
