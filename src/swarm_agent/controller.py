@@ -62,7 +62,7 @@ class Params:
     turn_gain: float = 2.0            # [rad/s per rad] heading controller
     align_tolerance: float = 0.2      # [rad] ALIGN ends when the beacon is this close to the front
     contact_threshold: float = 0.5    # proximity reading that counts as touching (0.5 = 2 cm from the rim)
-    avoid_range: float = 0.12         # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
+    avoid_range: float = 0.25         # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
     # Eq. 1 (repulsion), in m^2-scaled units
     a: float = 1.0                    # robot-robot repulsion gain
     b: float = 0.1                    # payload-beacon repulsion gain
@@ -81,7 +81,8 @@ class Params:
     step_time: float = 2.0            # the "another step along the repulsion force" [s]
     # READY
     peer_timeout: float = 2.0         # [s] a robot not heard for this long is no longer waited for
-    ready_timeout: float = 30.0       # [s] stop waiting for robots never heard (swarm_size not reached)
+    ready_timeout: float = 30.0       # [s] longest wait in READY (a robot that cannot reach the payload must not block)
+    make_room_speed: float = 0.05     # [m/s] top speed of READY robots making room for peers not yet ready
     # refinement (beyond the paper)
     refine_gain: float = 1.0          # tangential speed per metre of centroid error along the tangent [1/s]
     refine_max_speed: float = 0.03    # [m/s]
@@ -227,7 +228,8 @@ class Controller:
         if st == READY:
             if self._all_ready(s.t):
                 self._enter(REFINE if self.p.hold_then_refine else DISPERSE, s.t)
-            return 0.0, 0.0
+                return 0.0, 0.0
+            return self._make_room(robots, rays, surface, s.t)
         if st == DISPERSE or st == STEP:
             limit = p.disperse_time if st == DISPERSE else p.step_time
             if dt >= limit:
@@ -334,6 +336,25 @@ class Controller:
         self._side = 1 if f_t > 0 else -1
         speed = self.p.disperse_max_speed * math.tanh(abs(f_t) / self.p.force_scale)
         return self._slide(self._side, speed, rays, surface)
+
+    def _make_room(self, robots, rays, surface, t) -> tuple[float, float]:
+        """READY holds contact; while some live peer is still not ready (often blocked behind a row of ready robots
+        in a cluster start), ready robots slide slowly along the repulsion so the row opens up for it."""
+        if surface is None or self.p.goal:
+            return 0.0, 0.0
+        waiting = any(p.data is not None and p.data.cycle == self.cycle and not p.data.ready
+                      for p in self.live_peers(t).values())
+        if not waiting:
+            return 0.0, 0.0
+        fx, fy = repulsion(robots, self.p.a, 0.0)
+        t_ccw = self._tangent(surface, +1)
+        f_t = fx * math.cos(t_ccw) + fy * math.sin(t_ccw)
+        if abs(f_t) < self.p.force_deadband:
+            return 0.0, 0.0
+        side = 1 if f_t > 0 else -1
+        if self._blocked(robots, self._tangent(surface, side)):
+            return 0.0, 0.0
+        return self._slide(side, self.p.make_room_speed * math.tanh(abs(f_t) / self.p.force_scale), rays, surface)
 
     def _wall_follow(self, rays, beacon) -> tuple[float, float]:
         """Eq. 2 as the paper states it: the inside is the side with the larger summed proximity."""
