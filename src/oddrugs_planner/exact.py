@@ -1,0 +1,353 @@
+"""The exact planner: the global optimum of the planning objective over all placements of n robots on distinct
+vertices (optionally at least ``min_spacing`` apart), with a proof.
+
+For the project's objective (``com`` with the ``points`` centroid) the cost of a set S is ``|sum(S) - n c| / n``,
+a nearest-sum problem, solved in this order:
+
+1. an incumbent from a vectorised swap local search (random restarts): if it reaches 0 it is optimal;
+2. if C(k, n) is small: exhaustive enumeration;
+3. if C(k, ceil(n/2)) is small: meet in the middle: every set splits into an a-subset and a b-subset; for each
+   a-subset a KD-tree (scipy) finds the nearest b-subset sums, skipping overlapping or too-close ones;
+4. otherwise: depth-first branch and bound whose bound projects the remaining choices on 8 directions (the sum of
+   the m remaining points lies between the m smallest and m largest projections), until the time limit.
+
+Other objectives (``load``, the ``hull`` centroid) are not sums: exhaustive when small, otherwise local search; a
+``load`` optimum of 0 is proven whenever the ``com`` optimum is 0 (equal shares exactly when the centroid is on the
+CoM). The gap reported is the proven distance to optimality (0 = optimal; the cost itself when no bound is known).
+"""
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .problem import Options, Problem
+
+EXHAUSTIVE_LIMIT = 400_000        # sets enumerated for the nearest-sum objective (vectorised)
+EXHAUSTIVE_LIMIT_SLOW = 20_000    # sets enumerated for the other objectives (one support evaluation each)
+MITM_LIMIT = 600_000
+ZERO = 1e-12
+
+
+@dataclass
+class ExactResult:
+    indices: list
+    cost: float
+    gap: float
+    nodes: int
+    method: str
+    solve_time: float = 0.0
+
+
+def _combos(k: int, r: int, limit: int) -> np.ndarray | None:
+    if math.comb(k, r) > limit:
+        return None
+    if r == 0:
+        return np.zeros((1, 0), dtype=np.int32)
+    return np.fromiter(itertools.chain.from_iterable(itertools.combinations(range(k), r)), dtype=np.int32,
+                       count=math.comb(k, r) * r).reshape(-1, r)
+
+
+def _spacing_mask(sets: np.ndarray, dist: np.ndarray | None, s: float) -> np.ndarray:
+    if dist is None or sets.shape[1] < 2:
+        return np.ones(len(sets), bool)
+    ok = np.ones(len(sets), bool)
+    for i, j in itertools.combinations(range(sets.shape[1]), 2):
+        ok &= dist[sets[:, i], sets[:, j]] >= s - 1e-12
+    return ok
+
+
+class _Sums:
+    """The nearest-sum view of the ``com``/``points`` objective."""
+
+    def __init__(self, prob: Problem):
+        self.p = prob.vertices
+        self.n = prob.n
+        self.target = prob.n * prob.com
+        self.dist = None
+        if prob.min_spacing > 0:
+            d = self.p[:, None, :] - self.p[None, :, :]
+            self.dist = np.hypot(d[..., 0], d[..., 1])
+        self.s = prob.min_spacing
+
+    def cost(self, sets: np.ndarray) -> np.ndarray:
+        sums = self.p[sets].sum(axis=1)
+        return np.hypot(*(sums - self.target).T) / self.n
+
+
+def _local_search(prob: Problem, rng, restarts: int, deadline: float, sums: _Sums | None):
+    """Best-improvement single swaps from random starts. Returns (best set, its cost, number of evaluations)."""
+    k, n = len(prob.vertices), prob.n
+    best, best_key, evals = None, None, 0
+    for r in range(restarts):
+        if time.perf_counter() > deadline and best is not None:
+            break
+        cur = _random_feasible(prob, rng, sums)
+        if cur is None:
+            continue
+        while True:
+            evals += 1
+            move = _best_swap(prob, cur, sums)
+            if move is None:
+                break
+            cur = move
+            if time.perf_counter() > deadline:
+                break
+        key = prob.key(cur)
+        if best is None or key < best_key:
+            best, best_key = sorted(cur), key
+        if best_key[0] <= ZERO and r >= 2:
+            break
+    return best, evals
+
+
+def _random_feasible(prob, rng, sums):
+    k, n = len(prob.vertices), prob.n
+    for _ in range(50):
+        order = rng.permutation(k)
+        chosen = []
+        for i in order:
+            if sums is None or sums.dist is None or all(sums.dist[i, j] >= sums.s - 1e-12 for j in chosen):
+                if prob.min_spacing <= 0 or sums is not None or prob.spacing_ok(chosen + [int(i)]):
+                    chosen.append(int(i))
+            if len(chosen) == n:
+                return chosen
+    return None
+
+
+def _best_swap(prob: Problem, cur: list, sums: _Sums | None):
+    k = len(prob.vertices)
+    inside = np.zeros(k, bool)
+    inside[cur] = True
+    outside = np.flatnonzero(~inside)
+    if len(outside) == 0:
+        return None
+    if sums is not None:
+        s = sums.p[cur].sum(axis=0)
+        base = np.hypot(*(s - sums.target)) / sums.n
+        # new sum for removing cur[a] and adding outside[b]
+        new = s[None, None, :] - sums.p[cur][:, None, :] + sums.p[outside][None, :, :]
+        c = np.hypot(new[..., 0], new[..., 1]) / sums.n
+        if sums.dist is not None:
+            for a in range(len(cur)):
+                rest = [x for j, x in enumerate(cur) if j != a]
+                if rest:
+                    c[a, (sums.dist[np.ix_(outside, rest)] < sums.s - 1e-12).any(axis=1)] = np.inf
+        a, b = np.unravel_index(np.argmin(c), c.shape)
+        if c[a, b] < base - 1e-15:
+            nxt = list(cur)
+            nxt[a] = int(outside[b])
+            return nxt
+        return None
+    base = prob.key(cur)
+    best, best_key = None, base
+    for a in range(len(cur)):
+        for b in outside:
+            nxt = list(cur)
+            nxt[a] = int(b)
+            if prob.min_spacing > 0 and not prob.spacing_ok(nxt):
+                continue
+            key = prob.key(nxt)
+            if key < best_key:
+                best, best_key = nxt, key
+    return best
+
+
+def _convex_position(points: np.ndarray) -> bool:
+    from shapely.geometry import MultiPoint
+    hull = MultiPoint(points).convex_hull
+    return hasattr(hull, "exterior") and len(hull.exterior.coords) - 1 == len(points)
+
+
+def _hull_costs_triples(prob: Problem, sets: np.ndarray) -> np.ndarray:
+    """The ``hull`` centroid cost of many triples at once: a triple's hull has all three as vertices unless they
+    are collinear, when the middle one is not a vertex. (Checked against swarm_core.support in the tests.)"""
+    p = prob.vertices[sets]                                        # m x 3 x 2
+    a, b, c = p[:, 0], p[:, 1], p[:, 2]
+    cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    scale = np.maximum(np.abs(p).max(axis=(1, 2)), 1e-12) ** 2
+    centroid = p.mean(axis=1)
+    col = np.abs(cross) <= 1e-12 * scale
+    if col.any():
+        q = p[col]
+        d = np.hypot(*(q[:, :, None, :] - q[:, None, :, :]).transpose(3, 0, 1, 2))   # m' x 3 x 3
+        i, j = np.unravel_index(d.reshape(len(q), -1).argmax(axis=1), (3, 3))
+        centroid[col] = 0.5 * (q[np.arange(len(q)), i] + q[np.arange(len(q)), j])
+    return np.hypot(*(centroid - prob.com).T)
+
+
+def _exhaustive(prob: Problem, sets: np.ndarray, sums: _Sums | None) -> tuple[list, int]:
+    if sums is None and prob.n == 3 and prob.objective == "com" and prob.centroid == "hull":
+        if prob.min_spacing > 0:
+            sets = sets[[prob.spacing_ok(s) for s in sets]]
+        if len(sets) == 0:
+            return None, 0
+        c = _hull_costs_triples(prob, sets)
+        ties = sets[c <= c.min() + ZERO][:2000]
+        return min((list(map(int, s)) for s in ties), key=prob.key), len(sets)
+    if sums is not None:
+        sets = sets[_spacing_mask(sets, sums.dist, sums.s)]
+        if len(sets) == 0:
+            return None, 0
+        c = sums.cost(sets)
+        m = c.min()
+        ties = sets[c <= m + ZERO][:2000]
+    else:
+        if prob.min_spacing > 0:
+            sets = sets[[prob.spacing_ok(s) for s in sets]]
+        if len(sets) == 0:
+            return None, 0
+        c = np.array([prob.cost(s) for s in sets])
+        ties = sets[c <= c.min() + ZERO][:2000]
+    best = min((list(map(int, s)) for s in ties), key=prob.key)
+    return best, len(sets)
+
+
+def _mitm(prob: Problem, sums: _Sums, incumbent: float) -> tuple[list | None, int]:
+    k, n = len(prob.vertices), prob.n
+    a = (n + 1) // 2
+    b = n - a
+    A = _combos(k, a, MITM_LIMIT)
+    B = _combos(k, b, MITM_LIMIT)
+    if A is None or B is None:
+        return None, 0
+    A = A[_spacing_mask(A, sums.dist, sums.s)]
+    B = B[_spacing_mask(B, sums.dist, sums.s)]
+    sA = sums.p[A].sum(axis=1)
+    sB = sums.p[B].sum(axis=1)
+    tree = cKDTree(sB)
+    q = sums.target[None, :] - sA
+    best_val, best_set = incumbent * n + 1e-12, None
+    Bpad = np.vstack([B, np.full((1, b), -1, B.dtype)])          # query() reports "no neighbour" as index len(B)
+    rows = np.arange(len(A))
+    kq = min(8, len(B))
+    nodes = 0
+    while len(rows):
+        # only neighbours that could beat the best so far: the KD-tree prunes everything farther
+        d, j = tree.query(q[rows], k=kq, distance_upper_bound=best_val)
+        d = d.reshape(len(rows), -1)
+        j = j.reshape(len(rows), -1)
+        live = np.isfinite(d[:, 0])
+        rows, d, j = rows[live], d[live], j[live]
+        if not len(rows):
+            break
+        nodes += int(np.isfinite(d).sum())
+        cand = Bpad[j]                                            # rows x kq x b
+        aa = A[rows][:, None, :, None]
+        valid = np.isfinite(d) & ~(aa == cand[:, :, None, :]).any(axis=(2, 3))
+        if sums.dist is not None and b > 0:
+            cross = sums.dist[aa[..., 0][..., None], cand[:, :, None, :]]   # rows x kq x a x b
+            valid &= (cross >= sums.s - 1e-12).all(axis=(2, 3))
+        dv = np.where(valid, d, np.inf)
+        r_best = dv.min(axis=1)
+        i = int(np.argmin(r_best))
+        if r_best[i] < best_val:
+            best_val = r_best[i]
+            col = int(np.argmin(dv[i]))
+            best_set = sorted(map(int, np.r_[A[rows[i]], cand[i, col]]))
+        # rows whose kq nearest were all invalid but whose farther neighbours could still beat the best
+        again = ~valid.any(axis=1) & np.isfinite(d[:, -1]) & (d[:, -1] < best_val) & (kq < len(B))
+        rows = rows[again]
+        kq = min(kq * 4, len(B))
+    return best_set, nodes
+
+
+def _branch_and_bound(prob: Problem, sums: _Sums, incumbent: list, deadline: float):
+    """DFS over increasing indices with an 8-direction projection bound. Returns (best, lower bound, nodes)."""
+    k, n = len(prob.vertices), prob.n
+    ang = np.arange(8) * np.pi / 8
+    U = np.c_[np.cos(ang), np.sin(ang)]
+    Q = sums.p @ U.T                                              # k x 8
+    T = sums.target @ U.T
+    best = list(incumbent)
+    best_val = float(sums.cost(np.array([best]))[0]) * n
+    # suffix-sorted projections for fast bounds: for each start i and direction d, sorted Q[i:, d]
+    sorted_suffix = [np.sort(Q[i:], axis=0) for i in range(k + 1)]
+    nodes = 0
+    stack = [(0, (), np.zeros(2))]
+    unexplored_lb = math.inf
+    while stack:
+        if time.perf_counter() > deadline:
+            # the open nodes' bounds: the optimum is at least the smallest of them (and of the best value)
+            unexplored_lb = min(unexplored_lb, min(_bound(sorted_suffix, Q, T, s, i, n - len(ch))
+                                                   for i, ch, s in stack))
+            break
+        i0, chosen, s = stack.pop()
+        nodes += 1
+        m = n - len(chosen)
+        if m == 0:
+            v = float(np.hypot(*(s - sums.target)))
+            if v < best_val:
+                best_val, best = v, list(chosen)
+            continue
+        if k - i0 < m:
+            continue
+        if _bound(sorted_suffix, Q, T, s, i0, m) >= best_val - 1e-12:
+            continue
+        for i in range(k - m, i0 - 1, -1):   # push in reverse so the smallest index is explored first
+            if sums.dist is not None and any(sums.dist[i, j] < sums.s - 1e-12 for j in chosen):
+                continue
+            stack.append((i + 1, chosen + (i,), s + sums.p[i]))
+    lower = min(best_val, unexplored_lb) / n
+    return best, lower, nodes
+
+
+def _bound(sorted_suffix, Q, T, s, i0, m) -> float:
+    srt = sorted_suffix[i0]
+    if len(srt) < m:
+        return math.inf
+    lo = srt[:m].sum(axis=0)
+    hi = srt[-m:].sum(axis=0)
+    need = T - s @ np.c_[np.cos(np.arange(8) * np.pi / 8), np.sin(np.arange(8) * np.pi / 8)].T
+    gap = np.maximum(lo - need, 0) + np.maximum(need - hi, 0)
+    return float(gap.max())
+
+
+def exact(prob: Problem, opts: Options) -> ExactResult:
+    t0 = time.perf_counter()
+    deadline = t0 + opts.time_limit
+    rng = np.random.default_rng(opts.seed)
+    k, n = len(prob.vertices), prob.n
+    # with every candidate a vertex of their convex hull (no three collinear), the hull of any subset has all of
+    # the subset as vertices: the reference code's hull centroid is then the mean, and the problem a nearest sum
+    summable = prob.objective == "com" and (prob.centroid == "points" or _convex_position(prob.vertices))
+    sums = _Sums(prob) if summable else None
+    vectorised = summable or (n == 3 and prob.objective == "com")
+    if prob.objective == "load" and prob.centroid == "points":
+        # equal shares exactly when the support centroid is on the CoM: a zero com optimum is a zero load optimum
+        com = exact(Problem(prob.vertices, prob.com, n, "com", "points", prob.min_spacing, prob.com_inside), opts)
+        if com.cost <= ZERO and com.gap <= ZERO:
+            return ExactResult(com.indices, prob.cost(com.indices), 0.0, com.nodes, f"{com.method}, zero com error",
+                               time.perf_counter() - t0)
+    small = _combos(k, n, EXHAUSTIVE_LIMIT if vectorised else EXHAUSTIVE_LIMIT_SLOW)
+    if small is not None:
+        best, nodes = _exhaustive(prob, small, sums)
+        if best is None:
+            raise ValueError(f"no placement of {n} robots keeps the minimum spacing of {prob.min_spacing} m")
+        return ExactResult(best, prob.cost(best), 0.0, nodes, "exhaustive", time.perf_counter() - t0)
+    ls_sums = sums if sums is not None else (_Sums(prob) if prob.objective == "load" and prob.centroid == "points"
+                                             else None)
+    best, evals = _local_search(prob, rng, restarts=20, deadline=t0 + min(opts.time_limit, 5.0) / 2, sums=ls_sums)
+    if best is None:
+        raise ValueError(f"no placement of {n} robots keeps the minimum spacing of {prob.min_spacing} m")
+    cost = prob.cost(best)
+    if cost <= ZERO:
+        return ExactResult(best, cost, 0.0, evals, "local search reached 0", time.perf_counter() - t0)
+    if sums is None:
+        gap = cost   # no bound but 0 for these objectives
+        return ExactResult(best, cost, gap, evals, "local search (no bound)", time.perf_counter() - t0)
+    found, nodes = _mitm(prob, sums, cost)
+    if nodes:
+        if found is not None and prob.cost(found) < cost - 1e-15:
+            best, cost = found, prob.cost(found)
+        return ExactResult(best, cost, 0.0, evals + nodes, "meet in the middle", time.perf_counter() - t0)
+    best, lower, nodes = _branch_and_bound(prob, sums, best, deadline)
+    cost = prob.cost(best)
+    gap = cost - lower
+    return ExactResult(sorted(best), cost, gap if gap > ZERO else 0.0, evals + nodes,
+                       "branch and bound" + ("" if cost - lower <= ZERO else " (time limit)"),
+                       time.perf_counter() - t0)

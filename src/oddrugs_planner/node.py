@@ -1,0 +1,69 @@
+"""ROS 2 node serving ``/plan_grasp`` (swarm_msgs/srv/PlanGrasp): a thin wrapper over :func:`plan.plan`.
+
+Every bad request is answered with ``success=false`` and the reason; the node keeps serving. Requests run on a
+multi-threaded executor, so a long solve does not keep other calls waiting. Requests and responses are published on
+``/plan_grasp/_service_event`` (ROS 2 service introspection) for recording.
+"""
+from __future__ import annotations
+
+import sys
+
+import rclpy
+from geometry_msgs.msg import Point
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.node import Node
+from rclpy.qos import qos_profile_system_default
+from rclpy.service_introspection import ServiceIntrospectionState
+from swarm_msgs.srv import PlanGrasp
+
+from swarm_util import run_nodes
+
+from .plan import plan
+
+
+class PlannerNode(Node):
+    def __init__(self, **kw):
+        super().__init__("oddrugs_planner", **kw)
+        self.declare_parameter("threads", 4)          # requests solved at once
+        self.declare_parameter("introspection", True)  # publish requests/responses on /plan_grasp/_service_event
+        self.srv = self.create_service(PlanGrasp, "/plan_grasp", self.on_request,
+                                       callback_group=ReentrantCallbackGroup())
+        if self.get_parameter("introspection").value:
+            self.srv.configure_introspection(self.get_clock(), qos_profile_system_default,
+                                             ServiceIntrospectionState.CONTENTS)
+        self.get_logger().info("serving /plan_grasp")
+
+    def on_request(self, req: PlanGrasp.Request, res: PlanGrasp.Response) -> PlanGrasp.Response:
+        try:
+            r = plan([(p.x, p.y) for p in req.vertices], (req.com.x, req.com.y), int(req.num_robots),
+                     req.algorithm, req.objective, centroid=req.centroid, max_steps=int(req.max_steps),
+                     stay_probability=float(req.stay_probability) if req.stay_probability != 0.0 else float("nan"),
+                     seed=int(req.seed), initial_indices=list(req.initial_indices),
+                     min_spacing=float(req.min_spacing), time_limit=float(req.time_limit))
+        except Exception as exc:  # noqa: BLE001 - a planner bug is answered, never crashes the node
+            self.get_logger().error(f"planner error: {exc!r}")
+            res.success, res.message = False, f"internal planner error: {exc!r}"
+            return res
+        res.success, res.message = r.success, r.message
+        res.algorithm, res.objective = r.algorithm, r.objective
+        res.indices = r.indices
+        res.positions = [Point(x=float(x), y=float(y)) for x, y in r.positions]
+        res.cost, res.com_error = r.cost, r.com_error
+        res.supported, res.stability_margin = r.supported, r.stability_margin
+        res.cost_history = r.cost_history
+        res.first_supported_step, res.steps = r.first_supported_step, r.steps
+        res.gap, res.load_shares, res.solve_time = r.gap, r.load_shares, r.solve_time_s
+        level = self.get_logger().info if r.success else self.get_logger().warning
+        level(f"{len(req.vertices)} vertices, {req.num_robots} robots, {r.algorithm}/{r.objective}: {r.message}")
+        return res
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = PlannerNode()
+    executor = rclpy.executors.MultiThreadedExecutor(num_threads=max(2, node.get_parameter("threads").value))
+    sys.exit(run_nodes([node], executor))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,84 @@
+"""OddRuGS, the paper's graph search, faithfully (and where the public reference code differs, the paper wins).
+
+* Robots start on consecutive vertices 0..n-1 (the paper's worst case) unless initial indices are given.
+* At every step each robot, in turn, stays with probability ``stay`` (paper: 0.2) or moves to the vertex on its
+  left or right (equal odds), only if that vertex is free.
+* A configuration (the set of occupied vertices) already visited is not revisited: the step is redrawn, at most
+  ``redraws`` times; if every redraw lands on a visited configuration the robots are boxed in and the search ends
+  (the reference code loops forever there).
+* Cost: :meth:`Problem.cost` (the CoM-to-support-centroid distance by default; the reference code's hull-vertex
+  centroid with ``centroid="hull"``). The answer is the *best* configuration seen (the reference code returns the
+  last one), with the cost of every step and the first step whose configuration supported the CoM.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from swarm_core import support
+
+from .problem import Options, Problem
+
+
+@dataclass
+class OddrugsResult:
+    indices: list
+    cost: float
+    history: list = field(default_factory=list)     # cost of the configuration at every step (0 = start)
+    first_supported_step: int = -1
+    steps: int = 0
+    boxed_in: bool = False
+    solve_time: float = 0.0
+
+
+def _neighbours_step(pos: list, k: int, stay: float, rng: np.random.Generator, occupied: set) -> list:
+    new = list(pos)
+    occ = set(occupied)
+    for r in range(len(new)):
+        if rng.random() < stay:
+            continue
+        target = (new[r] + (1 if rng.random() < 0.5 else -1)) % k
+        if target not in occ:
+            occ.discard(new[r])
+            occ.add(target)
+            new[r] = target
+    return new
+
+
+def oddrugs(prob: Problem, opts: Options, redraws: int = 100, deadline: float | None = None) -> OddrugsResult:
+    t0 = time.perf_counter()
+    k, n = len(prob.vertices), prob.n
+    rng = np.random.default_rng(opts.seed)
+    pos = list(opts.initial_indices) if opts.initial_indices else list(range(n))
+    visited = {frozenset(pos)}
+    cost = prob.cost(pos)
+    best, best_key = list(pos), prob.key(pos)
+    history = [cost]
+    first = 0 if support.is_viable(prob.vertices[pos], prob.com) else -1
+    boxed = False
+    step = 0
+    for step in range(1, opts.max_steps + 1):
+        if deadline is not None and time.perf_counter() > deadline:
+            step -= 1
+            break
+        for _ in range(redraws):
+            cand = _neighbours_step(pos, k, opts.stay_probability, rng, set(pos))
+            conf = frozenset(cand)
+            if conf not in visited and prob.spacing_ok(cand):
+                break
+        else:
+            boxed = True
+            step -= 1
+            break
+        pos = cand
+        visited.add(conf)
+        cost = prob.cost(pos)
+        history.append(cost)
+        if first < 0 and support.is_viable(prob.vertices[pos], prob.com):
+            first = step
+        key = prob.key(pos)
+        if key < best_key:
+            best, best_key = list(pos), key
+    return OddrugsResult(best, prob.cost(best), history, first, step, boxed, time.perf_counter() - t0)

@@ -1,0 +1,126 @@
+"""A validated planning problem and the objective every planner optimises (one implementation: swarm_core.support)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from swarm_core import support
+from swarm_core.payload import PayloadError, make_payload
+
+ALGORITHMS = ("oddrugs", "exact")
+OBJECTIVES = ("com", "load")
+# limits of one request (documented in the README): bigger requests are refused with this reason
+MAX_VERTICES = 2000
+MAX_ROBOTS = 200
+MAX_STEPS = 1_000_000
+MAX_TIME_LIMIT = 120.0
+DEFAULT_STEPS = 1000
+DEFAULT_STAY = 0.2
+DEFAULT_TIME_LIMIT = 30.0
+
+
+class PlanError(ValueError):
+    """A request that cannot be planned; the message names the problem."""
+
+
+@dataclass
+class Problem:
+    vertices: np.ndarray
+    com: np.ndarray
+    n: int
+    objective: str = "com"
+    centroid: str = "points"
+    min_spacing: float = 0.0
+    com_inside: bool = True
+
+    def evaluate(self, idx) -> support.SupportMetrics:
+        return support.evaluate(self.vertices[list(idx)], self.com, self.centroid)
+
+    def cost(self, idx) -> float:
+        return support.objective(self.vertices[list(idx)], self.com, self.objective, self.centroid)
+
+    def key(self, idx) -> tuple:
+        """Order of preference: lower objective, then (ties) larger stability margin."""
+        pts = self.vertices[list(idx)]
+        return (round(self.cost(idx), 12), -round(support.stability_margin(pts, self.com), 12))
+
+    def spacing_ok(self, idx) -> bool:
+        if self.min_spacing <= 0 or len(idx) < 2:
+            return True
+        p = self.vertices[list(idx)]
+        d = np.hypot(*(p[:, None, :] - p[None, :, :]).transpose(2, 0, 1))
+        return bool(d[np.triu_indices(len(p), 1)].min() >= self.min_spacing - 1e-12)
+
+
+@dataclass
+class Options:
+    algorithm: str = "oddrugs"
+    max_steps: int = DEFAULT_STEPS
+    stay_probability: float = DEFAULT_STAY
+    seed: int = 0
+    initial_indices: list = field(default_factory=list)
+    time_limit: float = DEFAULT_TIME_LIMIT
+
+
+def make_problem(vertices, com, n, algorithm="oddrugs", objective="com", centroid="points", max_steps=0,
+                 stay_probability=float("nan"), seed=0, initial_indices=(), min_spacing=0.0,
+                 time_limit=0.0) -> tuple[Problem, Options]:
+    """Check every field of a request; raise :class:`PlanError` naming the first problem found."""
+    algorithm = algorithm or "oddrugs"
+    objective = objective or "com"
+    centroid = centroid or "points"
+    if algorithm not in ALGORITHMS:
+        raise PlanError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
+    if objective not in OBJECTIVES:
+        raise PlanError(f"unknown objective {objective!r}; choose one of {', '.join(OBJECTIVES)}")
+    if centroid not in support.CENTROID_METHODS:
+        raise PlanError(f"unknown centroid {centroid!r}; choose one of {', '.join(support.CENTROID_METHODS)}")
+    v = np.asarray(vertices, dtype=float).reshape(-1, 2) if len(vertices) else np.zeros((0, 2))
+    if len(v) > MAX_VERTICES:
+        raise PlanError(f"too many vertices: {len(v)} (the limit is {MAX_VERTICES})")
+    c = np.asarray(com, dtype=float).reshape(-1)[:2]
+    if not np.all(np.isfinite(c)):
+        raise PlanError(f"the CoM is not finite: {c.tolist()}")
+    try:
+        payload = make_payload(v, c, com_tolerance=None)
+    except PayloadError as exc:
+        raise PlanError(f"bad payload: {exc}") from None
+    if len(payload.vertices) != len(v):
+        raise PlanError("bad payload: the last vertex repeats the first; give each vertex once")
+    # keep the caller's vertex order (make_payload may reverse a clockwise outline): indices refer to the request
+    if n < 1:
+        raise PlanError(f"the number of robots must be at least 1, got {n}")
+    if n > MAX_ROBOTS:
+        raise PlanError(f"too many robots: {n} (the limit is {MAX_ROBOTS})")
+    if n > len(v):
+        raise PlanError(f"more robots ({n}) than vertices ({len(v)}): each robot needs its own vertex")
+    if max_steps < 0:
+        raise PlanError(f"the step budget must not be negative, got {max_steps}")
+    if max_steps > MAX_STEPS:
+        raise PlanError(f"step budget too large: {max_steps} (the limit is {MAX_STEPS})")
+    stay = DEFAULT_STAY if stay_probability is None or math.isnan(stay_probability) else float(stay_probability)
+    if not 0.0 <= stay < 1.0:
+        raise PlanError(f"the stay probability must be in [0, 1), got {stay}")
+    if not math.isfinite(min_spacing) or min_spacing < 0:
+        raise PlanError(f"the minimum spacing must be a non-negative number of metres, got {min_spacing}")
+    if not math.isfinite(time_limit) or time_limit < 0:
+        raise PlanError(f"the time limit must be a non-negative number of seconds, got {time_limit}")
+    if time_limit > MAX_TIME_LIMIT:
+        raise PlanError(f"time limit too large: {time_limit} s (the limit is {MAX_TIME_LIMIT:.0f} s)")
+    init = [int(i) for i in initial_indices]
+    if init:
+        if len(init) != n:
+            raise PlanError(f"{len(init)} initial indices for {n} robots")
+        if len(set(init)) != len(init):
+            raise PlanError(f"initial indices must be distinct, got {init}")
+        bad = [i for i in init if not 0 <= i < len(v)]
+        if bad:
+            raise PlanError(f"initial index {bad[0]} is out of range 0..{len(v) - 1}")
+    prob = Problem(v, c, int(n), objective, centroid, float(min_spacing), payload.com_inside())
+    if init and not prob.spacing_ok(init):
+        raise PlanError(f"the initial indices violate the minimum spacing of {min_spacing} m")
+    opts = Options(algorithm, int(max_steps) or DEFAULT_STEPS, stay, int(seed), init,
+                   float(time_limit) or DEFAULT_TIME_LIMIT)
+    return prob, opts
