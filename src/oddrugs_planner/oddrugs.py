@@ -27,6 +27,7 @@ class OddrugsResult:
     indices: list
     cost: float
     history: list = field(default_factory=list)     # cost of the configuration at every step (0 = start)
+    path: list = field(default_factory=list)        # the configuration (robot -> vertex) at every step
     first_supported_step: int = -1
     steps: int = 0
     boxed_in: bool = False
@@ -56,6 +57,7 @@ def oddrugs(prob: Problem, opts: Options, redraws: int = 100, deadline: float | 
     cost = prob.cost(pos)
     best, best_key = list(pos), prob.key(pos)
     history = [cost]
+    path = [list(pos)]
     first = 0 if support.is_viable(prob.vertices[pos], prob.com) else -1
     boxed = False
     step = 0
@@ -76,9 +78,10 @@ def oddrugs(prob: Problem, opts: Options, redraws: int = 100, deadline: float | 
         visited.add(conf)
         cost = prob.cost(pos)
         history.append(cost)
+        path.append(list(pos))
         if first < 0 and support.is_viable(prob.vertices[pos], prob.com):
             first = step
         key = prob.key(pos)
         if key < best_key:
             best, best_key = list(pos), key
-    return OddrugsResult(best, prob.cost(best), history, first, step, boxed, time.perf_counter() - t0)
+    return OddrugsResult(best, prob.cost(best), history, path, first, step, boxed, time.perf_counter() - t0)

@@ -274,7 +274,8 @@ class Controller:
                 return False
             if not (d.cycle > self.cycle or (d.cycle == self.cycle and d.ready)):
                 return False
-        return self.p.swarm_size <= 0 or len(peers) + 1 >= self.p.swarm_size
+        gone = len(self.peers) - len(peers)          # heard once, silent since: no longer waited for
+        return self.p.swarm_size <= 0 or len(peers) + 1 >= self.p.swarm_size - gone
 
     # ---- behaviours -------------------------------------------------------------------------------------------
     def _turn(self, error: float) -> tuple[float, float]:

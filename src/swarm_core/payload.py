@@ -106,10 +106,12 @@ def make_payload(vertices, com=None, name: str = "custom", com_tolerance: float 
     if np.any(d < 1e-12):
         raise PayloadError(f"vertices {int(np.argmin(d))} and {(int(np.argmin(d)) + 1) % len(v)} coincide")
     poly = Polygon(v)
-    if poly.area <= 1e-12:
-        raise PayloadError("the outline has zero area (all vertices on a line?)")
+    if np.linalg.matrix_rank(v - v.mean(axis=0), tol=1e-12) < 2:
+        raise PayloadError("the outline has zero area (all vertices on a line)")
     if not poly.is_valid:
         raise PayloadError(f"the outline is not a simple polygon: {explain_validity(poly)}")
+    if poly.area <= 1e-12:
+        raise PayloadError("the outline has zero area")
     if not poly.exterior.is_ccw:
         v = v[::-1].copy()
         poly = Polygon(v)

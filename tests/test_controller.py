@@ -1,0 +1,162 @@
+"""swarm_agent controller: Eq. 1 and Eq. 2 against hand-computed values, the state machine's transitions."""
+import math
+
+import pytest
+
+from swarm_agent import protocol
+from swarm_agent.controller import (ALIGN, APPROACH, DISPERSE, DONE, READY, REFINE, STEP, WALL_FOLLOW, Controller,
+                                    Params, Reading, Sensors, repulsion, wall_follow_wheels)
+from swarm_core import footbot
+
+NOTHING = [0.0] * 24
+
+
+def touching(front=True):
+    """Proximity with the payload right in front (rays 0 and 23 read 1.0, neighbours less)."""
+    p = [0.0] * 24
+    p[0] = p[23] = 1.0
+    p[1] = p[22] = 0.6
+    return p
+
+
+def peer(name, rng, bearing, state, cycle=0, ready=False, contact=True):
+    return Reading(name, rng, bearing, protocol.encode(state, cycle, ready, contact))
+
+
+def test_eq1_repulsion_by_hand():
+    # beacon 2 m ahead (b = 4: 4 / 2^2 = 1 pushing back), robot 1 m to the left (a = 1: 1 pushing right)
+    rab = [Reading("payload", 2.0, 0.0), Reading("fb1", 1.0, math.pi / 2)]
+    fx, fy = repulsion(rab, a=1.0, b=4.0)
+    assert fx == pytest.approx(-1.0)
+    assert fy == pytest.approx(-1.0)
+    # inverse square: half the distance, four times the force
+    fx2, _ = repulsion([Reading("fb1", 0.5, 0.0)], a=1.0, b=0.0)
+    fx1, _ = repulsion([Reading("fb1", 1.0, 0.0)], a=1.0, b=0.0)
+    assert fx2 == pytest.approx(4 * fx1) == pytest.approx(-4.0)
+
+
+def test_eq2_wheels_by_hand():
+    # c_t = 10, o = 0.5, p_s = 0.8: inner = 10 * 0.3 + 1 = 4 cm/s; outer 3 cm/s; inside on the left
+    left, right = wall_follow_wheels(True, 0.8, 3.0, 1.0, 10.0, 0.5)
+    assert left == pytest.approx(0.04) and right == pytest.approx(0.03)
+    left, right = wall_follow_wheels(False, 0.5, 3.0, 1.0, 10.0, 0.5)
+    assert left == pytest.approx(0.03) and right == pytest.approx(0.01)
+
+
+def test_align_then_approach_then_ready_on_contact():
+    c = Controller("fb0", Params(swarm_size=2))
+    beacon_left = [Reading("payload", 1.0, 1.0)]
+    left, right = c.step(Sensors(0.0, NOTHING, beacon_left))
+    assert c.state == ALIGN and right > left                # turning left, towards the beacon
+    c.step(Sensors(0.1, NOTHING, [Reading("payload", 1.0, 0.05)]))
+    assert c.state == APPROACH
+    left, right = c.step(Sensors(0.2, NOTHING, [Reading("payload", 1.0, 0.0)]))
+    assert left == pytest.approx(right) and left > 0       # straight ahead
+    c.step(Sensors(0.3, touching(), [Reading("payload", 0.6, 0.0)]))
+    assert c.state == READY and c.ready
+    assert protocol.decode(c.broadcast()).ready
+
+
+def test_contact_with_a_robot_is_not_contact_with_the_payload():
+    c = Controller("fb0", Params(swarm_size=2))
+    c.state = APPROACH
+    # the front rays see something 1 cm away, but RAB says a robot is right there: not the payload
+    c.step(Sensors(0.0, touching(), [Reading("payload", 1.0, 0.0), peer("fb1", 2 * footbot.RADIUS + 0.01, 0.0, APPROACH)]))
+    assert c.state == APPROACH
+
+
+def ready_robot(swarm_size=3, **kw):
+    c = Controller("fb0", Params(swarm_size=swarm_size, **kw))
+    c.state = APPROACH
+    c.step(Sensors(0.0, touching(), [Reading("payload", 0.6, 0.0)]))
+    assert c.state == READY
+    return c
+
+
+def test_all_ready_starts_dispersion():
+    c = ready_robot()
+    rab = [Reading("payload", 0.6, 0.0), peer("fb1", 0.8, 2.0, APPROACH), peer("fb2", 0.8, -2.0, READY, ready=True)]
+    c.step(Sensors(0.1, touching(), rab))
+    assert c.state == READY                                   # fb1 is not ready yet
+    rab[1] = peer("fb1", 0.8, 2.0, READY, ready=True)
+    c.step(Sensors(0.2, touching(), rab))
+    assert c.state == DISPERSE
+
+
+def test_ready_waits_for_the_swarm_size():
+    c = ready_robot(swarm_size=3)
+    rab = [Reading("payload", 0.6, 0.0), peer("fb1", 0.8, 2.0, READY, ready=True)]
+    c.step(Sensors(0.1, touching(), rab))
+    assert c.state == READY                                   # only 2 of 3 known
+
+
+def test_a_silent_robot_is_no_longer_waited_for():
+    c = ready_robot(swarm_size=2, peer_timeout=2.0)
+    c.step(Sensors(0.1, touching(), [Reading("payload", 0.6, 0.0), peer("fb1", 0.8, 2.0, APPROACH)]))
+    assert c.state == READY
+    # fb1's heartbeat (its RAB emission) stops: after peer_timeout it is gone, and no longer counted in swarm_size
+    t = 0.2
+    while c.state == READY and t < 40:
+        c.step(Sensors(t, touching(), [Reading("payload", 0.6, 0.0)]))
+        t += 0.1
+    assert c.state == DISPERSE
+    assert t == pytest.approx(0.1 + c.p.peer_timeout, abs=0.25)
+
+
+def test_missing_robot_never_blocks_ready_forever():
+    c = ready_robot(swarm_size=5, ready_timeout=3.0)
+    t = 0.1
+    # a peer that stays "not ready" forever (e.g. stuck behind others) stops blocking after ready_timeout
+    while c.state == READY and t < 10:
+        c.step(Sensors(t, touching(), [Reading("payload", 0.6, 0.0), peer("fb1", 1.5, 2.0, APPROACH)]))
+        t += 0.1
+    assert c.state == DISPERSE and t == pytest.approx(3.1, abs=0.15)
+
+
+def test_timers_drive_disperse_wall_follow_step_and_done():
+    c = ready_robot(swarm_size=1, disperse_time=1.0, wall_follow_time=0.5, step_time=0.3, loops=1)
+    seen = []
+    t = 0.1
+    while c.state != DONE and t < 10:
+        c.step(Sensors(t, touching(), [Reading("payload", 0.6, 0.0)]))
+        if not seen or seen[-1][1] != c.state:
+            seen.append((round(t, 1), c.state))
+        t += 0.1
+    states = [s for _, s in seen]
+    assert states == [DISPERSE, WALL_FOLLOW, STEP, READY, DISPERSE, DONE] or \
+        states == [DISPERSE, WALL_FOLLOW, STEP, APPROACH, READY, DISPERSE, DONE]
+    times = dict((s, t) for t, s in seen)
+    assert times[WALL_FOLLOW] == pytest.approx(1.1, abs=0.11)
+    assert times[STEP] == pytest.approx(1.6, abs=0.11)
+    assert c.cycle == 1
+
+
+def test_refine_option_ends_in_refine():
+    c = ready_robot(swarm_size=1, disperse_time=0.2, loops=0, refine=True)
+    for k in range(1, 6):
+        c.step(Sensors(0.1 * k, touching(), [Reading("payload", 0.6, 0.0)]))
+    assert c.state == REFINE
+
+
+def test_disperse_slides_away_from_a_close_robot():
+    c = Controller("fb0", Params(swarm_size=1))
+    c.state = DISPERSE
+    c.since = 0.0
+    # payload on the robot's left (rays around +pi/2), another robot close behind (bearing pi): the tangential
+    # repulsion pushes it forwards, i.e. counter-clockwise with the payload on its left
+    p = [0.0] * 24
+    p[5] = p[6] = 1.0
+    rab = [Reading("payload", 0.6, math.pi / 2), peer("fb1", 0.3, math.pi, DISPERSE)]
+    left, right = c.step(Sensors(0.1, p, rab))
+    assert left > 0 and right > 0 and c._side == 1
+
+
+def test_params_reject_unknown_names():
+    with pytest.raises(ValueError, match="unknown controller parameter"):
+        Params.from_dict({"speed": 1})
+
+
+def test_protocol_round_trip_and_foreign_bytes():
+    d = protocol.decode(protocol.encode(DISPERSE, 300, True, False))
+    assert d.state == DISPERSE and d.cycle == 300 % 256 and d.ready and not d.contact
+    assert protocol.decode(b"") is None and protocol.decode(b"hello") is None

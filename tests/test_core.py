@@ -1,0 +1,116 @@
+"""swarm_core: payload validation and the single implementation of the support metrics."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from swarm_core import footbot, support
+from swarm_core.payload import PRESETS, PayloadError, load_payload_file, make_payload, preset
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_presets_fit_ten_footbots(name):
+    p = preset(name)
+    assert p.polygon.is_valid and p.area > 0
+    # the ring of robot centres touching the payload is long enough for 10 foot-bots side by side
+    ring = p.polygon.buffer(footbot.RADIUS).exterior.length
+    assert ring >= 10 * 2 * footbot.RADIUS * 1.3
+    assert p.com_inside()
+
+
+def test_non_convex_presets_are_non_convex():
+    assert not preset("cross").is_convex and not preset("peanut").is_convex
+    assert preset("circle").is_convex and preset("square").is_convex
+
+
+@pytest.mark.parametrize("data, reason", [
+    ({"vertices": [[0, 0], [1, 0]]}, "at least 3 vertices"),
+    ({"vertices": [[0, 0], [1, 1], [1, 0], [0, 1]]}, "not a simple polygon"),
+    ({"vertices": [[0, 0], [1, 0], [float("nan"), 1]]}, "not finite"),
+    ({"vertices": [[0, 0], [1, 0], [2, 0]]}, "zero area"),
+    ({"vertices": [[0, 0], [1, 0], [1, 1], [0, 1]], "com": [5, 5]}, "outside the outline"),
+    ({"vertices": [[0, 0], [1, 0], [1, 1], [0, 1]], "com": [0.5]}, "com must be"),
+    ({"vertices": "square"}, "pairs"),
+    ({"outline": []}, "'vertices' list"),
+])
+def test_bad_payload_files_name_the_problem(tmp_path, data, reason):
+    f = tmp_path / "p.json"
+    f.write_text(json.dumps(data))
+    with pytest.raises(PayloadError, match=reason):
+        load_payload_file(f)
+
+
+def test_yaml_payload_and_unreadable_files(tmp_path):
+    f = tmp_path / "tri.yaml"
+    f.write_text("name: tri\nvertices: [[0, 0], [1, 0], [0, 1]]\ncom: [0.3, 0.3]\n")
+    p = load_payload_file(f)
+    assert p.name == "tri" and np.allclose(p.com, [0.3, 0.3])
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("vertices: [[0, 0], [1, 0]\n")
+    with pytest.raises(PayloadError, match="not valid YAML"):
+        load_payload_file(bad)
+    with pytest.raises(PayloadError, match="cannot read"):
+        load_payload_file(tmp_path / "missing.yaml")
+
+
+def test_clockwise_outline_is_reoriented_and_com_defaults_to_centroid():
+    p = make_payload([[0, 0], [0, 2], [2, 2], [2, 0]])
+    assert p.polygon.exterior.is_ccw
+    assert np.allclose(p.com, [1, 1])
+
+
+def test_support_metrics_by_hand():
+    pts = [[1, 0], [-1, 0], [0, 2]]
+    com = [0, 0]
+    assert np.allclose(support.support_centroid(pts), [0, 2 / 3])
+    assert support.com_error(pts, com) == pytest.approx(2 / 3)
+    assert support.is_viable(pts, com)
+    # margin: distance from the origin to the triangle's nearest edge (the base y=0)
+    assert support.stability_margin(pts, com) == pytest.approx(0.0)
+    assert support.stability_margin(pts, [0, 0.5]) == pytest.approx(0.5)
+    assert support.stability_margin(pts, [0, -1]) == pytest.approx(-1.0)
+    assert not support.is_viable(pts, [0, -1])
+
+
+def test_hull_variant_ignores_interior_points():
+    pts = [[1, 1], [-1, 1], [-1, -1], [1, -1], [0.5, 0.5]]
+    assert np.allclose(support.support_centroid(pts, "hull"), [0, 0])
+    assert np.allclose(support.support_centroid(pts, "points"), [0.1, 0.1])
+
+
+def test_load_shares_balance_force_and_moment():
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        pts = rng.normal(size=(rng.integers(3, 9), 2))
+        com = rng.normal(size=2) * 0.3
+        f = support.load_shares(pts, com)
+        assert f.sum() == pytest.approx(1.0)
+        assert np.allclose(f @ pts, com)              # moment balance about the origin
+        if support.com_error(pts, com) < 1e-12:
+            assert np.allclose(f, 1 / len(pts))
+
+
+def test_equal_shares_exactly_at_zero_com_error():
+    pts = np.array([[1, 0], [-1, 0], [0, 1], [0, -1]], float)
+    assert np.allclose(support.load_shares(pts, [0, 0]), 0.25)
+    shares = support.load_shares(pts, [0.2, 0])
+    assert support.load_spread(shares) > 0.1
+    # unsupported CoM: some support would have to pull
+    assert support.load_shares(pts, [2, 0]).min() < 0
+
+
+def test_collinear_supports_least_squares():
+    f = support.load_shares([[0, 0], [1, 0]], [0.25, 0])
+    assert np.allclose(f, [0.75, 0.25])
+    assert not support.is_viable([[0, 0], [1, 0]], [0.5, 0.0001])
+
+
+def test_footbot_kinematics_round_trip():
+    l, r = footbot.twist_to_wheels(0.1, 0.5)
+    assert footbot.wheels_to_twist(l, r) == pytest.approx((0.1, 0.5))
+    assert footbot.clamp_wheels(0.6, 0.3, 0.3) == pytest.approx((0.3, 0.15))
+    assert footbot.proximity_reading(0.005) == 1.0
+    d = 0.05
+    assert footbot.proximity_distance(footbot.proximity_reading(d)) == pytest.approx(d)
+    assert footbot.proximity_reading(0.05) == pytest.approx(0.0100527 / 0.050163144)
