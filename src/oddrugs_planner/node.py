@@ -35,15 +35,18 @@ class PlannerNode(Node):
 
     def on_request(self, req: PlanGrasp.Request, res: PlanGrasp.Response) -> PlanGrasp.Response:
         try:
-            r = plan([(p.x, p.y) for p in req.vertices], (req.com.x, req.com.y), int(req.num_robots),
-                     req.algorithm, req.objective, centroid=req.centroid, max_steps=int(req.max_steps),
-                     stay_probability=float(req.stay_probability) if req.stay_probability != 0.0 else float("nan"),
-                     seed=int(req.seed), initial_indices=list(req.initial_indices),
-                     min_spacing=float(req.min_spacing), time_limit=float(req.time_limit))
+            return self._answer(req, res)
         except Exception as exc:  # noqa: BLE001 - a planner bug is answered, never crashes the node
             self.get_logger().error(f"planner error: {exc!r}")
             res.success, res.message = False, f"internal planner error: {exc!r}"
             return res
+
+    def _answer(self, req: PlanGrasp.Request, res: PlanGrasp.Response) -> PlanGrasp.Response:
+        r = plan([(p.x, p.y) for p in req.vertices], (req.com.x, req.com.y), int(req.num_robots),
+                 req.algorithm, req.objective, centroid=req.centroid, max_steps=int(req.max_steps),
+                 stay_probability=float(req.stay_probability) if req.stay_probability != 0.0 else float("nan"),
+                 seed=int(req.seed), initial_indices=list(req.initial_indices),
+                 min_spacing=float(req.min_spacing), time_limit=float(req.time_limit))
         res.success, res.message = r.success, r.message
         res.algorithm, res.objective = r.algorithm, r.objective
         res.indices = r.indices
@@ -53,8 +56,11 @@ class PlannerNode(Node):
         res.cost_history = r.cost_history
         res.first_supported_step, res.steps = r.first_supported_step, r.steps
         res.gap, res.load_shares, res.solve_time = r.gap, r.load_shares, r.solve_time_s
-        level = self.get_logger().info if r.success else self.get_logger().warning
-        level(f"{len(req.vertices)} vertices, {req.num_robots} robots, {r.algorithm}/{r.objective}: {r.message}")
+        summary = f"{len(req.vertices)} vertices, {req.num_robots} robots, {r.algorithm}/{r.objective}: {r.message}"
+        if r.success:
+            self.get_logger().info(summary)
+        else:
+            self.get_logger().warning(f"rejected: {summary}")
         return res
 
 

@@ -216,7 +216,8 @@ class SimNode(Node):
             if not missing:
                 return
             executor.spin_once(timeout_sec=0.05)
-        self.get_logger().warning(f"start-up: no agent for {missing} after {self.barrier.startup_timeout:.0f} s")
+        for n in missing:
+            self._fail(n, f"no agent appeared within the {self.barrier.startup_timeout:.0f} s start-up timeout")
 
     def run_lockstep(self, executor) -> int:
         self._wait_for_agents(executor)

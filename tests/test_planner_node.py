@@ -1,0 +1,112 @@
+"""The /plan_grasp service over DDS: answers from another process, bad requests answered, long solves don't block."""
+import json
+import subprocess
+import sys
+import time
+
+import pytest
+
+from helpers import env_for, fresh_domain, stop
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def planner():
+    domain = fresh_domain()
+    proc = subprocess.Popen([sys.executable, "-m", "oddrugs_planner.node"], env=env_for(domain),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    yield domain, proc
+    stop(proc)
+
+
+def swarm_plan(domain, *args, timeout=90):
+    return subprocess.run([sys.executable, "-m", "oddrugs_planner.cli", *args], env=env_for(domain),
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_cli_json_answer_from_the_service(planner, tmp_path):
+    domain, _ = planner
+    png = tmp_path / "plan.png"
+    out = swarm_plan(domain, "--reference", "circle", "-n", "5", "--algorithm", "exact", "--json",
+                     "--plot", str(png), "--wait", "30")
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout.strip().splitlines()[-1])
+    for key in ("success", "message", "algorithm", "objective", "indices", "positions", "cost", "supported", "gap",
+                "steps", "load_shares", "solve_time_s"):
+        assert key in d
+    assert d["success"] and d["algorithm"] == "exact" and d["gap"] == 0.0
+    assert d["cost"] == pytest.approx(0.001, abs=5e-6)
+    assert len(d["positions"]) == 5 and all(len(p) == 2 for p in d["positions"])
+    assert png.stat().st_size > 10_000
+
+
+def test_bad_requests_answered_and_node_keeps_serving(planner, ros_context):
+    import rclpy
+    from geometry_msgs.msg import Point
+    from swarm_msgs.srv import PlanGrasp
+    domain, proc = planner
+    ctx = rclpy.Context()
+    ctx.init(domain_id=int(domain))
+    node = rclpy.create_node("tester", context=ctx)
+    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    cli = node.create_client(PlanGrasp, "/plan_grasp")
+    assert cli.wait_for_service(timeout_sec=30)
+
+    def call(**kw):
+        req = PlanGrasp.Request()
+        req.vertices = [Point(x=float(x), y=float(y)) for x, y in kw.pop("v", [(0, 0), (1, 0), (1, 1), (0, 1)])]
+        req.com = kw.pop("com", Point(x=0.5, y=0.5))
+        for k, val in kw.items():
+            setattr(req, k, val)
+        fut = cli.call_async(req)
+        ex.spin_until_future_complete(fut, timeout_sec=60)
+        assert fut.done(), f"no answer to {req.num_robots} robots, {len(req.vertices)} vertices"
+        return fut.result()
+
+    cases = [
+        (dict(v=[(0, 0), (1, 0)], num_robots=1), "at least 3 vertices"),
+        (dict(v=[(0, 0), (1, 0), (float("nan"), 1)], num_robots=1), "not finite"),
+        (dict(v=[(0, 0), (1, 1), (1, 0), (0, 1)], num_robots=2), "not a simple polygon"),
+        (dict(num_robots=7), "more robots"),
+        (dict(num_robots=0), "at least 1"),
+        (dict(num_robots=2, algorithm="dijkstra"), "unknown algorithm"),
+        (dict(num_robots=2, objective="fast"), "unknown objective"),
+        (dict(num_robots=2, max_steps=-5), "must not be negative"),
+        (dict(v=[(i, 0.001 * i * i) for i in range(3000)], num_robots=2), "too many vertices"),
+    ]
+    try:
+        for kw, reason in cases:
+            res = call(**kw)
+            assert not res.success and reason in res.message, (kw, res.message)
+            assert proc.poll() is None, "the planner died on a bad request"
+        # CoM outside: answered, says it cannot be supported
+        outside = call(num_robots=3, algorithm="exact", com=Point(x=3.0, y=3.0))
+        assert outside.success and not outside.supported and "outside" in outside.message
+        # a long solve does not freeze the node: a quick call made meanwhile is answered first
+        import numpy as np
+        a = np.arange(400) * 2 * np.pi / 400
+        big = [(float(np.cos(t)), float(np.sin(t))) for t in a]
+        slow_req = PlanGrasp.Request(vertices=[Point(x=x, y=y) for x, y in big], num_robots=3, max_steps=200000,
+                                     com=Point(x=0.01, y=0.0))
+        slow = cli.call_async(slow_req)
+        time.sleep(0.5)
+        t0 = time.monotonic()
+        quick = call(num_robots=2, algorithm="exact")
+        quick_time = time.monotonic() - t0
+        assert quick.success
+        assert not slow.done(), "the long solve finished too soon to show anything"
+        ex.spin_until_future_complete(slow, timeout_sec=120)
+        assert slow.result().success and slow.result().steps > 10000
+        assert quick_time < slow.result().solve_time
+    finally:
+        ex.shutdown()
+        node.destroy_node()
+        ctx.try_shutdown()
+
+
+def test_no_planner_says_how_to_start_one():
+    out = swarm_plan(fresh_domain(), "--shape", "square", "-n", "3", "--wait", "1")
+    assert out.returncode == 3
+    assert "swarm-planner" in out.stderr and "--spawn" in out.stderr

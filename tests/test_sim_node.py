@@ -1,0 +1,69 @@
+"""The simulator node over DDS: lockstep with a fake agent process, a silent agent marked failed, bad parameters."""
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from helpers import env_for, fresh_domain, stop
+
+pytestmark = pytest.mark.slow
+FAKE = str(Path(__file__).parent / "fake_agent.py")
+
+
+def test_lockstep_with_fake_agents_and_a_silent_one():
+    domain = fresh_domain()
+    agent = subprocess.Popen([sys.executable, FAKE, "fb0", "fb1:15"], env=env_for(domain), stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+    try:
+        sim = subprocess.run(
+            [sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", "num_robots:=2", "-p", "duration:=4.0",
+             "-p", "payload_shape:=square", "-p", "placement:=ring", "-p", "agent_timeout:=1.5",
+             "-p", "startup_timeout:=30.0"],
+            env=env_for(domain), capture_output=True, text=True, timeout=120)
+    finally:
+        out = stop(agent)
+    log = sim.stdout + sim.stderr
+    assert sim.returncode == 0, log
+    assert re.search(r"robot fb1 failed: no answer to tick 15", log), log
+    ticks = {m[0]: list(map(int, m[1:])) for m in (l.split()[1:] for l in out.splitlines() if l.startswith("TICKS"))}
+    first, last, count, consecutive = ticks["fb0"]
+    assert first == 0 and consecutive == 1            # every tick answered in order: the sim waited for each
+    assert last == 40 and count == 41                 # ticks 0..40 (4 s at 10 Hz); not held up by the silent robot
+    assert ticks["fb1"][1] == 14                      # fb1 answered ticks 0..14, then went silent
+    state = next(l for l in out.splitlines() if l.startswith("STATE"))
+    assert "failed=[False, True]" in state and "tick=40" in state
+
+
+def test_agent_that_never_appears_is_failed_and_the_run_goes_on():
+    domain = fresh_domain()
+    agent = subprocess.Popen([sys.executable, FAKE, "fb0"], env=env_for(domain), stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+    try:
+        t0 = time.monotonic()
+        sim = subprocess.run(
+            [sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", "robots:=[fb0, ghost]", "-p", "duration:=1.0",
+             "-p", "startup_timeout:=6.0"],
+            env=env_for(domain), capture_output=True, text=True, timeout=120)
+        wall = time.monotonic() - t0
+    finally:
+        stop(agent)
+    log = sim.stdout + sim.stderr
+    assert sim.returncode == 0, log
+    assert "robot ghost failed: no agent appeared" in log
+    assert wall < 6.0 + 15.0
+
+
+@pytest.mark.parametrize("param, reason", [
+    ("payload_shape:=hexagon", "unknown payload preset 'hexagon'"),
+    ("payload_file:=/nonexistent.yaml", "cannot read payload file"),
+    ("placement:=spiral", "unknown placement"),
+    ("mode:=turbo", "mode must be lockstep or realtime"),
+])
+def test_bad_parameters_are_clear_errors(param, reason):
+    out = subprocess.run([sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", param],
+                         env=env_for(fresh_domain()), capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2
+    assert reason in out.stderr and "Traceback" not in out.stderr
