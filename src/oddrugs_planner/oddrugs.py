@@ -34,25 +34,49 @@ class OddrugsResult:
     solve_time: float = 0.0
 
 
-def _neighbours_step(pos: list, k: int, stay: float, rng: np.random.Generator, occupied: set) -> list:
+def _neighbours_step(pos: list, k: int, stay: float, rng: np.random.Generator, occupied: set,
+                     near: list | None = None) -> list:
+    """One step: each robot in turn stays, or moves left/right if that vertex is free (and, with a minimum spacing,
+    no other robot is within it: ``near[v]`` lists the vertices too close to ``v``)."""
     new = list(pos)
     occ = set(occupied)
     for r in range(len(new)):
         if rng.random() < stay:
             continue
         target = (new[r] + (1 if rng.random() < 0.5 else -1)) % k
-        if target not in occ:
-            occ.discard(new[r])
-            occ.add(target)
-            new[r] = target
+        if target in occ:
+            continue
+        if near is not None and any(o in occ and o != new[r] for o in near[target]):
+            continue
+        occ.discard(new[r])
+        occ.add(target)
+        new[r] = target
     return new
+
+
+def start_indices(prob: Problem) -> list:
+    """The paper's worst case: consecutive vertices from 0 (with a minimum spacing: the next vertex far enough)."""
+    out = [0]
+    for i in range(1, len(prob.vertices)):
+        if len(out) == prob.n:
+            break
+        if prob.spacing_ok(out + [i]):
+            out.append(i)
+    if len(out) < prob.n:
+        raise ValueError(f"cannot place {prob.n} robots {prob.min_spacing} m apart on consecutive vertices")
+    return out
 
 
 def oddrugs(prob: Problem, opts: Options, redraws: int = 100, deadline: float | None = None) -> OddrugsResult:
     t0 = time.perf_counter()
     k, n = len(prob.vertices), prob.n
     rng = np.random.default_rng(opts.seed)
-    pos = list(opts.initial_indices) if opts.initial_indices else list(range(n))
+    pos = list(opts.initial_indices) if opts.initial_indices else start_indices(prob)
+    near = None
+    if prob.min_spacing > 0:
+        v = prob.vertices
+        d = np.hypot(*(v[:, None, :] - v[None, :, :]).transpose(2, 0, 1))
+        near = [list(np.flatnonzero((row < prob.min_spacing - 1e-12) & (np.arange(k) != i))) for i, row in enumerate(d)]
     visited = {frozenset(pos)}
     cost = prob.cost(pos)
     best, best_key = list(pos), prob.key(pos)
@@ -66,9 +90,9 @@ def oddrugs(prob: Problem, opts: Options, redraws: int = 100, deadline: float | 
             step -= 1
             break
         for _ in range(redraws):
-            cand = _neighbours_step(pos, k, opts.stay_probability, rng, set(pos))
+            cand = _neighbours_step(pos, k, opts.stay_probability, rng, set(pos), near)
             conf = frozenset(cand)
-            if conf not in visited and prob.spacing_ok(cand):
+            if conf not in visited:
                 break
         else:
             boxed = True

@@ -54,6 +54,8 @@ class SimNode(Node):
         p("resend_period", 0.5)           # lockstep: wall seconds before sensors are resent to silent agents
         p("executor", "single")           # single | events
         p("publish_odom", False)          # positioning sensor /<robot>/odom (planned methods need it)
+        p("min_subscribers", 1)           # before tick 0, wait for this many readers of each robot's topics
+        #                                   (2 = its agent and a recorder, so that a bag misses nothing)
         for k, v in WORLD_FIELDS.items():
             p(k, v)
         g = lambda k: self.get_parameter(k).value  # noqa: E731
@@ -86,6 +88,7 @@ class SimNode(Node):
         self.rate_factor = g("rate_factor")
         self.executor_kind = g("executor")
         self.publish_odom = g("publish_odom")
+        self.min_subscribers = g("min_subscribers")
         self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"))
         self._future: Future | None = None
         self._data_tick = {}
@@ -208,9 +211,13 @@ class SimNode(Node):
 
     def _wait_for_agents(self, executor):
         end = time.monotonic() + self.barrier.startup_timeout
+        k = self.min_subscribers
+
         def present(n):
-            return (self.count_publishers(f"/{n}/cmd_vel") > 0 and self.prox_pub[n].get_subscription_count() > 0
-                    and self.rab_pub[n].get_subscription_count() > 0)
+            return (self.count_publishers(f"/{n}/cmd_vel") > 0 and self.prox_pub[n].get_subscription_count() >= k
+                    and self.rab_pub[n].get_subscription_count() >= k
+                    and self.count_subscribers(f"/{n}/cmd_vel") >= k and self.count_subscribers(f"/{n}/rab_data") >= k
+                    and self.state_pub.get_subscription_count() >= k - 1)
         while rclpy.ok() and time.monotonic() < end:
             missing = [n for n in self.names if not present(n)]
             if not missing:

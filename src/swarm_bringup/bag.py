@@ -1,0 +1,166 @@
+"""Reading recorded runs (pure: the mcap library and mcap-ros2-support's decoder, no rclpy).
+
+:func:`summary` is the one place run metrics are computed from a bag: the launcher, ``swarm-replay --summary`` and
+the experiments all call it. The per-tick metrics themselves (CoM error, viability, load shares) were computed by the
+simulator with :mod:`swarm_core.support` and are read back, not recomputed.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from mcap.exceptions import McapError
+from mcap.reader import NonSeekingReader, make_reader
+from mcap_ros2.decoder import DecoderFactory
+
+from swarm_core import support
+
+DISPERSE_STATE = 3
+
+
+class BagError(RuntimeError):
+    pass
+
+
+def iter_messages(path, topics=None, decode=True):
+    """Yield (topic, schema name, log_time ns, publish_time ns, message or raw bytes) in file order.
+
+    A finished bag is read through its index; a bag whose writer was killed is streamed up to its last whole chunk."""
+    path = Path(path)
+    if not path.is_file():
+        raise BagError(f"no bag at {path}")
+    factories = [DecoderFactory()] if decode else []
+    with open(path, "rb") as f:
+        try:
+            reader = make_reader(f, decoder_factories=factories)
+            reader.get_summary()
+            if reader.get_summary() is None:
+                raise McapError("no summary")
+            it = reader.iter_decoded_messages(topics=topics, log_time_order=True) if decode else \
+                ((s, c, m, m.data) for s, c, m in reader.iter_messages(topics=topics, log_time_order=True))
+            for schema, channel, msg, value in it:
+                yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, value
+            return
+        except (McapError, EOFError, ValueError, AssertionError):
+            f.seek(0)
+        reader = NonSeekingReader(f, validate_crcs=False, decoder_factories=factories)
+        try:
+            it = reader.iter_decoded_messages(topics=topics) if decode else \
+                ((s, c, m, m.data) for s, c, m in reader.iter_messages(topics=topics))
+            for schema, channel, msg, value in it:
+                yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, value
+        except (McapError, EOFError, ValueError, AssertionError):
+            return   # the truncated tail of a killed recording
+
+
+def metadata(path) -> dict:
+    try:
+        with open(path, "rb") as f:
+            reader = make_reader(f)
+            return {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+    except (McapError, EOFError, ValueError, AssertionError, OSError):
+        return {}
+
+
+@dataclass
+class RunData:
+    """The time series of one run, from /swarm/state, /swarm/status and the latched payload topics."""
+    t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    com_error: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    viable: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    wall: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    robots: list = field(default_factory=list)
+    final: object = None          # the last SwarmState
+    first: object = None          # the first SwarmState
+    states: list = field(default_factory=list)   # every SwarmState (for animations)
+    polygon: np.ndarray | None = None            # payload outline, payload frame
+    com_local: np.ndarray | None = None
+    disperse_t: float = float("nan")
+    counts: dict = field(default_factory=dict)
+    status_last: dict = field(default_factory=dict)
+
+
+def load_run(path, keep_states=False) -> RunData:
+    d = RunData()
+    t, err, via, wall = [], [], [], []
+    for topic, _, log_t, pub_t, m in iter_messages(path):
+        d.counts[topic] = d.counts.get(topic, 0) + 1
+        if topic == "/swarm/state":
+            st = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+            t.append(st)
+            err.append(m.com_error)
+            via.append(bool(m.viable))
+            wall.append(pub_t * 1e-9)
+            if d.first is None:
+                d.first = m
+                d.robots = list(m.robots)
+            d.final = m
+            if keep_states:
+                d.states.append(m)
+        elif topic == "/swarm/status":
+            if m.state == DISPERSE_STATE and not math.isfinite(d.disperse_t):
+                d.disperse_t = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+            d.status_last[m.robot] = m
+        elif topic == "/payload/polygon":
+            d.polygon = np.array([[p.x, p.y] for p in m.polygon.points])
+        elif topic == "/payload/com":
+            d.com_local = np.array([m.point.x, m.point.y])
+    order = np.argsort(t, kind="stable")
+    d.t, d.com_error, d.viable, d.wall = (np.asarray(x)[order] for x in (t, err, via, wall))
+    d.viable = d.viable.astype(bool)
+    return d
+
+
+def _first(t, mask):
+    idx = np.flatnonzero(mask)
+    return float(t[idx[0]]) if len(idx) else None
+
+
+def _settled(t, mask):
+    """First time after which ``mask`` holds until the end."""
+    if not len(mask) or not mask[-1]:
+        return None
+    bad = np.flatnonzero(~mask)
+    return float(t[bad[-1] + 1]) if len(bad) else float(t[0])
+
+
+def summary(path) -> dict:
+    """The run's metrics from the bag alone."""
+    d = load_run(path)
+    if d.final is None:
+        raise BagError(f"{path}: no /swarm/state messages (was the simulator running while recording?)")
+    f = d.final
+    contact = np.asarray(f.contact, bool)
+    shares = np.asarray(f.load_shares, float)
+    err = np.where(np.isfinite(d.com_error), d.com_error, np.inf)
+    tv = _first(d.t, d.viable)
+    p0, p1 = d.first.payload_pose, f.payload_pose
+    span_wall = float(d.wall[-1] - d.wall[0]) if len(d.wall) > 1 else float("nan")
+    span_sim = float(d.t[-1] - d.t[0]) if len(d.t) > 1 else 0.0
+    meta = metadata(path).get("swarm_run", {})
+    failed = [r for r, x in zip(f.robots, f.failed) if x]
+    return {
+        "bag": str(path),
+        "robots": len(f.robots),
+        "duration_s": float(d.t[-1]),
+        "ticks": int(f.tick),
+        "dispersion_start_s": None if not math.isfinite(d.disperse_t) else d.disperse_t,
+        "time_to_viable_s": tv,
+        "viable_after_dispersion_s": None if tv is None or not math.isfinite(d.disperse_t)
+        else max(0.0, tv - d.disperse_t),
+        "time_to_1cm_s": _first(d.t, err <= 0.01),
+        "settled_1cm_s": _settled(d.t, err <= 0.01),
+        "final_com_error_m": None if not math.isfinite(f.com_error) else float(f.com_error),
+        "final_viable": bool(f.viable),
+        "final_stability_margin_m": None if not math.isfinite(f.stability_margin) else float(f.stability_margin),
+        "robots_in_contact": int(contact.sum()),
+        "final_load_shares": {r: float(s) for r, s, c in zip(f.robots, shares, contact) if c},
+        "load_share_spread": support.load_spread(shares[contact]) if contact.any() else None,
+        "payload_drift_m": float(math.hypot(p1.x - p0.x, p1.y - p0.y)),
+        "failed_robots": failed,
+        "real_time_factor": span_sim / span_wall if span_wall and span_wall > 0 else None,
+        "message_counts": dict(sorted(d.counts.items())),
+        "run": meta.get("run", ""),
+    }

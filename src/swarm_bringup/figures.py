@@ -1,0 +1,99 @@
+"""The paper's two kinds of figure, drawn from a recorded run (pure: matplotlib, Agg backend)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from swarm_core import footbot, support
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _world_outline(d, state):
+    pp = state.payload_pose
+    c, s = math.cos(pp.theta), math.sin(pp.theta)
+    return d.polygon @ np.array([[c, s], [-s, c]]) + (pp.x, pp.y)
+
+
+def draw_configuration(ax, d, state, title=""):
+    """Robots and their support polygon on the payload (the paper's Figs. 3-6, 11-12)."""
+    from matplotlib.patches import Circle
+    if d.polygon is not None:
+        ring = _world_outline(d, state)
+        ax.fill(*np.vstack([ring, ring[:1]]).T, color="0.85", ec="0.4", lw=1, label="payload")
+    xy = np.array([[p.x, p.y] for p in state.poses])
+    contact = np.asarray(state.contact, bool)
+    failed = np.asarray(state.failed, bool)
+    for (x, y), p, c, f in zip(xy, state.poses, contact, failed):
+        col = "tab:red" if f else ("tab:blue" if c else "tab:gray")
+        ax.add_patch(Circle((x, y), footbot.RADIUS, fc=col, ec="k", lw=0.5, alpha=0.8))
+        ax.plot([x, x + footbot.RADIUS * math.cos(p.theta)], [y, y + footbot.RADIUS * math.sin(p.theta)], "k-", lw=0.8)
+    if contact.sum() >= 3:
+        h = support.hull_vertices(xy[contact])
+        ax.fill(*np.vstack([h, h[:1]]).T, fill=False, ec="tab:blue", ls="--", lw=1, label="support polygon")
+    if contact.any():
+        ax.plot(*support.support_centroid(xy[contact]), "+", color="tab:green", ms=12, mew=2, label="support centroid")
+    ax.plot(state.com.x, state.com.y, "x", color="tab:red", ms=10, mew=2, label="CoM")
+    ax.set_aspect("equal")
+    ax.set_title(title or f"t = {state.header.stamp.sec + state.header.stamp.nanosec * 1e-9:.1f} s, "
+                          f"CoM error {state.com_error * 100:.2f} cm")
+
+
+def plot_run(d, path, title=""):
+    """Final configuration beside CoM error over time (the paper's Figs. 7-10)."""
+    plt = _plt()
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.8), gridspec_kw={"width_ratios": [1, 1.3]})
+    draw_configuration(a, d, d.final)
+    a.legend(loc="best", fontsize=7, framealpha=0.6)
+    plot_error(b, d)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_error(ax, d, label=None, color=None):
+    err = np.where(np.isfinite(d.com_error), d.com_error, np.nan) * 100
+    ax.plot(d.t, err, color=color, label=label, lw=1.2)
+    if label is None:
+        v = d.viable
+        if v.any():
+            ax.fill_between(d.t, 0, np.nanmax(err) if np.isfinite(np.nanmax(err)) else 1, where=v, color="tab:green",
+                            alpha=0.08, step="post", label="viable")
+        if math.isfinite(d.disperse_t):
+            ax.axvline(d.disperse_t, color="0.5", ls=":", label="dispersion starts")
+        ax.legend(fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("CoM error [cm]")
+    ax.grid(True, which="both", alpha=0.3)
+
+
+def animate_run(d, path, every=0.5, fps=10):
+    plt = _plt()
+    from matplotlib.animation import FuncAnimation, PillowWriter
+    states = d.states
+    if not states:
+        raise ValueError("no states to animate")
+    times = np.array([s.header.stamp.sec + s.header.stamp.nanosec * 1e-9 for s in states])
+    picks = [int(np.searchsorted(times, t)) for t in np.arange(times[0], times[-1] + 1e-9, every)]
+    xy = np.array([[p.x, p.y] for s in states for p in s.poses])
+    lo, hi = xy.min(axis=0) - 0.2, xy.max(axis=0) + 0.2
+    fig, ax = plt.subplots(figsize=(5, 5))
+
+    def frame(i):
+        ax.clear()
+        draw_configuration(ax, d, states[min(picks[i], len(states) - 1)])
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+
+    anim = FuncAnimation(fig, frame, frames=len(picks))
+    anim.save(path, writer=PillowWriter(fps=fps))
+    plt.close(fig)
