@@ -164,3 +164,24 @@ def summary(path) -> dict:
         "message_counts": dict(sorted(d.counts.items())),
         "run": meta.get("run", ""),
     }
+
+
+def format_summary(s: dict) -> str:
+    """The summary as a few lines for people."""
+    def f(x, unit="s", scale=1.0):
+        return "never" if x is None else f"{x * scale:.2f} {unit}"
+    shares = ", ".join(f"{r} {v:.3f}" for r, v in s["final_load_shares"].items())
+    spread = "-" if s["load_share_spread"] is None else f"{s['load_share_spread']:.4f}"
+    rtf = s["real_time_factor"]
+    lines = [
+        "summary (from the bag):",
+        f"  time to viable   {f(s['time_to_viable_s'])} (after dispersion starts: {f(s['viable_after_dispersion_s'])})",
+        f"  final CoM error  {f(s['final_com_error_m'], 'cm', 100)}; within 1 cm from {f(s['settled_1cm_s'])} on",
+        f"  load shares      {shares or '-'} (spread {spread})",
+    ]
+    if s["failed_robots"]:
+        lines.append(f"  failed robots    {', '.join(s['failed_robots'])}")
+    lines += [f"  real-time factor {'-' if rtf is None else f'{rtf:.1f}x'}; payload drift "
+              f"{s['payload_drift_m'] * 1000:.1f} mm",
+              f"  bag              {s['bag']}"]
+    return "\n".join(lines)

@@ -51,6 +51,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--executor", choices=("single", "events"), default="single", help="rclpy executor of sim/agents")
     ap.add_argument("--planner-algorithm", choices=("oddrugs", "exact"), default="oddrugs",
                     help="oddrugs/hybrid methods: the planner that places the robots")
+    ap.add_argument("--wait-subscribers", type=int, default=0, metavar="N",
+                    help="before the first tick, wait for N more readers of /swarm/state (a visualiser, a test)")
     ap.add_argument("--plot", action="store_true", help="also write the run's figure next to the bag")
     ap.add_argument("--quiet", action="store_true", help="no live progress line")
     ap.add_argument("--startup-timeout", type=float, default=60.0, help="wall seconds for the graph to come up")
@@ -230,7 +232,8 @@ class Launcher:
                 "-p", f"executor:={o.executor}", "-p", f"startup_timeout:={o.startup_timeout}",
                 "-p", f"initial_poses:=[{', '.join(repr(float(x)) for x in poses.reshape(-1))}]",
                 "-p", f"publish_odom:={'true' if planned else 'false'}",
-                "-p", f"min_subscribers:={2 if self.bag else 1}"]
+                "-p", f"min_subscribers:={2 if self.bag else 1}",
+                "-p", f"state_subscribers:={1 + (1 if self.bag else 0) + max(0, o.wait_subscribers)}"]
         args += ["-p", f"payload_file:={o.payload}"] if o.payload else ["-p", f"payload_shape:={o.shape}"]
         self.sim = self.spawn("sim", args)
 
@@ -297,14 +300,14 @@ class Launcher:
         time.sleep(0.3)
         self.stop_children(["recorder"], timeout=15.0)
         if self.bag and self.bag.exists():
-            from .bag import BagError, summary
+            from .bag import BagError, format_summary, summary
             try:
                 s = summary(self.bag)
             except BagError as exc:
                 print(f"no summary: {exc}")
                 return code or 3
             (self.bag.parent / f"{self.bag.stem}.summary.json").write_text(json.dumps(s, indent=2))
-            print_summary(s)
+            print(format_summary(s))
             if self.o.plot:
                 from .bag import load_run
                 from .figures import plot_run
@@ -314,22 +317,6 @@ class Launcher:
             if code == 0 and not s["final_viable"]:
                 code = 1
         return code
-
-
-def print_summary(s: dict):
-    def f(x, unit="s", scale=1.0):
-        return "never" if x is None else f"{x * scale:.2f} {unit}"
-    print("summary (from the bag):")
-    print(f"  time to viable  {f(s['time_to_viable_s'])} (after dispersion starts: "
-          f"{f(s['viable_after_dispersion_s'])})")
-    print(f"  final CoM error {f(s['final_com_error_m'], 'cm', 100)}; within 1 cm from {f(s['settled_1cm_s'])}")
-    shares = ", ".join(f"{r} {v:.3f}" for r, v in s["final_load_shares"].items())
-    print(f"  load shares     {shares or '-'} (spread {s['load_share_spread'] if s['load_share_spread'] is None else round(s['load_share_spread'], 4)})")
-    if s["failed_robots"]:
-        print(f"  failed robots   {', '.join(s['failed_robots'])}")
-    rtf = s["real_time_factor"]
-    print(f"  real-time factor {'-' if rtf is None else f'{rtf:.1f}x'}; payload drift {s['payload_drift_m'] * 1000:.1f} mm")
-    print(f"  bag           {s['bag']}")
 
 
 def main(argv=None) -> int:

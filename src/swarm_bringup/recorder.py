@@ -99,6 +99,8 @@ class Recorder(Node):
                 self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
                 continue
             infos = self.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue          # only subscribers so far: its QoS (latched?) is known once a publisher appears
             profiles = [i.qos_profile for i in infos]
             latched = any(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in profiles)
             best_effort = profiles and all(q.reliability == ReliabilityPolicy.BEST_EFFORT for q in profiles)

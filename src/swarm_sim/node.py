@@ -56,6 +56,7 @@ class SimNode(Node):
         p("publish_odom", False)          # positioning sensor /<robot>/odom (planned methods need it)
         p("min_subscribers", 1)           # before tick 0, wait for this many readers of each robot's topics
         #                                   (2 = its agent and a recorder, so that a bag misses nothing)
+        p("state_subscribers", 0)         # before tick 0, wait for this many readers of /swarm/state and /clock
         for k, v in WORLD_FIELDS.items():
             p(k, v)
         g = lambda k: self.get_parameter(k).value  # noqa: E731
@@ -89,6 +90,7 @@ class SimNode(Node):
         self.executor_kind = g("executor")
         self.publish_odom = g("publish_odom")
         self.min_subscribers = g("min_subscribers")
+        self.state_subscribers = g("state_subscribers")
         self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"))
         self._future: Future | None = None
         self._data_tick = {}
@@ -217,7 +219,8 @@ class SimNode(Node):
             return (self.count_publishers(f"/{n}/cmd_vel") > 0 and self.prox_pub[n].get_subscription_count() >= k
                     and self.rab_pub[n].get_subscription_count() >= k
                     and self.count_subscribers(f"/{n}/cmd_vel") >= k and self.count_subscribers(f"/{n}/rab_data") >= k
-                    and self.state_pub.get_subscription_count() >= k - 1)
+                    and self.state_pub.get_subscription_count() >= self.state_subscribers
+                    and self.clock_pub.get_subscription_count() >= min(self.state_subscribers, 1))
         while rclpy.ok() and time.monotonic() < end:
             missing = [n for n in self.names if not present(n)]
             if not missing:

@@ -1,0 +1,130 @@
+"""``swarm-replay BAG``: play a recorded run back onto the graph, or summarise and plot it from the bag alone.
+
+Default: republish every recorded topic (``/clock`` included) with its recorded timing, so other nodes, or a Foxglove
+bridge, see the run again. ``--summary`` (``--json``), ``--plot OUT.png`` and ``--animate OUT.gif`` read the bag and
+never touch DDS.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+import time
+
+from .bag import BagError, format_summary, iter_messages, load_run, summary
+
+
+def build_parser():
+    ap = argparse.ArgumentParser(prog="swarm-replay", description=__doc__.split("\n\n")[0])
+    ap.add_argument("bag")
+    ap.add_argument("--rate", type=float, default=1.0, help="playback speed factor (2 = twice as fast)")
+    ap.add_argument("--topics", nargs="+", help="only these topics")
+    ap.add_argument("--loop", action="store_true", help="play again and again until Ctrl-C")
+    ap.add_argument("--delay", type=float, default=1.0, help="wall seconds to wait before playing (discovery)")
+    ap.add_argument("--summary", action="store_true", help="print the run's metrics from the bag")
+    ap.add_argument("--json", action="store_true", help="with --summary: one JSON object")
+    ap.add_argument("--plot", metavar="PNG", help="final configuration and CoM error over time")
+    ap.add_argument("--animate", metavar="GIF", help="an animation of the run")
+    return ap
+
+
+def _qos(meta: str):
+    import yaml
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    latched, best_effort = False, False
+    try:
+        for q in yaml.safe_load(meta) or []:
+            latched |= q.get("durability") == "transient_local"
+            best_effort |= q.get("reliability") == "best_effort"
+    except yaml.YAMLError:
+        pass
+    return QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
+                      reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+def _channels(path):
+    from mcap.reader import make_reader
+    with open(path, "rb") as f:
+        s = make_reader(f).get_summary()
+    if s is None:
+        return {}
+    return {c.topic: (s.schemas[c.schema_id].name, c.metadata.get("offered_qos_profiles", ""))
+            for c in s.channels.values()}
+
+
+def play(path, rate: float, topics, loop: bool, delay: float) -> int:
+    import rclpy
+    from .recorder import import_type
+    if rate <= 0:
+        print("error: --rate must be positive", file=sys.stderr)
+        return 2
+    chans = _channels(path)
+    stop = {"flag": False}
+    rclpy.init()
+    node = rclpy.create_node("swarm_replay")
+    signal.signal(signal.SIGINT, lambda *_: stop.__setitem__("flag", True))
+    signal.signal(signal.SIGTERM, lambda *_: stop.__setitem__("flag", True))
+    pubs = {}
+    try:
+        for topic, (type_name, meta) in chans.items():
+            if topics and topic not in topics:
+                continue
+            try:
+                pubs[topic] = node.create_publisher(import_type(type_name), topic, _qos(meta))
+            except (ImportError, AttributeError, ValueError) as exc:
+                print(f"warning: cannot replay {topic} ({type_name}): {exc}", file=sys.stderr)
+        if not pubs:
+            print("error: nothing to replay (no matching topics)", file=sys.stderr)
+            return 2
+        time.sleep(max(0.0, delay))
+        n = 0
+        while not stop["flag"]:
+            w0, t0 = time.monotonic(), None
+            for topic, _, log_t, _, raw in iter_messages(path, topics=list(pubs), decode=False):
+                if stop["flag"]:
+                    break
+                t0 = log_t if t0 is None else t0
+                wait = w0 + (log_t - t0) * 1e-9 / rate - time.monotonic()
+                if wait > 0:
+                    time.sleep(wait)
+                pubs[topic].publish(bytes(raw))
+                n += 1
+            if not loop:
+                break
+        time.sleep(0.2)   # let the last messages leave
+        print(f"replayed {n} messages on {len(pubs)} topics")
+        return 130 if stop["flag"] else 0
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def main(argv=None) -> int:
+    opts = build_parser().parse_args(argv)
+    try:
+        if opts.summary or opts.plot or opts.animate:
+            if opts.summary:
+                s = summary(opts.bag)
+                print(json.dumps(s) if opts.json else format_summary(s))
+            if opts.plot or opts.animate:
+                from .figures import animate_run, plot_run
+                d = load_run(opts.bag, keep_states=bool(opts.animate))
+                if d.final is None:
+                    raise BagError(f"{opts.bag}: no /swarm/state messages to plot")
+                if opts.plot:
+                    plot_run(d, opts.plot)
+                    print(f"figure: {opts.plot}", file=sys.stderr if opts.json else sys.stdout)
+                if opts.animate:
+                    animate_run(d, opts.animate)
+                    print(f"animation: {opts.animate}", file=sys.stderr if opts.json else sys.stdout)
+            return 0
+        return play(opts.bag, opts.rate, opts.topics, opts.loop, opts.delay)
+    except BagError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,203 @@
+"""End to end through the launcher: a real graph, a bag read back by rosbags, replay, summary, SIGINT."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from helpers import env_for, fresh_domain
+
+pytestmark = pytest.mark.slow
+
+
+def leftovers(domain: str) -> list:
+    """Processes (other than this one) started with this ROS_DOMAIN_ID."""
+    out = []
+    for p in Path("/proc").iterdir():
+        if not p.name.isdigit() or int(p.name) == os.getpid():
+            continue
+        try:
+            env = (p / "environ").read_bytes().split(b"\0")
+            cmd = (p / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if f"ROS_DOMAIN_ID={domain}".encode() in env and "swarm" in cmd:
+            out.append(cmd)
+    return out
+
+
+class StateListener:
+    """Collects /swarm/state in this process (its own context on the run's domain)."""
+
+    def __init__(self, domain):
+        import rclpy
+        from swarm_msgs.msg import SwarmState
+        from swarm_util import RELIABLE
+        self.ctx = rclpy.Context()
+        self.ctx.init(domain_id=int(domain))
+        self.node = rclpy.create_node("test_listener", context=self.ctx)
+        self.msgs, self.wall = [], []
+        self.node.create_subscription(SwarmState, "/swarm/state", self._on, RELIABLE)
+        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self.alive = True
+        self.th = threading.Thread(target=self._spin, daemon=True)
+        self.th.start()
+
+    def _on(self, m):
+        self.msgs.append(m)
+        self.wall.append(time.monotonic())
+
+    def _spin(self):
+        while self.alive and self.ctx.ok():
+            self.ex.spin_once(timeout_sec=0.05)
+
+    def close(self):
+        self.alive = False
+        self.th.join(5)
+        self.ex.shutdown()
+        self.node.destroy_node()
+        self.ctx.try_shutdown()
+
+
+def launch(domain, *args, **kw):
+    return subprocess.Popen([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, *args],
+                            env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory, ros_context):
+    domain = fresh_domain()
+    bag = tmp_path_factory.mktemp("run") / "run.mcap"
+    listener = StateListener(domain)
+    try:
+        proc = launch(domain, "--shape", "circle", "-n", "3", "--duration", "25", "--record", str(bag), "--plot",
+                      "--wait-subscribers", "1")
+        out, _ = proc.communicate(timeout=240)
+        time.sleep(0.5)
+    finally:
+        listener.close()
+    return dict(domain=domain, bag=bag, code=proc.returncode, out=out, live=listener.msgs)
+
+
+def test_launch_exits_cleanly_and_leaves_nothing(recorded):
+    assert recorded["code"] == 0, recorded["out"]
+    assert leftovers(recorded["domain"]) == []
+    assert "summary (from the bag)" in recorded["out"]
+    assert recorded["bag"].with_suffix(".png").stat().st_size > 20_000
+
+
+def test_bag_opens_in_rosbags_with_expected_topics_and_counts(recorded):
+    from rosbags.highlevel import AnyReader
+    with AnyReader([recorded["bag"]]) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+        types = {c.topic: c.msgtype for c in reader.connections}
+        last = None
+        for conn, _, raw in reader.messages([c for c in reader.connections if c.topic == "/swarm/state"]):
+            last = reader.deserialize(raw, conn.msgtype)
+    ticks = 251                                                   # 25 s at 10 Hz, ticks 0..250
+    for t in ["/clock", "/swarm/state"] + [f"/fb{i}/{s}" for i in range(3) for s in ("proximity", "rab")]:
+        assert counts[t] == ticks, (t, counts[t])
+    for i in range(3):                                            # the answer to the last tick is not awaited
+        assert counts[f"/fb{i}/cmd_vel"] in (ticks - 1, ticks)
+        assert counts[f"/fb{i}/rab_data"] in (ticks - 1, ticks)
+    assert counts["/payload/polygon"] == 1 and counts["/payload/com"] == 1
+    assert counts["/swarm/status"] >= 3 * 25
+    assert types["/fb0/proximity"] == "sensor_msgs/msg/LaserScan"
+    assert types["/fb0/cmd_vel"] == "geometry_msgs/msg/TwistStamped"
+    assert types["/swarm/state"] == "swarm_msgs/msg/SwarmState"
+    assert last.tick == 250 and len(last.robots) == 3
+
+
+def test_bag_opens_with_mcap_ros2_and_has_rosbag2_metadata(recorded):
+    from mcap.reader import make_reader
+    with open(recorded["bag"], "rb") as f:
+        reader = make_reader(f)
+        header = reader.get_header()
+        summ = reader.get_summary()
+    assert header.profile == "ros2"
+    assert summ.statistics.message_count == sum(summ.statistics.channel_message_counts.values()) > 0
+    chans = {c.topic: c for c in summ.channels.values()}
+    assert chans["/swarm/state"].message_encoding == "cdr"
+    assert "transient_local" in chans["/payload/polygon"].metadata["offered_qos_profiles"]
+    assert chans["/swarm/state"].metadata["topic_type_hash"].startswith("RIHS01_")
+    assert summ.schemas[chans["/swarm/state"].schema_id].encoding == "ros2msg"
+    assert summ.chunk_indexes, "the bag is not chunked"
+
+
+def test_summary_matches_what_the_simulator_published(recorded):
+    live = recorded["live"]
+    assert live and live[0].tick == 0, "the listener missed the start of the run"
+    out = subprocess.run([sys.executable, "-m", "swarm_bringup.replay", str(recorded["bag"]), "--summary", "--json"],
+                         capture_output=True, text=True, timeout=60)
+    s = json.loads(out.stdout)
+    final = live[-1]
+    assert final.tick == s["ticks"] == 250
+    assert s["final_com_error_m"] == pytest.approx(final.com_error, abs=1e-12)
+    assert s["final_viable"] == final.viable
+    first_viable = next(m for m in live if m.viable)
+    assert s["time_to_viable_s"] == pytest.approx(first_viable.header.stamp.sec + first_viable.header.stamp.nanosec * 1e-9)
+    shares = dict(zip(final.robots, final.load_shares))
+    for r, v in s["final_load_shares"].items():
+        assert v == pytest.approx(shares[r])
+    # the paper's claim on the circle with 3 robots: viable, a few centimetres or less
+    assert s["final_viable"] and s["final_com_error_m"] < 0.03
+
+
+def test_replay_republishes_in_order_with_scaled_timing(recorded, ros_context):
+    domain = fresh_domain()
+    listener = StateListener(domain)
+    try:
+        rate = 4.0
+        out = subprocess.run([sys.executable, "-m", "swarm_bringup.replay", str(recorded["bag"]), "--rate", str(rate),
+                              "--topics", "/swarm/state", "/clock", "--delay", "4"],
+                             env=env_for(domain), capture_output=True, text=True, timeout=120)
+        time.sleep(0.5)
+    finally:
+        listener.close()
+    assert out.returncode == 0, out.stdout + out.stderr
+    ticks = [m.tick for m in listener.msgs]
+    assert len(ticks) >= 240, f"received {len(ticks)} of 251"
+    assert ticks == sorted(ticks) and len(set(ticks)) == len(ticks)
+    sim_span = (listener.msgs[-1].header.stamp.sec + listener.msgs[-1].header.stamp.nanosec * 1e-9) - \
+               (listener.msgs[0].header.stamp.sec + listener.msgs[0].header.stamp.nanosec * 1e-9)
+    wall_span = listener.wall[-1] - listener.wall[0]
+    assert wall_span == pytest.approx(sim_span / rate, rel=0.2)
+
+
+def test_sigint_mid_run_leaves_a_finalized_bag(tmp_path):
+    from rosbags.highlevel import AnyReader
+    domain = fresh_domain()
+    bag = tmp_path / "interrupted.mcap"
+    proc = launch(domain, "--shape", "square", "-n", "3", "--duration", "600", "--record", str(bag))
+    # wait until the run is under way, then Ctrl-C
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (bag.exists() and bag.stat().st_size > 150_000):
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 130, out
+    assert "SIGINT" in out
+    with AnyReader([bag]) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts["/swarm/state"] > 10
+    from mcap.reader import make_reader
+    with open(bag, "rb") as f:
+        assert make_reader(f).get_summary() is not None        # finished: summary and statistics written
+    assert leftovers(domain) == []
+
+
+def test_bad_arguments_are_clear_errors(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"vertices": [[0, 0], [1, 0]]}')
+    for args, reason in ([["--robots", "0"], "--robots must be at least 1"],
+                         [["--payload", str(bad)], "at least 3 vertices"],
+                         [["--params", "/nonexistent.yaml"], "no such file"]):
+        out = subprocess.run([sys.executable, "-m", "swarm_bringup.launch", *args], capture_output=True, text=True,
+                             timeout=60)
+        assert out.returncode == 2 and reason in out.stderr and "Traceback" not in out.stderr
