@@ -52,7 +52,7 @@ def test_agent_that_never_appears_is_failed_and_the_run_goes_on():
         stop(agent)
     log = sim.stdout + sim.stderr
     assert sim.returncode == 0, log
-    assert "robot ghost failed: no agent appeared" in log
+    assert "robot ghost failed: not ready within the 6 s start-up timeout (no agent appeared)" in log
     assert wall < 6.0 + 15.0
 
 

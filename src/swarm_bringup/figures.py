@@ -69,7 +69,8 @@ def plot_error(ax, d, label=None, color=None):
                             alpha=0.08, step="post", label="viable")
         if math.isfinite(d.disperse_t):
             ax.axvline(d.disperse_t, color="0.5", ls=":", label="dispersion starts")
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
     ax.set_yscale("log")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("CoM error [cm]")

@@ -188,8 +188,9 @@ class Launcher:
                                                     f"metadata:={json.dumps(meta)}"])
         print(f"run folder {self.run_dir} (ROS_DOMAIN_ID={self.domain}, {o.discovery.lower()} discovery)")
         import rclpy
-        from rclpy.executors import SingleThreadedExecutor
-        rclpy.init()
+        # the launcher's own node (progress, planning client) joins the run's graph, not the shell's
+        os.environ.update({k: self.env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
+        rclpy.init(domain_id=self.domain)
         node = rclpy.create_node("swarm_launch")
         try:
             goals = None

@@ -211,23 +211,34 @@ class SimNode(Node):
         self.world.set_failed(name)
         self.get_logger().warning(f"robot {name} failed: {reason}; it is stopped and the run goes on")
 
+    def _missing(self, n) -> str:
+        """What robot ``n`` still lacks before tick 0 ('' when nothing): its agent, or enough readers."""
+        k = self.min_subscribers
+        if self.count_publishers(f"/{n}/cmd_vel") == 0 or self.count_publishers(f"/{n}/rab_data") == 0:
+            return "no agent appeared"
+        counts = {f"/{n}/proximity": self.prox_pub[n].get_subscription_count(),
+                  f"/{n}/rab": self.rab_pub[n].get_subscription_count(),
+                  f"/{n}/cmd_vel": self.count_subscribers(f"/{n}/cmd_vel") - 1,   # minus the simulator itself
+                  f"/{n}/rab_data": self.count_subscribers(f"/{n}/rab_data") - 1}
+        need = {t: k - (0 if t.endswith(("proximity", "rab")) else 1) for t in counts}
+        short = [f"{t} has {c} of {need[t]} readers" for t, c in counts.items() if c < need[t]]
+        return "; ".join(short)
+
     def _wait_for_agents(self, executor):
         end = time.monotonic() + self.barrier.startup_timeout
-        k = self.min_subscribers
-
-        def present(n):
-            return (self.count_publishers(f"/{n}/cmd_vel") > 0 and self.prox_pub[n].get_subscription_count() >= k
-                    and self.rab_pub[n].get_subscription_count() >= k
-                    and self.count_subscribers(f"/{n}/cmd_vel") >= k and self.count_subscribers(f"/{n}/rab_data") >= k
-                    and self.state_pub.get_subscription_count() >= self.state_subscribers
-                    and self.clock_pub.get_subscription_count() >= min(self.state_subscribers, 1))
+        missing = {}
         while rclpy.ok() and time.monotonic() < end:
-            missing = [n for n in self.names if not present(n)]
-            if not missing:
+            missing = {n: m for n in self.names if (m := self._missing(n))}
+            state_ok = (self.state_pub.get_subscription_count() >= self.state_subscribers
+                        and self.clock_pub.get_subscription_count() >= min(self.state_subscribers, 1))
+            if not missing and state_ok:
                 return
             executor.spin_once(timeout_sec=0.05)
-        for n in missing:
-            self._fail(n, f"no agent appeared within the {self.barrier.startup_timeout:.0f} s start-up timeout")
+        for n, why in missing.items():
+            self._fail(n, f"not ready within the {self.barrier.startup_timeout:.0f} s start-up timeout ({why})")
+        if self.state_pub.get_subscription_count() < self.state_subscribers:
+            self.get_logger().warning(f"starting with {self.state_pub.get_subscription_count()} of "
+                                      f"{self.state_subscribers} readers of /swarm/state")
 
     def run_lockstep(self, executor) -> int:
         self._wait_for_agents(executor)
