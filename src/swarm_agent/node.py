@@ -18,13 +18,12 @@ from dataclasses import fields
 import rclpy
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.node import Node
 from sensor_msgs.msg import LaserScan
 from swarm_msgs.msg import AgentStatus, RabData, RangeAndBearing
 
 from swarm_core import footbot
-from swarm_util import RELIABLE, fail, from_time_msg, make_executor, run_nodes
+from swarm_util import RELIABLE, ParameterError, declare, fail, from_time_msg, make_executor, run_nodes
 
 from .controller import FAILED, STATE_NAMES, Controller, Params, Reading, Sensors
 
@@ -38,21 +37,18 @@ class AgentNode(Node):
         super().__init__("agent", namespace=f"/{robot}" if robot else None, **kw)
         self.robot = robot or self.get_namespace().strip("/") or "fb0"
         defaults = Params()
+        values = {}
         for f in fields(Params):
-            if f.name == "goal":
-                self.declare_parameter("goal", [float("nan"), float("nan")],
-                                       ParameterDescriptor(type=ParameterType.PARAMETER_DOUBLE_ARRAY,
-                                                           description="world-frame slot [x, y] (planned methods)"))
-            else:
-                self.declare_parameter(f.name, getattr(defaults, f.name))
-        self.declare_parameter("status_period", 1.0)   # sim seconds between heartbeats on /swarm/status
-        self.declare_parameter("tick_rate", 10.0)      # must match the simulator's
-        values = {f.name: self.get_parameter(f.name).value for f in fields(Params)}
+            default = [float("nan"), float("nan")] if f.name == "goal" else getattr(defaults, f.name)
+            values[f.name] = declare(self, f.name, default)
+        self.status_period = declare(self, "status_period", 1.0, "sim seconds between heartbeats on /swarm/status")
+        tick_rate = declare(self, "tick_rate", 10.0, "must match the simulator's")
         goal = values.pop("goal")
         values["goal"] = tuple(goal[:2]) if len(goal) >= 2 and not any(math.isnan(g) for g in goal[:2]) else ()
         self.controller = Controller(self.robot, Params.from_dict(values))
-        self.status_period = self.get_parameter("status_period").value
-        self.tick = 1.0 / self.get_parameter("tick_rate").value
+        if tick_rate <= 0:
+            raise ParameterError(f"parameter 'tick_rate' must be positive, got {tick_rate}")
+        self.tick = 1.0 / tick_rate
         self.use_pose = bool(values["goal"])
         self._pending: dict[int, dict] = {}
         self._answered = -1
@@ -145,7 +141,8 @@ def main(args=None):
     ap = argparse.ArgumentParser(prog="swarm-agent", description=__doc__.split("\n")[0])
     ap.add_argument("--robots", default="", help="comma-separated robot names to run in this process "
                                                  "(default: one robot, named by the node namespace)")
-    ap.add_argument("--executor", default="single", choices=("single", "events"))
+    ap.add_argument("--executor", default="events", choices=("single", "events"),
+                    help="rclpy executor: events (EventsExecutor, faster) or single (SingleThreadedExecutor)")
     opts = ap.parse_args(ros_args[1:])
     rclpy.init(args=argv)
     names = [n for n in opts.robots.split(",") if n] or [None]

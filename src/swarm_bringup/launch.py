@@ -48,7 +48,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--discovery", choices=("LOCALHOST", "SUBNET"), default="LOCALHOST",
                     help="ROS_AUTOMATIC_DISCOVERY_RANGE for every node")
     ap.add_argument("--agents-per-process", type=int, default=1, help="agent nodes per OS process (past ~50 robots)")
-    ap.add_argument("--executor", choices=("single", "events"), default="single", help="rclpy executor of sim/agents")
+    ap.add_argument("--executor", choices=("single", "events"), default="events", help="rclpy executor of sim/agents")
     ap.add_argument("--planner-algorithm", choices=("oddrugs", "exact"), default="oddrugs",
                     help="oddrugs/hybrid methods: the planner that places the robots")
     ap.add_argument("--wait-subscribers", type=int, default=0, metavar="N",

@@ -23,7 +23,7 @@ from swarm_msgs.msg import RabData, RabReading, RangeAndBearing, SwarmState
 
 from swarm_core import footbot
 from swarm_core.payload import PayloadError, load_payload_file, preset
-from swarm_util import LATCHED, RELIABLE, fail, make_executor, run_nodes, tick_of, to_time_msg
+from swarm_util import LATCHED, RELIABLE, ParameterError, declare, fail, make_executor, run_nodes, tick_of, to_time_msg
 
 from .lockstep import Barrier
 from .placement import initial_poses
@@ -35,7 +35,10 @@ WORLD_FIELDS = {k: v for k, v in WorldConfig().__dict__.items() if k not in ("ti
 class SimNode(Node):
     def __init__(self, **kw):
         super().__init__("swarm_sim", **kw)
-        p = self.declare_parameter
+        self.params = {}
+
+        def p(name, default):
+            self.params[name] = declare(self, name, default)
         p("robots", [""])                 # robot names; [""] = num_robots names "<prefix><i>"
         p("num_robots", 3)
         p("robot_prefix", "fb")
@@ -52,14 +55,15 @@ class SimNode(Node):
         p("agent_timeout", 5.0)           # lockstep: wall seconds an agent may stay silent before it is failed
         p("startup_timeout", 60.0)        # lockstep: wall seconds to wait for agents to appear and first answer
         p("resend_period", 0.5)           # lockstep: wall seconds before sensors are resent to silent agents
-        p("executor", "single")           # single | events
+        p("executor", "events")           # events (rclpy EventsExecutor, 1.5x faster here) | single
         p("publish_odom", False)          # positioning sensor /<robot>/odom (planned methods need it)
         p("min_subscribers", 1)           # before tick 0, wait for this many readers of each robot's topics
         #                                   (2 = its agent and a recorder, so that a bag misses nothing)
         p("state_subscribers", 0)         # before tick 0, wait for this many readers of /swarm/state and /clock
+        p("report_file", "")              # write a JSON report of the run's speed here at the end
         for k, v in WORLD_FIELDS.items():
             p(k, v)
-        g = lambda k: self.get_parameter(k).value  # noqa: E731
+        g = self.params.__getitem__
         names = [n for n in g("robots") if n]
         if not names:
             if g("num_robots") < 1:
@@ -91,6 +95,8 @@ class SimNode(Node):
         self.publish_odom = g("publish_odom")
         self.min_subscribers = g("min_subscribers")
         self.state_subscribers = g("state_subscribers")
+        self.report_file = g("report_file")
+        self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
         self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"))
         self._future: Future | None = None
         self._data_tick = {}
@@ -233,7 +239,7 @@ class SimNode(Node):
                         and self.clock_pub.get_subscription_count() >= min(self.state_subscribers, 1))
             if not missing and state_ok:
                 return
-            executor.spin_once(timeout_sec=0.05)
+            executor.spin_until_future_complete(Future(), timeout_sec=0.05)
         for n, why in missing.items():
             self._fail(n, f"not ready within the {self.barrier.startup_timeout:.0f} s start-up timeout ({why})")
         if self.state_pub.get_subscription_count() < self.state_subscribers:
@@ -242,11 +248,18 @@ class SimNode(Node):
 
     def run_lockstep(self, executor) -> int:
         self._wait_for_agents(executor)
+        self.wall0 = time.monotonic()
+        tm = self.timing
         while rclpy.ok():
+            c0 = time.perf_counter()
             sensed = self.world.sense()
             self.barrier.begin(self.world.tick, time.monotonic())
             self._future = Future()
+            c1 = time.perf_counter()
             self._publish_tick(sensed)
+            c2 = time.perf_counter()
+            tm["physics_sensors"] += c1 - c0
+            tm["publish"] += c2 - c1
             if self._finished():
                 break
             while not self.barrier.complete() and rclpy.ok():
@@ -261,17 +274,35 @@ class SimNode(Node):
                 waiting = self.barrier.waiting()
                 if waiting:
                     self._publish_tick(sensed, only=set(waiting))
+            c3 = time.perf_counter()
             for n, d in self._data_tick.items():
                 self.world.set_rab_data(n, d)
             self._data_tick.clear()
             self.world.step()
-        self.get_logger().info(f"finished at t = {self.world.t:.1f} s: CoM error {self.last_state.com_error:.4f} m, "
-                               f"viable {self.last_state.viable}")
+            tm["wait"] += c3 - c2
+            tm["physics_sensors"] += time.perf_counter() - c3
+        self._report()
         return 0
+
+    def _report(self):
+        wall = time.monotonic() - getattr(self, "wall0", time.monotonic())
+        rtf = self.world.t / wall if wall > 0 else float("nan")
+        self.get_logger().info(f"finished at t = {self.world.t:.1f} s ({self.world.tick} ticks in {wall:.1f} s wall, "
+                               f"{rtf:.1f}x real time): CoM error {self.last_state.com_error:.4f} m, "
+                               f"viable {self.last_state.viable}")
+        if self.report_file:
+            import json
+            report = {"robots": len(self.names), "ticks": self.world.tick, "sim_time_s": self.world.t,
+                      "wall_time_s": wall, "ticks_per_s": self.world.tick / wall if wall > 0 else None,
+                      "real_time_factor": rtf, "failed": dict(self.barrier.failed),
+                      "sim_cpu_s": {k: round(v, 4) for k, v in self.timing.items()},
+                      "final_com_error_m": self.last_state.com_error, "final_viable": bool(self.last_state.viable)}
+            with open(self.report_file, "w") as f:
+                json.dump(report, f, indent=2)
 
     def run_realtime(self, executor) -> int:
         period = self.world.config.tick / max(self.rate_factor, 1e-6)
-        nxt = time.monotonic()
+        nxt = self.wall0 = time.monotonic()
         while rclpy.ok():
             self._publish_tick(self.world.sense())
             if self._finished():
@@ -280,6 +311,7 @@ class SimNode(Node):
             idle = Future()
             executor.spin_until_future_complete(idle, timeout_sec=max(0.0, nxt - time.monotonic()))
             self.world.step()
+        self._report()
         return 0
 
 
@@ -287,7 +319,7 @@ def main(args=None):
     rclpy.init(args=args)
     try:
         node = SimNode()
-    except (PayloadError, ValueError) as exc:
+    except (PayloadError, ParameterError, ValueError) as exc:
         rclpy.try_shutdown()
         fail(f"swarm_sim: {exc}")
     executor = make_executor(node.executor_kind)

@@ -51,6 +51,13 @@ def run_nodes(nodes, executor, loop=None) -> int:
     try:
         if loop is not None:
             code = loop() or 0
+        elif type(executor).__name__ == "EventsExecutor":
+            # its spin() busy-loops and ignores SIGTERM in this build: wait on a future that never completes,
+            # in bounded slices, so that shutdown (Ctrl-C, SIGTERM) is noticed
+            from rclpy.task import Future
+            never = Future()
+            while rclpy.ok():
+                executor.spin_until_future_complete(never, timeout_sec=0.5)
         else:
             executor.spin()
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
@@ -74,3 +81,35 @@ def fail(message: str, code: int = 2):
     """Print a one-line error for a bad command line or parameter and exit (no traceback)."""
     print(f"error: {message}", file=sys.stderr)
     sys.exit(code)
+
+
+class ParameterError(ValueError):
+    pass
+
+
+def declare(node, name: str, default, description: str = ""):
+    """Declare a parameter and return its value. Integers are accepted where a float is expected (``duration:=30``);
+    any other type mismatch raises :class:`ParameterError` naming the parameter, the expected and the given type."""
+    from rcl_interfaces.msg import ParameterDescriptor
+    from rclpy.exceptions import InvalidParameterTypeException
+    is_float = isinstance(default, float)
+    is_float_list = isinstance(default, list) and default and isinstance(default[0], float)
+    desc = ParameterDescriptor(description=description, dynamic_typing=bool(is_float or is_float_list))
+    try:
+        value = node.declare_parameter(name, default, desc).value
+    except InvalidParameterTypeException as exc:
+        raise ParameterError(f"parameter '{name}': expected {type(default).__name__}, got {exc}") from None
+    if is_float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(f"parameter '{name}' must be a number, got {value!r}")
+        return float(value)
+    if is_float_list:
+        try:
+            return [float(v) for v in value]
+        except (TypeError, ValueError):
+            raise ParameterError(f"parameter '{name}' must be a list of numbers, got {value!r}") from None
+    if isinstance(default, bool) and not isinstance(value, bool):
+        raise ParameterError(f"parameter '{name}' must be true or false, got {value!r}")
+    if isinstance(default, int) and not isinstance(default, bool) and (isinstance(value, bool) or not isinstance(value, int)):
+        raise ParameterError(f"parameter '{name}' must be an integer, got {value!r}")
+    return value
