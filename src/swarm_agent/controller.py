@@ -90,6 +90,7 @@ class Params:
     # planned methods
     goal: tuple = ()                  # (x, y) world-frame slot for GOTO_SLOT; empty = potential methods
     goal_tolerance: float = 0.004     # [m]
+    lane_radius: float = 0.0          # [m] radius round the CoM of the travel lane (0 = slot distance + 0.25 m)
     hold_then_refine: bool = False    # hybrid: after every robot holds its slot, refine
 
     @classmethod
@@ -405,33 +406,44 @@ class Controller:
 
     # ---- planned methods: go to a world-frame slot (positioning sensor) ----------------------------------------
     def _goto(self, s: Sensors, beacon, robots, rays, surface) -> tuple[float, float]:
+        """Reach the world-frame slot: out to a lane circle round the CoM beacon (clear of the payload and of the
+        robots already holding their slots), along it the short way, then straight in to the slot."""
         if s.pose is None:
             return 0.0, 0.0
         x, y, yaw = s.pose
         gx, gy = self.p.goal
-        dx, dy = gx - x, gy - y
-        dist = math.hypot(dx, dy)
+        dist = math.hypot(gx - x, gy - y)
         if dist < self.p.goal_tolerance:
             self._enter(HOLD, s.t)
             return 0.0, 0.0
-        to_goal = wrap(math.atan2(dy, dx) - yaw)
-        if beacon is not None and dist > 0.06:
-            # go round the payload: the goal's angle about the CoM beacon decides the way
+        tx, ty = gx, gy
+        if beacon is not None:
             bx = x + beacon.range * math.cos(yaw + beacon.bearing)
             by = y + beacon.range * math.sin(yaw + beacon.bearing)
-            around = wrap(math.atan2(gy - by, gx - bx) - math.atan2(y - by, x - bx))
-            if surface is not None and self.contact or (surface is not None and abs(around) > 0.3):
-                side = 1 if around > 0 else -1
-                if abs(around) > 0.05:
-                    if self._blocked(robots, self._tangent(surface, side)):
-                        return 0.0, 0.0
-                    return self._slide(side, self.p.approach_speed * min(1.0, abs(around) * 3 + 0.2), rays, surface)
-            if surface is None and abs(around) > 0.3:
-                return self._approach(beacon, robots)
-        speed = min(self.p.approach_speed, 0.5 * dist + 0.005)
-        if abs(to_goal) > 0.6:
-            return self._turn(to_goal)
-        return self._drive(to_goal, speed)
+            lane = self.p.lane_radius or math.hypot(gx - bx, gy - by) + 0.25
+            th_me = math.atan2(y - by, x - bx)
+            dth = wrap(math.atan2(gy - by, gx - bx) - th_me)
+            if abs(dth) > 0.12:
+                # a carrot on the lane, a little ahead round the circle (spiralling out if still inside it)
+                step = math.copysign(min(abs(dth), 0.35), dth)
+                r = lane if math.hypot(x - bx, y - by) > lane - 0.05 else \
+                    min(lane, math.hypot(x - bx, y - by) + 0.15)
+                tx, ty = bx + r * math.cos(th_me + step), by + r * math.sin(th_me + step)
+        heading = math.atan2(ty - y, tx - x)
+        hx, hy = math.cos(heading - yaw), math.sin(heading - yaw)
+        for r in robots:                       # keep clear of the others on the way
+            gap = r.range - 2 * footbot.RADIUS
+            if gap < 0.15 and abs(wrap(r.bearing - math.atan2(hy, hx))) < math.pi / 2 and dist > 0.05:
+                w = 1.5 * ((0.15 - gap) / 0.15) ** 2
+                slip = r.bearing - math.pi / 2 if wrap(r.bearing - math.atan2(hy, hx)) > 0 else r.bearing + math.pi / 2
+                hx += w * (0.5 * math.cos(r.bearing + math.pi) + math.cos(slip))
+                hy += w * (0.5 * math.sin(r.bearing + math.pi) + math.sin(slip))
+        err = math.atan2(hy, hx)
+        final = (tx, ty) == (gx, gy)
+        speed = min(self.p.approach_speed, 0.6 * dist + 0.004) if final else self.p.approach_speed
+        if abs(err) > 0.6:
+            return self._turn(err)
+        return self._drive(err, speed)
 
     def _hold(self, s: Sensors) -> tuple[float, float]:
         if s.pose is None:

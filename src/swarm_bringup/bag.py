@@ -25,32 +25,43 @@ class BagError(RuntimeError):
 
 
 def iter_messages(path, topics=None, decode=True):
-    """Yield (topic, schema name, log_time ns, publish_time ns, message or raw bytes) in file order.
+    """Yield (topic, schema name, log_time ns, publish_time ns, message or raw bytes) in log-time order.
 
-    A finished bag is read through its index; a bag whose writer was killed is streamed up to its last whole chunk."""
+    ``decode``: True decodes every yielded message, False none, or a set of topics to decode (others stay bytes).
+    A finished bag is read through its index; a bag whose writer was killed is streamed up to its last whole chunk.
+    Decoding uses mcap-ros2-support, one decoder per schema, built only for the topics decoded (it cannot parse
+    every schema: service event types, for one)."""
     path = Path(path)
     if not path.is_file():
         raise BagError(f"no bag at {path}")
-    factories = [DecoderFactory()] if decode else []
+    factory = DecoderFactory()
+    decoders = {}
+
+    def value(schema, channel, msg):
+        if decode is False or (decode is not True and channel.topic not in decode):
+            return msg.data
+        dec = decoders.get(channel.id)
+        if dec is None:
+            dec = decoders[channel.id] = factory.decoder_for(channel.message_encoding, schema)
+        return dec(msg.data)
+
     with open(path, "rb") as f:
         try:
-            reader = make_reader(f, decoder_factories=factories)
-            reader.get_summary()
+            reader = make_reader(f)
             if reader.get_summary() is None:
                 raise McapError("no summary")
-            it = reader.iter_decoded_messages(topics=topics, log_time_order=True) if decode else \
-                ((s, c, m, m.data) for s, c, m in reader.iter_messages(topics=topics, log_time_order=True))
-            for schema, channel, msg, value in it:
-                yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, value
+            it = reader.iter_messages(topics=topics, log_time_order=True)
+            for schema, channel, msg in it:
+                yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, \
+                    value(schema, channel, msg)
             return
         except (McapError, EOFError, ValueError, AssertionError):
             f.seek(0)
-        reader = NonSeekingReader(f, validate_crcs=False, decoder_factories=factories)
+        reader = NonSeekingReader(f, validate_crcs=False)
         try:
-            it = reader.iter_decoded_messages(topics=topics) if decode else \
-                ((s, c, m, m.data) for s, c, m in reader.iter_messages(topics=topics))
-            for schema, channel, msg, value in it:
-                yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, value
+            for schema, channel, msg in reader.iter_messages(topics=topics):
+                yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, \
+                    value(schema, channel, msg)
         except (McapError, EOFError, ValueError, AssertionError):
             return   # the truncated tail of a killed recording
 
@@ -85,7 +96,8 @@ class RunData:
 def load_run(path, keep_states=False) -> RunData:
     d = RunData()
     t, err, via, wall = [], [], [], []
-    for topic, _, log_t, pub_t, m in iter_messages(path):
+    wanted = {"/swarm/state", "/swarm/status", "/payload/polygon", "/payload/com"}
+    for topic, _, log_t, pub_t, m in iter_messages(path, decode=wanted):
         d.counts[topic] = d.counts.get(topic, 0) + 1
         if topic == "/swarm/state":
             st = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9

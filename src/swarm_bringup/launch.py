@@ -155,7 +155,10 @@ class Launcher:
         cli = node.create_client(PlanGrasp, "/plan_grasp")
         if not cli.wait_for_service(timeout_sec=self.o.startup_timeout):
             raise RuntimeError("the planner did not come up (no /plan_grasp)")
-        ring = payload.robot_ring(clearance=0.002, spacing=0.02)
+        # grasp candidates: where a robot's centre is when it touches the payload, 128 of them as in the reference
+        # code's discretization (finer steps would leave OddRuGS's random walk too short to spread in 1000 steps)
+        full = payload.robot_ring(clearance=0.002, spacing=0.005)
+        ring = full[np.round(np.linspace(0, len(full), 128, endpoint=False)).astype(int)]
         req = PlanGrasp.Request(vertices=[Point(x=float(x), y=float(y)) for x, y in ring],
                                 com=Point(x=float(payload.com[0]), y=float(payload.com[1])),
                                 num_robots=self.o.robots, algorithm=self.o.planner_algorithm, seed=self.o.seed,
@@ -177,7 +180,7 @@ class Launcher:
     # ---- the run ----------------------------------------------------------------------------------------------
     def run(self) -> int:
         o = self.o
-        payload = load_payload_file(o.payload) if o.payload else preset(o.shape)
+        payload = self.payload = load_payload_file(o.payload) if o.payload else preset(o.shape)
         from swarm_sim.placement import initial_poses
         poses = initial_poses(payload, o.robots, o.placement, o.seed)
         planned = o.method in ("oddrugs", "hybrid")
@@ -208,10 +211,14 @@ class Launcher:
         o = self.o
         common = {"swarm_size": o.robots, "refine": o.method == "potential-refine",
                   "hold_then_refine": o.method == "hybrid"}
+        if goals is not None:
+            # the planned methods' travel lane: a circle round the CoM that clears the payload and the held slots
+            common["lane_radius"] = float(np.hypot(*(self.payload.vertices - self.payload.com).T).max()
+                                          + footbot.RADIUS * 3 + 0.05)
         yaml_lines = ["/**:", "  ros__parameters:"] + [f"    {k}: {json.dumps(v)}" for k, v in common.items()]
         if goals is not None:
             for n, g in zip(self.names, goals):
-                yaml_lines += [f"/{n}/agent:", "  ros__parameters:", f"    goal: [{g[0]!r}, {g[1]!r}]"]
+                yaml_lines += [f"/{n}/agent:", "  ros__parameters:", f"    goal: [{float(g[0])!r}, {float(g[1])!r}]"]
         self.logs.mkdir(parents=True, exist_ok=True)
         pfile = self.logs / "agents.yaml"
         pfile.write_text("\n".join(yaml_lines) + "\n")
