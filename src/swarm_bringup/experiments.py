@@ -30,7 +30,9 @@ COLUMNS = ["method", "shape", "robots", "seed", "time_to_viable_s", "viable_afte
            "time_to_1cm_s", "settled_1cm_s", "load_share_spread", "payload_drift_m", "final_viable", "failed_robots",
            "real_time_factor", "bag"]
 # the deterministic columns: what the same seed must reproduce exactly
-TABLE = [("time_to_viable_s", "time to viable [s]", 1), ("final_com_error_m", "final CoM error [cm]", 100),
+TABLE = [("time_to_viable_s", "time to viable [s]", 1),
+         ("viable_after_dispersion_s", "viable after dispersion starts [s]", 1),
+         ("final_com_error_m", "final CoM error [cm]", 100),
          ("settled_1cm_s", "within 1 cm from [s]", 1), ("load_share_spread", "load-share spread", 1),
          ("payload_drift_m", "payload drift [mm]", 1000)]
 
@@ -76,9 +78,12 @@ def _fmt(values, scale):
     med = statistics.median(vals) * scale
     missing = len(values) - len(vals)
     extra = f" ({missing} never)" if missing else ""
+
+    def g(x):
+        return "0" if abs(x) < 5e-4 else f"{x:.3g}"
     if len(vals) == 1:
-        return f"{med:.3g}{extra}"
-    return f"{med:.3g} [{min(vals) * scale:.3g}-{max(vals) * scale:.3g}]{extra}"
+        return f"{g(med)}{extra}"
+    return f"{g(med)} [{g(min(vals) * scale)}-{g(max(vals) * scale)}]{extra}"
 
 
 def write_table(rows, path: Path, seeds: int):

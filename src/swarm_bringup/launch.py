@@ -211,6 +211,9 @@ class Launcher:
         o = self.o
         common = {"swarm_size": o.robots, "refine": o.method == "potential-refine",
                   "hold_then_refine": o.method == "hybrid"}
+        if o.method == "potential-refine":
+            # one dispersion, then the refinement: the paper's wall-follow loops would leave it no time in 60 s
+            common["loops"] = 0
         if goals is not None:
             # the planned methods' travel lane: a circle round the CoM that clears the payload and the held slots
             common["lane_radius"] = float(np.hypot(*(self.payload.vertices - self.payload.com).T).max()
