@@ -55,7 +55,7 @@ experiments-quick: install
 	$(VENV)/bin/swarm-experiments --quick
 
 experiments: install
-	$(VENV)/bin/swarm-experiments
+	$(VENV)/bin/swarm-experiments --jobs 2
 
 clean:
 	rm -rf build .pytest_cache .hypothesis $(MSGS)/build

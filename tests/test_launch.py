@@ -201,3 +201,50 @@ def test_bad_arguments_are_clear_errors(tmp_path):
         out = subprocess.run([sys.executable, "-m", "swarm_bringup.launch", *args], capture_output=True, text=True,
                              timeout=60)
         assert out.returncode == 2 and reason in out.stderr and "Traceback" not in out.stderr
+
+
+def test_several_agents_in_one_process_with_a_params_file(tmp_path):
+    """The way past ~50 robots: agent nodes sharing a process; parameters for all nodes from one YAML file."""
+    params = tmp_path / "p.yaml"
+    params.write_text("swarm_sim:\n  ros__parameters:\n    rab_range: 2.5\n"
+                      "/**:\n  ros__parameters:\n    disperse_max_speed: 0.08\n")
+    domain = fresh_domain()
+    bag = tmp_path / "shared.mcap"
+    proc = launch(domain, "--shape", "square", "-n", "4", "--duration", "20", "--agents-per-process", "4",
+                  "--params", str(params), "--record", str(bag), "--quiet")
+    out, _ = proc.communicate(timeout=240)
+    assert proc.returncode in (0, 1), out
+    logs = sorted(p.name for p in Path(str(bag.with_suffix("")) + ".logs").glob("agent*.log"))
+    assert logs == ["agent-fb0-fb1-fb2-fb3.log"]              # one process ran all four
+    s = json.loads((tmp_path / "shared.summary.json").read_text())
+    assert s["robots"] == 4 and not s["failed_robots"]
+    assert s["message_counts"]["/fb3/cmd_vel"] >= 200          # every agent answered every tick
+    assert leftovers(domain) == []
+
+
+def test_a_crashed_agent_does_not_stop_the_run(tmp_path):
+    domain = fresh_domain()
+    bag = tmp_path / "crash.mcap"
+    proc = launch(domain, "--shape", "circle", "-n", "3", "--duration", "120", "--record", str(bag), "--quiet")
+    victim = None
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and victim is None:
+        time.sleep(0.2)
+        if bag.exists() and bag.stat().st_size > 50_000:          # the run is under way
+            for p in Path("/proc").iterdir():
+                try:
+                    cmd = (p / "cmdline").read_bytes().replace(b"\0", b" ").decode()
+                    env = (p / "environ").read_bytes()
+                except OSError:
+                    continue
+                if "swarm_agent.node" in cmd and "__ns:=/fb1" in cmd and f"ROS_DOMAIN_ID={domain}".encode() in env:
+                    victim = int(p.name)
+    assert victim, "agent fb1 not found"
+    os.kill(victim, signal.SIGKILL)
+    out, _ = proc.communicate(timeout=300)
+    assert proc.returncode in (0, 1), out
+    assert "agent-fb1 died" in out
+    s = json.loads((tmp_path / "crash.summary.json").read_text())
+    assert s["failed_robots"] == ["fb1"]
+    assert s["duration_s"] == pytest.approx(120.0)               # the run went on to its end
+    assert leftovers(domain) == []

@@ -61,9 +61,32 @@ def test_agent_that_never_appears_is_failed_and_the_run_goes_on():
     ("payload_file:=/nonexistent.yaml", "cannot read payload file"),
     ("placement:=spiral", "unknown placement"),
     ("mode:=turbo", "mode must be lockstep or realtime"),
+    ("executor:=fast", "executor must be events or single"),
+    ("duration:=soon", "must be a number"),
 ])
 def test_bad_parameters_are_clear_errors(param, reason):
     out = subprocess.run([sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", param],
                          env=env_for(fresh_domain()), capture_output=True, text=True, timeout=60)
     assert out.returncode == 2
     assert reason in out.stderr and "Traceback" not in out.stderr
+
+
+def test_realtime_mode_paces_on_the_wall_clock(tmp_path):
+    """realtime: ticks follow the wall clock at rate_factor, using the latest command (no barrier)."""
+    domain = fresh_domain()
+    report = tmp_path / "report.json"
+    agent = subprocess.Popen([sys.executable, FAKE, "fb0"], env=env_for(domain), stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+    try:
+        sim = subprocess.run(
+            [sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", "num_robots:=1", "-p", "mode:=realtime",
+             "-p", "rate_factor:=2.0", "-p", "duration:=3.0", "-p", f"report_file:={report}"],
+            env=env_for(domain), capture_output=True, text=True, timeout=120)
+    finally:
+        stop(agent)
+    assert sim.returncode == 0, sim.stdout + sim.stderr
+    import json
+    r = json.loads(report.read_text())
+    assert r["ticks"] == 30
+    # 3 simulated seconds at 2x take at least 1.5 s of wall time (a lower bound: a busy machine only adds to it)
+    assert r["wall_time_s"] >= 1.5 * 0.95

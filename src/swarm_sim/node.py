@@ -22,7 +22,7 @@ from sensor_msgs.msg import LaserScan
 from swarm_msgs.msg import RabData, RabReading, RangeAndBearing, SwarmState
 
 from swarm_core import footbot
-from swarm_core.payload import PayloadError, load_payload_file, preset
+from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset
 from swarm_util import LATCHED, RELIABLE, ParameterError, declare, fail, make_executor, run_nodes, tick_of, to_time_msg
 
 from .lockstep import Barrier
@@ -75,7 +75,6 @@ class SimNode(Node):
         com = None if len(com) < 2 or any(math.isnan(c) for c in com) else com[:2]
         payload = load_payload_file(g("payload_file")) if g("payload_file") else preset(g("payload_shape"), com)
         if com is not None and g("payload_file"):
-            from swarm_core.payload import make_payload
             payload = make_payload(payload.vertices, com, payload.name)
         if g("tick_rate") <= 0:
             raise ValueError("tick_rate must be positive")
@@ -92,6 +91,10 @@ class SimNode(Node):
         self.resend_period = g("resend_period")
         self.rate_factor = g("rate_factor")
         self.executor_kind = g("executor")
+        if self.executor_kind not in ("events", "single"):
+            raise ValueError(f"executor must be events or single, got {self.executor_kind!r}")
+        if self.rate_factor <= 0:
+            raise ValueError(f"rate_factor must be positive, got {self.rate_factor}")
         self.publish_odom = g("publish_odom")
         self.min_subscribers = g("min_subscribers")
         self.state_subscribers = g("state_subscribers")
