@@ -15,6 +15,7 @@ swarm_sim:
     duration: 0.0               # simulated seconds; 0 = until stopped
     agent_timeout: 5.0          # wall seconds an agent may stay silent before it is marked failed
     startup_timeout: 60.0       # wall seconds for agents to appear
+    startup_grace: 1.0          # wall seconds after every reader is matched, before tick 0
     executor: events            # events | single
     max_wheel_speed: 0.3        # [m/s]
     proximity_noise: 0.0        # uniform noise amplitude on proximity readings

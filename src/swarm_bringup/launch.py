@@ -193,7 +193,9 @@ class Launcher:
         import rclpy
         # the launcher's own node (progress, planning client) joins the run's graph, not the shell's
         os.environ.update({k: self.env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
-        rclpy.init(domain_id=self.domain)
+        from rclpy.signals import SignalHandlerOptions
+        # the launcher handles SIGINT/SIGTERM itself (stop the children in order, finalize the bag)
+        rclpy.init(domain_id=self.domain, signal_handler_options=SignalHandlerOptions.NO)
         node = rclpy.create_node("swarm_launch")
         try:
             goals = None
@@ -245,16 +247,20 @@ class Launcher:
                 "-p", f"publish_odom:={'true' if planned else 'false'}",
                 "-p", f"min_subscribers:={2 if self.bag else 1}",
                 "-p", f"state_subscribers:={1 + (1 if self.bag else 0) + max(0, o.wait_subscribers)}"]
+        if self.bag:
+            args += ["-p", "wait_for_readers:=[recorder]"]
         args += ["-p", f"payload_file:={o.payload}"] if o.payload else ["-p", f"payload_shape:={o.shape}"]
         self.sim = self.spawn("sim", args)
 
     def monitor(self, node) -> int:
+        import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from swarm_msgs.msg import AgentStatus, SwarmState
         from swarm_util import RELIABLE
         live = Live(wall0=time.monotonic())
 
         def on_state(m):
+            self.last_state = m
             live.t = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
             if live.t0 is None:
                 live.t0, live.wall0 = live.t, time.monotonic()
@@ -270,7 +276,10 @@ class Launcher:
         reported = set()
         code = 0
         while True:
-            ex.spin_once(timeout_sec=0.1)
+            try:
+                ex.spin_once(timeout_sec=0.1)
+            except rclpy.executors.ExternalShutdownException:
+                self.stop_signal = self.stop_signal or signal.SIGINT
             if self.stop_signal:
                 code = 130 if self.stop_signal == signal.SIGINT else 143
                 print(f"\n{signal.Signals(self.stop_signal).name}: stopping the run")
@@ -310,6 +319,16 @@ class Launcher:
         self.stop_children([c.name for c in self.children if c.name != "recorder"])
         time.sleep(0.3)
         self.stop_children(["recorder"], timeout=15.0)
+        last = getattr(self, "last_state", None)
+        if not self.bag and last is not None:
+            shares = ", ".join(f"{r} {v:.3f}" for r, v, c in zip(last.robots, last.load_shares, last.contact) if c)
+            err = "-" if math.isnan(last.com_error) else f"{last.com_error * 100:.2f} cm"
+            failed = [r for r, f in zip(last.robots, last.failed) if f]
+            print(f"summary (live, not recorded): t {last.header.stamp.sec + last.header.stamp.nanosec * 1e-9:.1f} s, "
+                  f"final CoM error {err}, viable {last.viable}; load shares {shares or '-'}"
+                  + (f"; failed {', '.join(failed)}" if failed else ""))
+            if code == 0 and not last.viable:
+                code = 1
         if self.bag and self.bag.exists():
             from .bag import BagError, format_summary, summary
             try:

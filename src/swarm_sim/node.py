@@ -60,7 +60,10 @@ class SimNode(Node):
         p("min_subscribers", 1)           # before tick 0, wait for this many readers of each robot's topics
         #                                   (2 = its agent and a recorder, so that a bag misses nothing)
         p("state_subscribers", 0)         # before tick 0, wait for this many readers of /swarm/state and /clock
+        p("wait_for_readers", [""])       # before tick 0, wait until these nodes (e.g. recorder) read every sim topic
         p("report_file", "")              # write a JSON report of the run's speed here at the end
+        p("startup_grace", 1.0)           # wall seconds between "all readers matched" and tick 0: a match is
+        #                                   reported before the reader side is ready, and early messages get lost
         for k, v in WORLD_FIELDS.items():
             p(k, v)
         g = self.params.__getitem__
@@ -98,7 +101,9 @@ class SimNode(Node):
         self.publish_odom = g("publish_odom")
         self.min_subscribers = g("min_subscribers")
         self.state_subscribers = g("state_subscribers")
+        self.wait_for_readers = [n for n in g("wait_for_readers") if n]
         self.report_file = g("report_file")
+        self.startup_grace = g("startup_grace")
         self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
         self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"))
         self._future: Future | None = None
@@ -233,14 +238,28 @@ class SimNode(Node):
         short = [f"{t} has {c} of {need[t]} readers" for t, c in counts.items() if c < need[t]]
         return "; ".join(short)
 
+    def _readers_missing(self) -> list:
+        """(topic, node) pairs of ``wait_for_readers`` not yet subscribed to a topic this node publishes."""
+        if not self.wait_for_readers:
+            return []
+        topics = ["/clock", "/swarm/state", "/payload/polygon", "/payload/com"]
+        topics += [t for n in self.names for t in (f"/{n}/proximity", f"/{n}/rab")]
+        out = []
+        for t in topics:
+            readers = {i.node_name for i in self.get_subscriptions_info_by_topic(t)}
+            out += [(t, r) for r in self.wait_for_readers if r not in readers]
+        return out
+
     def _wait_for_agents(self, executor):
         end = time.monotonic() + self.barrier.startup_timeout
         missing = {}
         while rclpy.ok() and time.monotonic() < end:
             missing = {n: m for n in self.names if (m := self._missing(n))}
             state_ok = (self.state_pub.get_subscription_count() >= self.state_subscribers
-                        and self.clock_pub.get_subscription_count() >= min(self.state_subscribers, 1))
+                        and self.clock_pub.get_subscription_count() >= min(self.state_subscribers, 1)
+                        and not self._readers_missing())
             if not missing and state_ok:
+                executor.spin_until_future_complete(Future(), timeout_sec=max(0.0, self.startup_grace))
                 return
             executor.spin_until_future_complete(Future(), timeout_sec=0.05)
         for n, why in missing.items():
