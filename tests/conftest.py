@@ -11,7 +11,7 @@ import pytest
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.pop("ROS_LOCALHOST_ONLY", None)
 # A domain id from this process id: parallel runs on one machine get different ids (0-101 are valid);
-# tests that start a graph of their own take further ids from helpers.domain_ids().
+# tests that start a graph of their own take further ids from helpers.fresh_domain().
 os.environ["ROS_DOMAIN_ID"] = str(os.getpid() % 90)
 os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
 os.environ["PYTHONUNBUFFERED"] = "1"

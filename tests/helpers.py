@@ -2,8 +2,6 @@
 import itertools
 import os
 import subprocess
-import sys
-import time
 
 _next = itertools.count(1)
 
@@ -21,11 +19,6 @@ def env_for(domain: str | None = None) -> dict:
     return env
 
 
-def spawn(args, domain=None, **kw) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, *args] if args[0].endswith(".py") or args[0] == "-c" or args[0] == "-m" else args,
-                            env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
-
-
 def stop(proc: subprocess.Popen, timeout=10.0) -> str:
     """SIGINT, then SIGKILL if needed; return what the process printed."""
     if proc.poll() is None:
@@ -38,10 +31,3 @@ def stop(proc: subprocess.Popen, timeout=10.0) -> str:
     return proc.stdout.read() if proc.stdout else ""
 
 
-def wait_until(pred, timeout, period=0.02):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return True
-        time.sleep(period)
-    return bool(pred())

@@ -16,7 +16,7 @@ from rclpy.qos import qos_profile_system_default
 from rclpy.service_introspection import ServiceIntrospectionState
 from swarm_msgs.srv import PlanGrasp
 
-from swarm_util import run_nodes
+from swarm_ros_util import run_nodes
 
 from .plan import plan
 

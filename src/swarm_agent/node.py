@@ -23,7 +23,7 @@ from sensor_msgs.msg import LaserScan
 from swarm_msgs.msg import AgentStatus, RabData, RangeAndBearing
 
 from swarm_core import footbot
-from swarm_util import RELIABLE, ParameterError, declare, fail, from_time_msg, make_executor, run_nodes
+from swarm_ros_util import RELIABLE, ParameterError, declare, fail, from_time_msg, make_executor, run_nodes
 
 from .controller import FAILED, STATE_NAMES, Controller, Params, Reading, Sensors
 

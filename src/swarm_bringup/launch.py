@@ -187,8 +187,8 @@ class Launcher:
         meta = json.dumps({k: v for k, v in vars(o).items()})
         if self.bag:
             self.bag.parent.mkdir(parents=True, exist_ok=True)
-            self.recorder = self.spawn("recorder", ["swarm_bringup.recorder", str(self.bag), "--ros-args", "-p",
-                                                    f"metadata:={json.dumps(meta)}"])
+            self.spawn("recorder", ["swarm_bringup.recorder", str(self.bag), "--ros-args", "-p",
+                                    f"metadata:={json.dumps(meta)}"])
         print(f"run folder {self.run_dir} (ROS_DOMAIN_ID={self.domain}, {o.discovery.lower()} discovery)")
         import rclpy
         # the launcher's own node (progress, planning client) joins the run's graph, not the shell's
@@ -256,7 +256,7 @@ class Launcher:
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from swarm_msgs.msg import AgentStatus, SwarmState
-        from swarm_util import RELIABLE
+        from swarm_ros_util import RELIABLE
         live = Live(wall0=time.monotonic())
 
         def on_state(m):

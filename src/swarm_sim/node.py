@@ -23,7 +23,7 @@ from swarm_msgs.msg import RabData, RabReading, RangeAndBearing, SwarmState
 
 from swarm_core import footbot
 from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset
-from swarm_util import LATCHED, RELIABLE, ParameterError, declare, fail, make_executor, run_nodes, tick_of, to_time_msg
+from swarm_ros_util import LATCHED, RELIABLE, ParameterError, declare, fail, make_executor, run_nodes, tick_of, to_time_msg
 
 from .lockstep import Barrier
 from .placement import initial_poses
