@@ -11,8 +11,10 @@ from swarm_core.units import s_to_stamp, stamp_to_s
 # static data (payload outline, CoM): late joiners get the last message
 LATCHED = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# lockstep traffic: every message matters
-RELIABLE = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+# lockstep traffic: every message matters. A reliable KEEP_LAST writer drops a sample for a reader that has not
+# acknowledged it once `depth` newer ones exist: 200 ticks of history let a reader (the recorder, a monitor) lag
+# by a second or two on a busy machine without losing anything.
+RELIABLE = QoSProfile(depth=200, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
 
 
