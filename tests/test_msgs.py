@@ -116,15 +116,13 @@ def test_service_across_processes(ros_context):
     try:
         ctx.init(domain_id=int(domain))
         node = rclpy.create_node("client", context=ctx)
+        from swarm_ros_util import call_service
         cli = node.create_client(PlanGrasp, "/plan_grasp")
-        assert cli.wait_for_service(timeout_sec=30), "service never appeared"
         req = PlanGrasp.Request(vertices=[Point(x=1.0), Point(y=1.0), Point(x=-1.0), Point(y=-1.0)], num_robots=3)
-        fut = cli.call_async(req)
         ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
         ex.add_node(node)
-        ex.spin_until_future_complete(fut, timeout_sec=30)
-        res = fut.result()
-        assert res is not None and res.success
+        res, why = call_service(cli, req, ex, timeout=30, wait=30)
+        assert res is not None and res.success, why
         assert res.message == "4 vertices, 3 robots" and list(res.indices) == [0, 1, 2]
         ex.shutdown()
         node.destroy_node()

@@ -52,7 +52,10 @@ def test_bad_requests_answered_and_node_keeps_serving(planner, ros_context):
     ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
     cli = node.create_client(PlanGrasp, "/plan_grasp")
-    assert cli.wait_for_service(timeout_sec=30)
+    from swarm_ros_util import call_service
+    first, why = call_service(cli, PlanGrasp.Request(vertices=[Point(x=0.0), Point(x=1.0), Point(y=1.0)], num_robots=1),
+                              ex, timeout=30, wait=30)
+    assert first is not None, why                            # discovery done both ways: plain calls from here on
 
     def call(**kw):
         req = PlanGrasp.Request()

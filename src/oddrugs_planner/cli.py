@@ -72,6 +72,9 @@ def call(request, wait: float, spawn: bool):
     node = rclpy.create_node("swarm_plan_client")
     child = None
     try:
+        from swarm_ros_util import call_service
+        executor = rclpy.executors.SingleThreadedExecutor()
+        executor.add_node(node)
         cli = node.create_client(PlanGrasp, "/plan_grasp")
         if not cli.wait_for_service(timeout_sec=wait):
             if not spawn:
@@ -80,14 +83,12 @@ def call(request, wait: float, spawn: bool):
                               "(or pass --spawn to start one for this call).")
             child = subprocess.Popen([sys.executable, "-m", "oddrugs_planner.node"], stdout=subprocess.DEVNULL,
                                      stderr=subprocess.DEVNULL)
-            if not cli.wait_for_service(timeout_sec=30.0):
-                return None, "the planner started with --spawn did not come up within 30 s"
-        fut = cli.call_async(request)
         limit = (request.time_limit or 30.0) + 30.0
-        rclpy.spin_until_future_complete(node, fut, timeout_sec=limit)
-        if not fut.done():
-            return None, f"the planner did not answer within {limit:.0f} s"
-        return fut.result(), ""
+        res, why = call_service(cli, request, executor, timeout=limit, wait=30.0)
+        if res is None:
+            return None, ("the planner started with --spawn did not come up within 30 s" if why == "unavailable"
+                          else f"the planner did not answer: {why}")
+        return res, ""
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

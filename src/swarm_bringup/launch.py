@@ -150,11 +150,10 @@ class Launcher:
     def plan_slots(self, node, payload, poses):
         from geometry_msgs.msg import Point
         from scipy.optimize import linear_sum_assignment
+        from rclpy.executors import SingleThreadedExecutor
         from swarm_msgs.srv import PlanGrasp
-        import rclpy
+        from swarm_ros_util import call_service
         cli = node.create_client(PlanGrasp, "/plan_grasp")
-        if not cli.wait_for_service(timeout_sec=self.o.startup_timeout):
-            raise RuntimeError("the planner did not come up (no /plan_grasp)")
         # grasp candidates: where a robot's centre is when it touches the payload, 128 of them as in the reference
         # code's discretization (finer steps would leave OddRuGS's random walk too short to spread in 1000 steps)
         full = payload.robot_ring(clearance=0.002, spacing=0.005)
@@ -163,11 +162,13 @@ class Launcher:
                                 com=Point(x=float(payload.com[0]), y=float(payload.com[1])),
                                 num_robots=self.o.robots, algorithm=self.o.planner_algorithm, seed=self.o.seed,
                                 min_spacing=2 * footbot.RADIUS + 0.01, time_limit=10.0)
-        fut = cli.call_async(req)
-        rclpy.spin_until_future_complete(node, fut, timeout_sec=60.0)
-        res = fut.result() if fut.done() else None
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        res, why = call_service(cli, req, executor, timeout=60.0, wait=self.o.startup_timeout)
+        executor.remove_node(node)
         if res is None or not res.success:
-            raise RuntimeError(f"planning failed: {res.message if res else 'no answer within 60 s'}")
+            raise RuntimeError("the planner did not come up (no /plan_grasp)" if why == "unavailable" else
+                               f"planning failed: {res.message if res else why}")
         slots = np.array([[p.x, p.y] for p in res.positions])
         cost = np.hypot(*(poses[:, None, :2] - slots[None, :, :]).transpose(2, 0, 1))
         rows, cols = linear_sum_assignment(cost)

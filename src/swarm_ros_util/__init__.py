@@ -115,3 +115,22 @@ def declare(node, name: str, default, description: str = ""):
     if isinstance(default, int) and not isinstance(default, bool) and (isinstance(value, bool) or not isinstance(value, int)):
         raise ParameterError(f"parameter '{name}' must be an integer, got {value!r}")
     return value
+
+
+def call_service(client, request, executor, timeout: float, wait: float = 5.0, grace: float = 0.5):
+    """Call a service and wait for the answer; returns (response or None, reason).
+
+    ``wait_for_service`` can report a server before that server has matched this client's response reader, and the
+    first answer is then lost: so after discovery it waits ``grace`` seconds, and if no answer came within half the
+    timeout it sends the request once more."""
+    from rclpy.task import Future
+    if not client.wait_for_service(timeout_sec=wait):
+        return None, "unavailable"
+    executor.spin_until_future_complete(Future(), timeout_sec=grace)
+    for attempt, limit in enumerate((timeout / 2, timeout / 2)):
+        fut = client.call_async(request)
+        executor.spin_until_future_complete(fut, timeout_sec=limit)
+        if fut.done() and fut.result() is not None:
+            return fut.result(), ""
+        client.remove_pending_request(fut)
+    return None, f"no answer within {timeout:.0f} s"
