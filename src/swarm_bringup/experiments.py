@@ -63,14 +63,6 @@ def row_from_bag(method, shape, n, seed, bag: Path) -> dict:
     return row
 
 
-def finished(bag: Path) -> bool:
-    try:
-        summary(bag)
-        return True
-    except (BagError, OSError, ValueError):
-        return False
-
-
 def _fmt(values, scale):
     vals = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
     if not vals:
@@ -231,10 +223,13 @@ def main(argv=None) -> int:
     rows, pending = [], []
     for t in todo:
         bag = bags / f"{run_name(*t)}.mcap"
-        if o.resume and bag.exists() and finished(bag):
-            rows.append(row_from_bag(*t, bag))
-        else:
-            pending.append(t)
+        if o.resume and bag.exists():
+            try:
+                rows.append(row_from_bag(*t, bag))     # a complete bag: reuse it
+                continue
+            except (BagError, OSError, ValueError):
+                pass                                   # unreadable or unfinished: run it again
+        pending.append(t)
     from tqdm import tqdm
     errors = []
     base = 20 + os.getpid() % 30

@@ -6,6 +6,7 @@ import math
 import numpy as np
 
 from swarm_core import footbot, support
+from swarm_core.units import stamp_to_s
 
 
 def _plt():
@@ -41,7 +42,7 @@ def draw_configuration(ax, d, state, title=""):
         ax.plot(*support.support_centroid(xy[contact]), "+", color="tab:green", ms=12, mew=2, label="support centroid")
     ax.plot(state.com.x, state.com.y, "x", color="tab:red", ms=10, mew=2, label="CoM")
     ax.set_aspect("equal")
-    ax.set_title(title or f"t = {state.header.stamp.sec + state.header.stamp.nanosec * 1e-9:.1f} s, "
+    ax.set_title(title or f"t = {stamp_to_s(state.header.stamp.sec, state.header.stamp.nanosec):.1f} s, "
                           f"CoM error {state.com_error * 100:.2f} cm")
 
 
@@ -83,7 +84,7 @@ def animate_run(d, path, every=0.5, fps=10):
     states = d.states
     if not states:
         raise ValueError("no states to animate")
-    times = np.array([s.header.stamp.sec + s.header.stamp.nanosec * 1e-9 for s in states])
+    times = np.array([stamp_to_s(s.header.stamp.sec, s.header.stamp.nanosec) for s in states])
     picks = [int(np.searchsorted(times, t)) for t in np.arange(times[0], times[-1] + 1e-9, every)]
     xy = np.array([[p.x, p.y] for s in states for p in s.poses])
     lo, hi = xy.min(axis=0) - 0.2, xy.max(axis=0) + 0.2

@@ -257,12 +257,12 @@ class Launcher:
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from swarm_msgs.msg import AgentStatus, SwarmState
-        from swarm_ros_util import RELIABLE
+        from swarm_ros_util import RELIABLE, from_time_msg
         live = Live(wall0=time.monotonic())
 
         def on_state(m):
             self.last_state = m
-            live.t = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+            live.t = from_time_msg(m.header.stamp)
             if live.t0 is None:
                 live.t0, live.wall0 = live.t, time.monotonic()
             live.com_error, live.viable, live.ticks = m.com_error, m.viable, m.tick
@@ -322,10 +322,11 @@ class Launcher:
         self.stop_children(["recorder"], timeout=15.0)
         last = getattr(self, "last_state", None)
         if not self.bag and last is not None:
+            from swarm_ros_util import from_time_msg
             shares = ", ".join(f"{r} {v:.3f}" for r, v, c in zip(last.robots, last.load_shares, last.contact) if c)
             err = "-" if math.isnan(last.com_error) else f"{last.com_error * 100:.2f} cm"
             failed = [r for r, f in zip(last.robots, last.failed) if f]
-            print(f"summary (live, not recorded): t {last.header.stamp.sec + last.header.stamp.nanosec * 1e-9:.1f} s, "
+            print(f"summary (live, not recorded): t {from_time_msg(last.header.stamp):.1f} s, "
                   f"final CoM error {err}, viable {last.viable}; load shares {shares or '-'}"
                   + (f"; failed {', '.join(failed)}" if failed else ""))
             if code == 0 and not last.viable:
