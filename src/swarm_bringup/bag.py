@@ -7,6 +7,7 @@ simulator with :mod:`swarm_core.support` and are read back, not recomputed.
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -16,6 +17,7 @@ from mcap.reader import NonSeekingReader, make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from swarm_core import support
+from swarm_core.units import stamp_to_s
 
 DISPERSE_STATE = 3
 
@@ -28,7 +30,8 @@ def iter_messages(path, topics=None, decode=True):
     """Yield (topic, schema name, log_time ns, publish_time ns, message or raw bytes) in log-time order.
 
     ``decode``: True decodes every yielded message, False none, or a set of topics to decode (others stay bytes).
-    A finished bag is read through its index; a bag whose writer was killed is streamed up to its last whole chunk.
+    A finished bag is read through its index, in log-time order; a bag whose writer was killed is streamed in file
+    order up to its last whole chunk.
     Decoding uses mcap-ros2-support, one decoder per schema, built only for the topics decoded (it cannot parse
     every schema: service event types, for one)."""
     path = Path(path)
@@ -47,22 +50,20 @@ def iter_messages(path, topics=None, decode=True):
 
     with open(path, "rb") as f:
         try:
-            reader = make_reader(f)
-            if reader.get_summary() is None:
-                raise McapError("no summary")
-            it = reader.iter_messages(topics=topics, log_time_order=True)
-            for schema, channel, msg in it:
-                yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, \
-                    value(schema, channel, msg)
-            return
+            indexed = make_reader(f).get_summary() is not None
         except (McapError, EOFError, ValueError, AssertionError):
-            f.seek(0)
-        reader = NonSeekingReader(f, validate_crcs=False)
+            indexed = False
+        f.seek(0)
+        if indexed:
+            records = make_reader(f).iter_messages(topics=topics, log_time_order=True)
+        else:
+            # file order: sorting would read to the end first, and a damaged tail would lose everything
+            records = NonSeekingReader(f, validate_crcs=False).iter_messages(topics=topics, log_time_order=False)
         try:
-            for schema, channel, msg in reader.iter_messages(topics=topics):
+            for schema, channel, msg in records:
                 yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, \
                     value(schema, channel, msg)
-        except (McapError, EOFError, ValueError, AssertionError):
+        except (McapError, EOFError, ValueError, AssertionError, struct.error):
             return   # the truncated tail of a killed recording
 
 
@@ -82,43 +83,35 @@ class RunData:
     com_error: np.ndarray = field(default_factory=lambda: np.zeros(0))
     viable: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
     wall: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    robots: list = field(default_factory=list)
     final: object = None          # the last SwarmState
     first: object = None          # the first SwarmState
     states: list = field(default_factory=list)   # every SwarmState (for animations)
     polygon: np.ndarray | None = None            # payload outline, payload frame
-    com_local: np.ndarray | None = None
     disperse_t: float = float("nan")
     counts: dict = field(default_factory=dict)
-    status_last: dict = field(default_factory=dict)
 
 
 def load_run(path, keep_states=False) -> RunData:
     d = RunData()
     t, err, via, wall = [], [], [], []
-    wanted = {"/swarm/state", "/swarm/status", "/payload/polygon", "/payload/com"}
+    wanted = {"/swarm/state", "/swarm/status", "/payload/polygon"}
     for topic, _, log_t, pub_t, m in iter_messages(path, decode=wanted):
         d.counts[topic] = d.counts.get(topic, 0) + 1
         if topic == "/swarm/state":
-            st = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
-            t.append(st)
+            t.append(stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec))
             err.append(m.com_error)
             via.append(bool(m.viable))
             wall.append(pub_t * 1e-9)
             if d.first is None:
                 d.first = m
-                d.robots = list(m.robots)
             d.final = m
             if keep_states:
                 d.states.append(m)
         elif topic == "/swarm/status":
             if m.state == DISPERSE_STATE and not math.isfinite(d.disperse_t):
-                d.disperse_t = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
-            d.status_last[m.robot] = m
+                d.disperse_t = stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec)
         elif topic == "/payload/polygon":
             d.polygon = np.array([[p.x, p.y] for p in m.polygon.points])
-        elif topic == "/payload/com":
-            d.com_local = np.array([m.point.x, m.point.y])
     order = np.argsort(t, kind="stable")
     d.t, d.com_error, d.viable, d.wall = (np.asarray(x)[order] for x in (t, err, via, wall))
     d.viable = d.viable.astype(bool)
