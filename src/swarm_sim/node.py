@@ -306,8 +306,21 @@ class SimNode(Node):
         self._report()
         return 0
 
+    def _flush(self, timeout: float = 2.0):
+        """Wait until the readers have acknowledged the last tick's messages: a reliable sample still in flight is
+        lost when its writer's process exits, and the bag would miss the end of the run."""
+        from rclpy.duration import Duration
+        pubs = [self.clock_pub, self.state_pub, *self.prox_pub.values(), *self.rab_pub.values()]
+        end = time.monotonic() + timeout
+        for pub in pubs:
+            left = end - time.monotonic()
+            if left <= 0 or not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
+                self.get_logger().warning("some readers did not acknowledge the last tick's messages in time")
+                return
+
     def _report(self):
         wall = time.monotonic() - getattr(self, "wall0", time.monotonic())
+        self._flush()
         rtf = self.world.t / wall if wall > 0 else float("nan")
         self.get_logger().info(f"finished at t = {self.world.t:.1f} s ({self.world.tick} ticks in {wall:.1f} s wall, "
                                f"{rtf:.1f}x real time): CoM error {self.last_state.com_error:.4f} m, "
