@@ -160,3 +160,29 @@ def test_protocol_round_trip_and_foreign_bytes():
     d = protocol.decode(protocol.encode(DISPERSE, 300, True, False))
     assert d.state == DISPERSE and d.cycle == 300 % 256 and d.ready and not d.contact
     assert protocol.decode(b"") is None and protocol.decode(b"hello") is None
+
+
+def test_contact_has_hysteresis():
+    c = ready_robot(swarm_size=2)
+    weaker = [0.0] * 24
+    weaker[0] = weaker[23] = 0.4           # below the threshold (0.5) but above the release (0.25): still touching
+    c.step(Sensors(0.1, weaker, [Reading("payload", 0.6, 0.0)]))
+    assert c.contact
+    weaker[0] = weaker[23] = 0.2
+    c.step(Sensors(0.2, weaker, [Reading("payload", 0.6, 0.0)]))
+    assert not c.contact
+    weaker[0] = weaker[23] = 0.4           # coming back: 0.4 is not enough to count as touching again
+    c.step(Sensors(0.3, weaker, [Reading("payload", 0.6, 0.0)]))
+    assert not c.contact
+
+
+def test_refine_leaves_the_cross_local_minimum_by_exploring():
+    """Three robots on the cross: one dispersion leaves them on three arms with the error normal to every side
+    (no gradient). Without exploration refinement stays there (about 3.5 cm); with it, it gets under 5 mm."""
+    from swarm_bringup.offline import run
+    from swarm_core.payload import preset
+    base = dict(loops=0, refine=True)
+    stuck = run(preset("cross"), 3, 60.0, "cluster", 0, dict(base, explore_time=0.0))
+    freed = run(preset("cross"), 3, 60.0, "cluster", 0, base)
+    assert stuck.com_error[-1] > 0.02
+    assert freed.com_error[-1] < 0.005

@@ -62,6 +62,8 @@ class Params:
     turn_gain: float = 2.0            # [rad/s per rad] heading controller
     align_tolerance: float = 0.2      # [rad] ALIGN ends when the beacon is this close to the front
     contact_threshold: float = 0.5    # proximity reading that counts as touching (0.5 = 2 cm from the rim)
+    contact_release: float = 0.25     # touching ends below this reading (about 4 cm): hysteresis, so that a robot
+    #                                   rounding a corner does not flicker in and out of the others' estimate
     avoid_range: float = 0.25         # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
     # Eq. 1 (repulsion), in m^2-scaled units
     a: float = 1.0                    # robot-robot repulsion gain
@@ -87,6 +89,11 @@ class Params:
     refine_gain: float = 1.0          # tangential speed per metre of centroid error along the tangent [1/s]
     refine_max_speed: float = 0.03    # [m/s]
     refine_deadband: float = 0.0015   # [m] centroid error (along the tangent) below which the robot stays put
+    explore_error: float = 0.005      # [m] estimated error above which a robot with no gradient to follow (a local
+    #                                   minimum: the error is normal to its side) explores along the payload
+    explore_after: float = 5.0        # [s] without the estimated error falling by ``explore_progress``, before exploring
+    explore_progress: float = 0.001   # [m]
+    explore_time: float = 12.0        # [s] of exploration: ccw along the payload (far enough to round a corner)
     # planned methods
     goal: tuple = ()                  # (x, y) world-frame slot for GOTO_SLOT; empty = potential methods
     goal_tolerance: float = 0.004     # [m]
@@ -148,6 +155,8 @@ class Controller:
         self.contact = False
         self.com_error_estimate = float("nan")
         self._side = 0             # current travel direction along the payload: +1 ccw, -1 cw, 0 none
+        self._progress = None      # REFINE: (lowest estimated error, sim time it was reached)
+        self._explore_since = None  # REFINE: sim time the current exploration began
         self.transitions: list[tuple[float, str]] = []
 
     # ---- perception -------------------------------------------------------------------------------------------
@@ -207,7 +216,7 @@ class Controller:
         beacon, robots = self._update_peers(s)
         rays = self._payload_rays(s.proximity, s.rab)
         p_max = max((v for _, v in rays), default=0.0)
-        self.contact = p_max >= self.p.contact_threshold
+        self.contact = p_max >= (self.p.contact_release if self.contact else self.p.contact_threshold)
         surface = self._direction(rays)
         self.com_error_estimate = self._centroid_error(beacon, robots)[2] if beacon else float("nan")
         dt = s.t - self.since
@@ -247,7 +256,7 @@ class Controller:
                 return self._disperse(beacon, robots, rays, surface, s.t)
             return self._wall_follow(rays, beacon)
         if st == REFINE:
-            return self._refine(beacon, robots, rays, surface)
+            return self._refine(beacon, robots, rays, surface, s.t)
         if st == GOTO_SLOT:
             return self._goto(s, beacon, robots, rays, surface)
         if st == HOLD:
@@ -386,16 +395,34 @@ class Controller:
         ey = sum(ys) / len(ys) - beacon.range * math.sin(beacon.bearing)
         return ex, ey, math.hypot(ex, ey)
 
-    def _refine(self, beacon, robots, rays, surface) -> tuple[float, float]:
+    def _refine(self, beacon, robots, rays, surface, t) -> tuple[float, float]:
         """Beyond the paper: slide along the payload against the estimated centroid error (a distributed gradient
-        step on |centroid - CoM|^2: moving robot i by d moves the centroid by d/n)."""
+        step on |centroid - CoM|^2: moving robot i by d moves the centroid by d/n).
+
+        A local minimum (every robot's side normal to the error, e.g. three robots on the cross's arms) is left by
+        exploring: a robot with no gradient to follow, while the estimated error stays above ``explore_error`` and
+        has not fallen for ``explore_after`` s, slides ccw along the payload for ``explore_time`` s (far enough to
+        round a corner), then follows the gradient again."""
         if surface is None or beacon is None:
             return self._approach(beacon, robots)
-        ex, ey, _ = self._centroid_error(beacon, robots)
+        ex, ey, e = self._centroid_error(beacon, robots)
         t_ccw = self._tangent(surface, +1)
         g = ex * math.cos(t_ccw) + ey * math.sin(t_ccw)    # error along the ccw tangent
-        if abs(g) < self.p.refine_deadband:
+        p = self.p
+        if self._explore_since is not None:
+            if t - self._explore_since < p.explore_time:
+                if self._blocked(robots, self._tangent(surface, +1)):
+                    return 0.0, 0.0
+                self._side = 1
+                return self._slide(1, p.refine_max_speed, rays, surface)
+            self._explore_since = None
+            self._progress = (e, t)
+        if self._progress is None or e < self._progress[0] - p.explore_progress:
+            self._progress = (e, t)          # the swarm is still making progress
+        if abs(g) < p.refine_deadband:
             self._side = 0
+            if e > p.explore_error and t - self._progress[1] >= p.explore_after:
+                self._explore_since = t
             return 0.0, 0.0
         side = -1 if g > 0 else 1
         if self._blocked(robots, self._tangent(surface, side)):
