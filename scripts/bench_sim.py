@@ -4,6 +4,8 @@
 1. The pure cost of one tick (physics, proximity rays, range-and-bearing, ground-truth metrics) for 3, 10, 50 robots.
 2. Lockstep speed on the real graph: the simulator node and the real agent nodes over DDS, one OS process per agent
    (and, for comparison, all agents in one process), EventsExecutor and SingleThreadedExecutor.
+3. The messaging floor measured at the same time (scripts/bench_bare.py): the same topics, QoS and executor with
+   trivial nodes (no physics, sensors or controller): the speed no simulator with this topic design can exceed here.
 Medians over repeated runs; this machine (2 cores) is shared, so single runs are noisy.
 
 Usage: scripts/bench_sim.py [--quick] [--robots 3 10 50] [--repeats 3] [--seconds 20] [--markdown]
@@ -77,6 +79,34 @@ def lockstep(n: int, seconds: float, executor: str, per_process: int, domain: in
         os.unlink(report)
 
 
+def bare(n: int, seconds: float, domain: int) -> dict | None:
+    """The messaging floor (scripts/bench_bare.py): the same topics and QoS with trivial nodes."""
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "bench_bare.py")
+    agents = [subprocess.Popen([sys.executable, script, "agent", f"fb{i}"], env=env, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL) for i in range(n)]
+    with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
+        report = f.name
+    try:
+        sim = subprocess.run([sys.executable, script, "sim", str(n), str(int(round(seconds * 10))), report], env=env,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=900)
+        if sim.returncode != 0:
+            return None
+        with open(report) as f:
+            return json.load(f)
+    except (subprocess.TimeoutExpired, OSError, ValueError):
+        return None
+    finally:
+        for a in agents:
+            a.send_signal(2)
+        for a in agents:
+            try:
+                a.wait(10)
+            except subprocess.TimeoutExpired:
+                a.kill()
+        os.unlink(report)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--robots", type=int, nargs="+", default=[3, 10, 50])
@@ -90,7 +120,7 @@ def main():
     print("pure tick (physics + rays + RAB + metrics), median of 5 x 100 ticks:")
     for n in opts.robots:
         print(f"  {n:3d} robots: {pure_tick_ms(n):.2f} ms per tick")
-    configs = [("events", "per robot"), ("events", "one")]
+    configs = [("bare", "per robot"), ("events", "per robot"), ("events", "one")]
     if not opts.quick:
         configs.append(("single", "per robot"))
     rows = []
@@ -101,20 +131,23 @@ def main():
             runs = []
             for _ in range(opts.repeats):
                 domain = domain % 100 + 1
-                r = lockstep(n, opts.seconds, executor, per, domain)
+                r = bare(n, opts.seconds, domain) if executor == "bare" else \
+                    lockstep(n, opts.seconds, executor, per, domain)
                 if r:
                     runs.append(r["ticks_per_s"])
             med = statistics.median(runs) if runs else float("nan")
             rng = f"[{min(runs):.0f}-{max(runs):.0f}]" if runs else "[failed]"
             rows.append((n, executor, layout, med, rng, len(runs)))
-            print(f"  lockstep {n:3d} robots, {executor:6s} executor, agent processes: {layout:9s}: "
+            label = "floor " if executor == "bare" else executor
+            print(f"  lockstep {n:3d} robots, {label:6s} executor, agent processes: {layout:9s}: "
                   f"{med:6.0f} ticks/s {rng} = {med / 10:5.1f}x real time ({len(runs)}/{opts.repeats} runs)",
                   flush=True)
     if opts.markdown:
         print("\n| robots | executor | agent processes | ticks/s, median [min-max] | real-time factor |")
         print("|---|---|---|---|---|")
         for n, ex, layout, med, rng, k in rows:
-            print(f"| {n} | {ex} | {'one per robot' if layout == 'per robot' else 'one for all'} | {med:.0f} {rng} "
+            ex = "messaging floor: same topics, trivial nodes (events)" if ex == "bare" else ex
+        print(f"| {n} | {ex} | {'one per robot' if layout == 'per robot' else 'one for all'} | {med:.0f} {rng} "
                   f"| {med / 10:.1f}x |")
 
 

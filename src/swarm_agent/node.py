@@ -23,7 +23,8 @@ from sensor_msgs.msg import LaserScan
 from swarm_msgs.msg import AgentStatus, RabData, RangeAndBearing
 
 from swarm_core import footbot
-from swarm_ros_util import RELIABLE, ParameterError, declare, fail, from_time_msg, make_executor, run_nodes
+from swarm_core.units import stamp_to_s
+from swarm_ros_util import RELIABLE, ParameterError, cdr, declare, fail, from_time_msg, make_executor, run_nodes
 
 from .controller import FAILED, STATE_NAMES, Controller, Params, Reading, Sensors
 
@@ -43,6 +44,8 @@ class AgentNode(Node):
             values[f.name] = declare(self, f.name, default)
         self.status_period = declare(self, "status_period", 1.0, "sim seconds between heartbeats on /swarm/status")
         tick_rate = declare(self, "tick_rate", 10.0, "must match the simulator's")
+        self.raw_io = declare(self, "raw_io", True, "proximity, rab, cmd_vel and rab_data as serialized CDR "
+                                                    "(swarm_ros_util.cdr), skipping rclpy's message conversion")
         goal = values.pop("goal")
         values["goal"] = tuple(goal[:2]) if len(goal) >= 2 and not any(math.isnan(g) for g in goal[:2]) else ()
         self.controller = Controller(self.robot, Params.from_dict(values))
@@ -61,15 +64,30 @@ class AgentNode(Node):
         self.cmd_pub = self.create_publisher(TwistStamped, f"{ns}/cmd_vel", RELIABLE)
         self.data_pub = self.create_publisher(RabData, f"{ns}/rab_data", RELIABLE)
         self.status_pub = self.create_publisher(AgentStatus, "/swarm/status", RELIABLE)
-        self.create_subscription(LaserScan, f"{ns}/proximity", lambda m: self._on("prox", m), RELIABLE)
-        self.create_subscription(RangeAndBearing, f"{ns}/rab", lambda m: self._on("rab", m), RELIABLE)
+        self.create_subscription(LaserScan, f"{ns}/proximity", lambda m: self._on("prox", m), RELIABLE,
+                                 raw=self.raw_io)
+        self.create_subscription(RangeAndBearing, f"{ns}/rab", lambda m: self._on("rab", m), RELIABLE,
+                                 raw=self.raw_io)
         if self.use_pose:
             self.create_subscription(Odometry, f"{ns}/odom", lambda m: self._on("odom", m), RELIABLE)
         self.need = {"prox", "rab"} | ({"odom"} if self.use_pose else set())
 
     # ---- one tick ---------------------------------------------------------------------------------------------
+    _DECODE = {"prox": cdr.decode_laser_scan, "rab": cdr.decode_range_and_bearing}
+
     def _on(self, kind, msg):
-        k = int(round(from_time_msg(msg.header.stamp) / self.tick))
+        if self.raw_io and kind in self._DECODE:
+            try:
+                stamp, _, *fields = self._DECODE[kind](msg)
+            except cdr.CdrError as exc:
+                self.get_logger().warning(f"{kind}: dropped a malformed message ({exc})", throttle_duration_sec=5.0)
+                return
+            # prox: (stamp, intensities); rab: (stamp, [(sender, range, bearing, data), ...])
+            msg = (stamp, fields[-1])
+            t = stamp_to_s(*stamp)
+        else:
+            t = from_time_msg(msg.header.stamp)
+        k = int(round(t / self.tick))
         if k <= self._answered:
             if k == self._answered and self._answer is not None:
                 self._publish_answer(*self._answer)   # the simulator resent this tick: our answer was lost
@@ -82,14 +100,21 @@ class AgentNode(Node):
             self._step(k, got)
 
     def _step(self, k, got):
-        stamp = got["prox"].header.stamp
-        t = from_time_msg(stamp)
         pose = None
         if "odom" in got:
             o = got["odom"].pose.pose
             pose = (o.position.x, o.position.y, _yaw(o.orientation))
-        sensors = Sensors(t, list(got["prox"].intensities),
-                          [Reading(r.sender, r.range, r.bearing, bytes(r.data)) for r in got["rab"].readings], pose)
+        if self.raw_io:
+            stamp, intensities = got["prox"]
+            t = stamp_to_s(*stamp)
+            sensors = Sensors(t, intensities.tolist(), [Reading(*r) for r in got["rab"][1]], pose)
+        else:
+            stamp = got["prox"].header.stamp
+            stamp = (stamp.sec, stamp.nanosec)
+            t = stamp_to_s(*stamp)
+            sensors = Sensors(t, list(got["prox"].intensities),
+                              [Reading(r.sender, r.range, r.bearing, bytes(r.data)) for r in got["rab"].readings],
+                              pose)
         left = right = 0.0
         if not self._failed:
             try:
@@ -108,13 +133,19 @@ class AgentNode(Node):
             self._publish_status(stamp, t)
 
     def _publish_answer(self, stamp, v, w, data):
+        """rab_data then cmd_vel for the tick of ``stamp`` (sec, nanosec)."""
+        frame = f"{self.robot}/base_link"
+        if self.raw_io:
+            self.data_pub.publish(cdr.encode_rab_data(stamp, "", data))
+            self.cmd_pub.publish(cdr.encode_twist_stamped(stamp, frame, (float(v), 0.0, 0.0), (0.0, 0.0, float(w))))
+            return
         d = RabData()
-        d.header.stamp = stamp
+        d.header.stamp.sec, d.header.stamp.nanosec = stamp
         d.data = data
         self.data_pub.publish(d)
         c = TwistStamped()
-        c.header.stamp = stamp
-        c.header.frame_id = f"{self.robot}/base_link"
+        c.header.stamp.sec, c.header.stamp.nanosec = stamp
+        c.header.frame_id = frame
         c.twist.linear.x = float(v)
         c.twist.angular.z = float(w)
         self.cmd_pub.publish(c)
@@ -122,7 +153,7 @@ class AgentNode(Node):
     def _publish_status(self, stamp, t):
         c = self.controller
         m = AgentStatus()
-        m.header.stamp = stamp
+        m.header.stamp.sec, m.header.stamp.nanosec = stamp
         m.header.frame_id = f"{self.robot}/base_link"
         m.robot = self.robot
         m.state = c.state

@@ -30,7 +30,9 @@ def from_time_msg(stamp) -> float:
 
 
 def tick_of(stamp, tick_period: float) -> int:
-    return int(round(from_time_msg(stamp) / tick_period))
+    """The tick a stamp (builtin_interfaces/Time, or seconds) belongs to."""
+    t = stamp if isinstance(stamp, float) else from_time_msg(stamp)
+    return int(round(t / tick_period))
 
 
 def make_executor(kind: str, context=None):

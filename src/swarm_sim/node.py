@@ -23,7 +23,9 @@ from swarm_msgs.msg import RabData, RabReading, RangeAndBearing, SwarmState
 
 from swarm_core import footbot
 from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset
-from swarm_ros_util import LATCHED, RELIABLE, ParameterError, declare, fail, make_executor, run_nodes, tick_of, to_time_msg
+from swarm_core.units import stamp_to_s
+from swarm_ros_util import (LATCHED, RELIABLE, ParameterError, cdr, declare, fail, make_executor, run_nodes, tick_of,
+                            to_time_msg)
 
 from .lockstep import Barrier
 from .placement import initial_poses
@@ -56,6 +58,8 @@ class SimNode(Node):
         p("startup_timeout", 60.0)        # lockstep: wall seconds to wait for agents to appear and first answer
         p("resend_period", 0.5)           # lockstep: wall seconds before sensors are resent to silent agents
         p("executor", "events")           # events (rclpy EventsExecutor, 1.5x faster here) | single
+        p("raw_io", True)                 # per-robot topics as serialized CDR (swarm_ros_util.cdr), skipping rclpy's
+        #                                   message conversion; the bytes on the wire are the same either way
         p("publish_odom", False)          # positioning sensor /<robot>/odom (planned methods need it)
         p("min_subscribers", 1)           # before tick 0, wait for this many readers of each robot's topics
         #                                   (2 = its agent and a recorder, so that a bag misses nothing)
@@ -99,6 +103,7 @@ class SimNode(Node):
         if self.rate_factor <= 0:
             raise ValueError(f"rate_factor must be positive, got {self.rate_factor}")
         self.publish_odom = g("publish_odom")
+        self.raw_io = g("raw_io")
         self.min_subscribers = g("min_subscribers")
         self.state_subscribers = g("state_subscribers")
         self.wait_for_readers = [n for n in g("wait_for_readers") if n]
@@ -119,8 +124,10 @@ class SimNode(Node):
             self.rab_pub[name] = self.create_publisher(RangeAndBearing, f"/{name}/rab", RELIABLE)
             if self.publish_odom:
                 self.odom_pub[name] = self.create_publisher(Odometry, f"/{name}/odom", RELIABLE)
-            self.create_subscription(TwistStamped, f"/{name}/cmd_vel", lambda m, n=name: self._on_cmd(n, m), RELIABLE)
-            self.create_subscription(RabData, f"/{name}/rab_data", lambda m, n=name: self._on_data(n, m), RELIABLE)
+            self.create_subscription(TwistStamped, f"/{name}/cmd_vel", lambda m, n=name: self._on_cmd(n, m), RELIABLE,
+                                     raw=self.raw_io)
+            self.create_subscription(RabData, f"/{name}/rab_data", lambda m, n=name: self._on_data(n, m), RELIABLE,
+                                     raw=self.raw_io)
         self._scan = {}
         for name in names:
             s = LaserScan()
@@ -131,28 +138,57 @@ class SimNode(Node):
             s.range_min, s.range_max = 0.0, footbot.PROXIMITY_RANGE
             s.scan_time = cfg.tick
             self._scan[name] = s
+        self._rab = {name: RangeAndBearing() for name in names}
+        for name in names:
+            self._rab[name].header.frame_id = f"{name}/base_link"
+        self._readings = {}
         self._publish_payload()
         self.get_logger().info(
             f"{len(names)} robots around '{payload.name}' ({self.mode}, {1 / cfg.tick:g} Hz, seed {cfg.seed})")
 
     # ---- inputs -----------------------------------------------------------------------------------------------
-    def _on_cmd(self, name, msg: TwistStamped):
+    def _decode(self, name, topic, decode, msg):
+        """(stamp in s, decoded fields) of a raw message, or None (and a warning) for bytes that are not one."""
+        try:
+            stamp, _, *fields = decode(msg)
+        except cdr.CdrError as exc:
+            self.get_logger().warning(f"/{name}/{topic}: dropped a malformed message ({exc})",
+                                      throttle_duration_sec=5.0)
+            return None
+        return stamp_to_s(*stamp), fields
+
+    def _on_cmd(self, name, msg):
+        if self.raw_io:
+            got = self._decode(name, "cmd_vel", cdr.decode_twist_stamped, msg)
+            if got is None:
+                return
+            t, (lin, ang) = got
+            v, w = lin[0], ang[2]
+        else:
+            t, v, w = msg.header.stamp, msg.twist.linear.x, msg.twist.angular.z
         if self.mode == "realtime":
-            self.world.set_command(name, msg.twist.linear.x, msg.twist.angular.z)
+            self.world.set_command(name, v, w)
             return
-        k = tick_of(msg.header.stamp, self.world.config.tick)
+        k = tick_of(t, self.world.config.tick)
         if self.barrier.answer(name, "cmd", k, time.monotonic()):
-            self.world.set_command(name, msg.twist.linear.x, msg.twist.angular.z)
+            self.world.set_command(name, v, w)
             self._check_complete()
 
-    def _on_data(self, name, msg: RabData):
+    def _on_data(self, name, msg):
+        if self.raw_io:
+            got = self._decode(name, "rab_data", cdr.decode_rab_data, msg)
+            if got is None:
+                return
+            t, (data,) = got
+        else:
+            t, data = msg.header.stamp, bytes(msg.data)
         if self.mode == "realtime":
-            self.world.set_rab_data(name, bytes(msg.data))
+            self.world.set_rab_data(name, data)
             return
-        k = tick_of(msg.header.stamp, self.world.config.tick)
+        k = tick_of(t, self.world.config.tick)
         if self.barrier.answer(name, "data", k, time.monotonic()):
             # takes effect for the next tick's readings: same for every robot, whatever the arrival order
-            self._data_tick[name] = bytes(msg.data)
+            self._data_tick[name] = data
             self._check_complete()
 
     def _check_complete(self):
@@ -171,11 +207,13 @@ class SimNode(Node):
         self.com_pub.publish(com)
 
     def _publish_tick(self, sensed, only=None):
+        """Publish tick k: /clock, every live robot's sensors, then /swarm/state. The ground-truth state goes last, so
+        that its metrics are computed while the agents already work on their readings."""
         stamp = to_time_msg(sensed.t)
+        raw_stamp = (stamp.sec, stamp.nanosec)
         if only is None:
             self.clock_pub.publish(Clock(clock=stamp))
-            self._publish_state(stamp)
-        poses = self.last_state.poses if self.publish_odom else None
+        poses = self.world.poses() if self.publish_odom else None
         for i, name in enumerate(self.names):
             if self.world.failed[i] or (only is not None and name not in only):
                 continue
@@ -187,16 +225,33 @@ class SimNode(Node):
                 o.pose.pose.orientation.w = math.cos(poses[i, 2] / 2)
                 self.odom_pub[name].publish(o)
             scan = self._scan[name]
+            if self.raw_io:
+                frame = scan.header.frame_id
+                self.prox_pub[name].publish(cdr.encode_laser_scan(
+                    raw_stamp, frame, scan.angle_min, scan.angle_max, scan.angle_increment, 0.0, scan.scan_time,
+                    scan.range_min, scan.range_max, sensed.distances[i], sensed.proximity[i]))
+                self.rab_pub[name].publish(cdr.encode_range_and_bearing(
+                    raw_stamp, frame, sensed.rab[i]))
+                continue
             scan.header.stamp = stamp
             scan.ranges = sensed.distances[i].tolist()
             scan.intensities = sensed.proximity[i].tolist()
             self.prox_pub[name].publish(scan)
-            rab = RangeAndBearing()
+            rab = self._rab[name]
             rab.header.stamp = stamp
-            rab.header.frame_id = scan.header.frame_id
-            rab.readings = [RabReading(sender=s.sender, range=s.range, bearing=s.bearing, data=s.data)
-                            for s in sensed.rab[i]]
+            rab.readings = [self._reading(name, r) for r in sensed.rab[i]]
             self.rab_pub[name].publish(rab)
+        if only is None:
+            self._publish_state(stamp)
+
+    def _reading(self, receiver, sample):
+        """The RabReading of ``sample`` for ``receiver``: one message object per (receiver, sender), updated in
+        place (building ten fresh ones per robot per tick cost 0.45 ms at 10 robots)."""
+        r = self._readings.get((receiver, sample.sender))
+        if r is None:
+            r = self._readings[(receiver, sample.sender)] = RabReading(sender=sample.sender)
+        r.range, r.bearing, r.data = sample.range, sample.bearing, sample.data
+        return r
 
     def _publish_state(self, stamp):
         g = self.world.state()

@@ -6,7 +6,7 @@ hand-computed geometry and cost well under a millisecond per tick for tens of ro
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import shapely
@@ -21,20 +21,6 @@ def readings_from_distances(d: np.ndarray) -> np.ndarray:
     d = np.asarray(d, dtype=float)
     out = np.where(d < 0.009889556, 1.0, 0.0100527 / (np.where(np.isfinite(d), d, 1.0) + 0.000163144))
     return np.where(np.isfinite(d), out, 0.0)
-
-
-def _ray_circles(origins, dirs, centres, radius, max_range):
-    """Distance along each ray (k rays) to the nearest of m circles; inf if none within max_range."""
-    if len(centres) == 0:
-        return np.full(len(origins), np.inf)
-    oc = origins[:, None, :] - centres[None, :, :]             # k x m x 2
-    b = np.einsum("kmi,ki->km", oc, dirs)
-    c = np.einsum("kmi,kmi->km", oc, oc) - radius * radius
-    disc = b * b - c
-    t = -b - np.sqrt(np.maximum(disc, 0.0))
-    t = np.where(c <= 0, 0.0, t)                               # ray starts inside a circle: touching
-    ok = (disc >= 0) & (t >= 0) & (t <= max_range)
-    return np.where(ok, t, np.inf).min(axis=1)
 
 
 def _ray_segments(origins, dirs, a, b, max_range):
@@ -57,34 +43,42 @@ def proximity(poses: np.ndarray, outline_world: np.ndarray, payload_polygon_worl
     to the payload for their rays to reach it (the others skip the ray-edge test).
     """
     n = len(poses)
-    out = np.full((n, len(ANGLES)), np.inf)
+    k = len(ANGLES)
     if n == 0:
-        return out
+        return np.full((0, k), np.inf)
     xy = poses[:, :2]
-    a_edges = outline_world
-    b_edges = np.roll(outline_world, -1, axis=0)
+    ang = poses[:, 2:3] + ANGLES                                # n x 24, all rays of all robots at once
+    dirs = np.stack([np.cos(ang), np.sin(ang)], axis=-1)        # n x 24 x 2
+    origins = xy[:, None, :] + radius * dirs
+    # rays against the other robots' discs: only pairs within reach (rim to rim <= max_range)
     reach = 2 * radius + max_range
     diff = xy[:, None, :] - xy[None, :, :]
-    dist2 = np.einsum("ijk,ijk->ij", diff, diff)
-    for i in range(n):
-        ang = poses[i, 2] + ANGLES
-        dirs = np.c_[np.cos(ang), np.sin(ang)]
-        origins = xy[i] + radius * dirs
-        near = np.flatnonzero((dist2[i] < reach * reach))
-        near = near[near != i]
-        d = _ray_circles(origins, dirs, xy[near], radius, max_range)
-        if near_payload[i]:
-            dp = _ray_segments(origins, dirs, a_edges, b_edges, max_range)
-            inside = shapely.contains_xy(payload_polygon_world, origins[:, 0], origins[:, 1])
-            dp = np.where(inside, 0.0, dp)
-            d = np.minimum(d, dp)
-        out[i] = d
+    near = np.einsum("ijk,ijk->ij", diff, diff) < reach * reach
+    np.fill_diagonal(near, False)
+    out = np.full((n, k), np.inf)
+    rows = np.flatnonzero(near.any(axis=1))
+    if len(rows):
+        oc = origins[rows, :, None, :] - xy[None, None, :, :]   # r x 24 x n x 2
+        b = np.einsum("rkmi,rki->rkm", oc, dirs[rows])
+        c = np.einsum("rkmi,rkmi->rkm", oc, oc) - radius * radius
+        disc = b * b - c
+        t = -b - np.sqrt(np.maximum(disc, 0.0))
+        t = np.where(c <= 0, 0.0, t)                            # ray starts inside a disc: touching
+        ok = (disc >= 0) & (t >= 0) & (t <= max_range) & near[rows][:, None, :]
+        out[rows] = np.where(ok, t, np.inf).min(axis=2)
+    # rays against the payload's edges, for the robots close enough to reach it
+    rows = np.flatnonzero(near_payload)
+    if len(rows):
+        o = origins[rows].reshape(-1, 2)
+        dp = _ray_segments(o, dirs[rows].reshape(-1, 2), outline_world, np.roll(outline_world, -1, axis=0),
+                           max_range)
+        dp = np.where(shapely.contains_xy(payload_polygon_world, o[:, 0], o[:, 1]), 0.0, dp)
+        out[rows] = np.minimum(out[rows], dp.reshape(len(rows), k))
     return out
 
 
-@dataclass
-class RabSample:
-    """What one receiver hears of one emitter in one tick."""
+class RabSample(NamedTuple):
+    """What one receiver hears of one emitter in one tick (a tuple: the wire encoder takes it as it is)."""
     sender: str
     range: float
     bearing: float
@@ -123,7 +117,6 @@ def range_and_bearing(names, poses, alive, data, beacon_xy, rng: np.random.Gener
     noisy = range_noise > 0 or bearing_noise > 0
     out: list[list[RabSample]] = []
     for i in range(n):
-        row = []
         js = np.flatnonzero(heard[i])
         r = rng_ij[i, js]
         b = bear_ij[i, js]
@@ -133,10 +126,10 @@ def range_and_bearing(names, poses, alive, data, beacon_xy, rng: np.random.Gener
             b = wrap(b + rng.normal(0.0, bearing_noise, len(js))) if bearing_noise > 0 else b
             rb = np.maximum(0.0, rb + rng.normal(0.0, range_noise, 1)) if range_noise > 0 else rb
             bb = wrap(bb + rng.normal(0.0, bearing_noise, 1)) if bearing_noise > 0 else bb
-        keep = rng.random(len(js)) >= drop if drop > 0 else np.ones(len(js), bool)
-        for j, rr, be, k in zip(js, r, b, keep):
-            if k:
-                row.append(RabSample(names[j], float(rr), float(be), data[j]))
+        if drop > 0:
+            keep = rng.random(len(js)) >= drop
+            js, r, b = js[keep], r[keep], b[keep]
+        row = [RabSample(names[j], rr, be, data[j]) for j, rr, be in zip(js.tolist(), r.tolist(), b.tolist())]
         if b_rng[i] <= rab_range:
             row.append(RabSample(beacon_name, float(rb[0]), float(bb[0]), b""))
         out.append(row)

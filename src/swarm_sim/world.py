@@ -94,6 +94,7 @@ class World:
         self.failed = np.zeros(self.n, bool)
         self.rab_data = [b""] * self.n
         self._cmd = np.zeros((self.n, 2))
+        self._geometry = None      # per-tick cache of _tick_geometry()
 
         self.space = space = pymunk.Space()
         space.gravity = (0.0, 0.0)
@@ -165,14 +166,18 @@ class World:
         for name, (v, w) in (commands or {}).items():
             self.set_command(name, v, w)
         dt = self.config.tick / self.config.substeps
+        # The drive joints (anchors at both bodies' centres, max_bias 0) constrain velocities only, so the control
+        # body's pose never matters: per substep only its velocity follows the robot's heading.
+        cmd = self._cmd.tolist()
+        for c, (v, w) in zip(self.controls, cmd):
+            c.angular_velocity = w
+        moving = [(b, c, v) for b, c, (v, _) in zip(self.bodies, self.controls, cmd)]
         for _ in range(self.config.substeps):
-            for i, (b, c) in enumerate(zip(self.bodies, self.controls)):
-                v, w = self._cmd[i]
-                c.position = b.position
-                c.angle = b.angle
-                c.velocity = (v * math.cos(b.angle), v * math.sin(b.angle))
-                c.angular_velocity = w
+            for b, c, v in moving:
+                q = b.rotation_vector
+                c.velocity = (v * q.x, v * q.y)
             self.space.step(dt)
+        self._geometry = None
         self.tick += 1
 
     # ---- readings ---------------------------------------------------------------------------------------------
@@ -200,10 +205,17 @@ class World:
         poly = self.payload_world()[1] if poly is None else poly
         return shapely.distance(poly, shapely.points(poses[:, :2])) - footbot.RADIUS
 
+    def _tick_geometry(self):
+        """(poses, payload outline, polygon and CoM in the world frame, rim distances) of the current tick, computed
+        once per tick for both :meth:`sense` and :meth:`state`."""
+        if self._geometry is None or self._geometry[0] != self.tick:
+            poses = self.poses()
+            outline, poly, com = self.payload_world()
+            self._geometry = (self.tick, poses, outline, poly, com, self.rim_distances(poses, poly))
+        return self._geometry[1:]
+
     def sense(self) -> Sensed:
-        poses = self.poses()
-        outline, poly, com = self.payload_world()
-        rim = self.rim_distances(poses, poly)
+        poses, outline, poly, com, rim = self._tick_geometry()
         dist = sensors.proximity(poses, outline, poly, rim < footbot.PROXIMITY_RANGE + 1e-3)
         prox = sensors.readings_from_distances(dist)
         if self.config.proximity_noise > 0:
@@ -216,9 +228,8 @@ class World:
         return Sensed(self.t, self.tick, dist, prox, rab)
 
     def state(self) -> GroundTruth:
-        poses = self.poses()
-        _, poly, com = self.payload_world()
-        contact = self.rim_distances(poses, poly) <= self.config.contact_tolerance
+        poses, _, _, com, rim = self._tick_geometry()
+        contact = rim <= self.config.contact_tolerance
         shares = np.zeros(self.n)
         metrics = None
         if contact.any():

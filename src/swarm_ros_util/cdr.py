@@ -1,0 +1,214 @@
+"""The lockstep hot path's messages in their wire format (CDR, little endian, as rmw_fastrtps serializes them).
+
+Publishing bytes and subscribing with ``raw=True`` skips rclpy's conversion between Python message objects and C
+structs, which costs more than DDS itself for the per-robot, per-tick messages (a RangeAndBearing becomes eleven
+Python objects on every receive). Only the simulator <-> agent topics use this; everything else, and every other
+tool (recorder, replay, rosbags, Foxglove), sees ordinary messages: the bytes are exactly what rclpy would send,
+which ``tests/test_cdr.py`` checks against ``rclpy.serialization`` for every type here.
+
+Pure Python (struct, numpy); no rclpy import. Stamps are (sec, nanosec) pairs.
+"""
+from __future__ import annotations
+
+import struct
+
+import numpy as np
+
+ENCAPSULATION = b"\x00\x01\x00\x00"      # CDR_LE, no options
+
+_HEAD = struct.Struct("<iII")             # stamp.sec, stamp.nanosec, frame_id length
+_U32 = struct.Struct("<I")
+_F64 = struct.Struct("<dd")
+_SCAN = struct.Struct("<7f")
+_TWIST = struct.Struct("<6d")
+
+
+class CdrError(ValueError):
+    """Bytes that are not the expected message."""
+
+
+def _pad(n: int, align: int) -> int:
+    return (-n) % align
+
+
+class _Writer:
+    __slots__ = ("b",)
+
+    def __init__(self):
+        self.b = bytearray(ENCAPSULATION)
+
+    def align(self, n: int):
+        self.b += b"\x00" * _pad(len(self.b) - 4, n)
+
+    def header(self, stamp, frame_id: str):
+        f = frame_id.encode()
+        self.b += _HEAD.pack(stamp[0], stamp[1], len(f) + 1)
+        self.b += f + b"\x00"
+
+    def string(self, s: str):
+        self.align(4)
+        f = s.encode()
+        self.b += _U32.pack(len(f) + 1)
+        self.b += f + b"\x00"
+
+    def octets(self, data: bytes):
+        self.align(4)
+        self.b += _U32.pack(len(data))
+        self.b += data
+
+    def floats32(self, values: np.ndarray):
+        self.align(4)
+        self.b += _U32.pack(len(values))
+        self.b += np.asarray(values, dtype="<f4").tobytes()
+
+
+class _Reader:
+    __slots__ = ("m", "p")
+
+    def __init__(self, data: bytes):
+        if len(data) < 4 or data[:2] != ENCAPSULATION[:2]:
+            raise CdrError("not little-endian CDR (bad encapsulation header)")
+        self.m = memoryview(data)
+        self.p = 4
+
+    def align(self, n: int):
+        self.p += _pad(self.p - 4, n)
+
+    def unpack(self, st: struct.Struct):
+        v = st.unpack_from(self.m, self.p)
+        self.p += st.size
+        return v
+
+    def header(self):
+        sec, nsec, n = self.unpack(_HEAD)
+        frame = bytes(self.m[self.p:self.p + n - 1]).decode()
+        self.p += n
+        return (sec, nsec), frame
+
+    def string(self) -> str:
+        self.align(4)
+        (n,) = self.unpack(_U32)
+        s = bytes(self.m[self.p:self.p + n - 1]).decode()
+        self.p += n
+        return s
+
+    def octets(self) -> bytes:
+        self.align(4)
+        (n,) = self.unpack(_U32)
+        out = bytes(self.m[self.p:self.p + n])
+        self.p += n
+        return out
+
+    def floats32(self) -> np.ndarray:
+        self.align(4)
+        (n,) = self.unpack(_U32)
+        out = np.frombuffer(self.m, dtype="<f4", count=n, offset=self.p)
+        self.p += 4 * n
+        return out
+
+    def check(self, what: str):
+        if self.p > len(self.m):
+            raise CdrError(f"truncated {what}")
+
+
+# ---- sensor_msgs/LaserScan ----------------------------------------------------------------------------------------
+def encode_laser_scan(stamp, frame_id: str, angle_min: float, angle_max: float, angle_increment: float,
+                      time_increment: float, scan_time: float, range_min: float, range_max: float,
+                      ranges, intensities) -> bytes:
+    w = _Writer()
+    w.header(stamp, frame_id)
+    w.align(4)
+    w.b += _SCAN.pack(angle_min, angle_max, angle_increment, time_increment, scan_time, range_min, range_max)
+    w.floats32(ranges)
+    w.floats32(intensities)
+    return bytes(w.b)
+
+
+def decode_laser_scan(data: bytes):
+    """-> (stamp, frame_id, ranges, intensities); the float fields between are skipped."""
+    try:
+        r = _Reader(data)
+        stamp, frame = r.header()
+        r.align(4)
+        r.p += _SCAN.size
+        ranges = r.floats32()
+        intensities = r.floats32()
+    except (struct.error, ValueError, UnicodeDecodeError) as exc:
+        raise CdrError(f"bad LaserScan: {exc}") from None
+    r.check("LaserScan")
+    return stamp, frame, ranges, intensities
+
+
+# ---- swarm_msgs/RangeAndBearing -----------------------------------------------------------------------------------
+def encode_range_and_bearing(stamp, frame_id: str, readings) -> bytes:
+    """``readings``: (sender, range, bearing, data) tuples or objects with those attributes in that order."""
+    w = _Writer()
+    w.header(stamp, frame_id)
+    w.align(4)
+    w.b += _U32.pack(len(readings))
+    for sender, rng, bearing, data in readings:
+        w.string(sender)
+        w.align(8)
+        w.b += _F64.pack(rng, bearing)
+        w.octets(data)
+    return bytes(w.b)
+
+
+def decode_range_and_bearing(data: bytes):
+    """-> (stamp, frame_id, [(sender, range, bearing, data), ...])."""
+    try:
+        r = _Reader(data)
+        stamp, frame = r.header()
+        r.align(4)
+        (n,) = r.unpack(_U32)
+        out = []
+        for _ in range(n):
+            sender = r.string()
+            r.align(8)
+            rng, bearing = r.unpack(_F64)
+            out.append((sender, rng, bearing, r.octets()))
+    except (struct.error, ValueError, UnicodeDecodeError) as exc:
+        raise CdrError(f"bad RangeAndBearing: {exc}") from None
+    r.check("RangeAndBearing")
+    return stamp, frame, out
+
+
+# ---- geometry_msgs/TwistStamped -----------------------------------------------------------------------------------
+def encode_twist_stamped(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0)) -> bytes:
+    w = _Writer()
+    w.header(stamp, frame_id)
+    w.align(8)
+    w.b += _TWIST.pack(*linear, *angular)
+    return bytes(w.b)
+
+
+def decode_twist_stamped(data: bytes):
+    """-> (stamp, frame_id, (vx, vy, vz), (wx, wy, wz))."""
+    try:
+        r = _Reader(data)
+        stamp, frame = r.header()
+        r.align(8)
+        v = r.unpack(_TWIST)
+    except (struct.error, ValueError, UnicodeDecodeError) as exc:
+        raise CdrError(f"bad TwistStamped: {exc}") from None
+    return stamp, frame, v[:3], v[3:]
+
+
+# ---- swarm_msgs/RabData -------------------------------------------------------------------------------------------
+def encode_rab_data(stamp, frame_id: str, data: bytes) -> bytes:
+    w = _Writer()
+    w.header(stamp, frame_id)
+    w.octets(bytes(data))
+    return bytes(w.b)
+
+
+def decode_rab_data(data: bytes):
+    """-> (stamp, frame_id, data)."""
+    try:
+        r = _Reader(data)
+        stamp, frame = r.header()
+        payload = r.octets()
+    except (struct.error, ValueError, UnicodeDecodeError) as exc:
+        raise CdrError(f"bad RabData: {exc}") from None
+    r.check("RabData")
+    return stamp, frame, payload

@@ -1,0 +1,90 @@
+"""swarm_ros_util.cdr: the hand-written wire format of the lockstep messages is what rclpy sends and reads.
+
+Fast CDR leaves alignment padding uninitialised, so bytes are compared by length and through rclpy's own
+deserializer, and our decoder is run on rclpy's bytes."""
+import math
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import TwistStamped
+from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import LaserScan
+from swarm_msgs.msg import RabData, RabReading, RangeAndBearing
+
+from swarm_ros_util import cdr
+
+FRAMES = ["", "a", "fb0/base_link", "fb10/base_link", "robot_with_a_long_name/base_link", "ab", "abc", "abcd"]
+STAMP = (123, 456789)
+
+
+def same_wire(ours: bytes, msg):
+    """Our bytes are rclpy's bytes up to padding: same length, and rclpy reads both back as the same message
+    (``msg`` itself up to float32 rounding)."""
+    theirs = serialize_message(msg)
+    assert len(ours) == len(theirs)
+    assert deserialize_message(ours, type(msg)) == deserialize_message(theirs, type(msg))
+    return theirs
+
+
+def header(m, frame):
+    m.header.stamp.sec, m.header.stamp.nanosec = STAMP
+    m.header.frame_id = frame
+    return m
+
+
+@pytest.mark.parametrize("frame", FRAMES)
+def test_laser_scan_matches_rclpy(frame):
+    rng = np.random.default_rng(len(frame))
+    ranges = np.where(rng.random(24) < 0.5, np.inf, rng.random(24) * 0.1)
+    intensities = rng.random(24)
+    m = header(LaserScan(), frame)
+    m.angle_min, m.angle_max, m.angle_increment = math.pi / 24, math.pi * 47 / 24, math.pi / 12
+    m.scan_time, m.range_min, m.range_max = 0.1, 0.0, 0.1
+    m.ranges, m.intensities = ranges.tolist(), intensities.tolist()
+    ours = cdr.encode_laser_scan(STAMP, frame, m.angle_min, m.angle_max, m.angle_increment, 0.0, 0.1, 0.0, 0.1,
+                                 ranges, intensities)
+    theirs = same_wire(ours, m)
+    for data in (ours, theirs):
+        stamp, f, r, i = cdr.decode_laser_scan(data)
+        assert stamp == STAMP and f == frame
+        assert np.array_equal(r, np.float32(ranges)) and np.array_equal(i, np.float32(intensities))
+
+
+@pytest.mark.parametrize("frame", FRAMES)
+@pytest.mark.parametrize("n", [0, 1, 3, 11])
+def test_range_and_bearing_matches_rclpy(frame, n):
+    readings = [(f"fb{k}" if k % 4 else "payload", 0.1 * k + 0.01, -3.0 + 0.5 * k,
+                 bytes(range(k % 5))) for k in range(n)]
+    m = header(RangeAndBearing(), frame)
+    m.readings = [RabReading(sender=s, range=r, bearing=b, data=d) for s, r, b, d in readings]
+    ours = cdr.encode_range_and_bearing(STAMP, frame, readings)
+    theirs = same_wire(ours, m)
+    assert cdr.decode_range_and_bearing(ours) == cdr.decode_range_and_bearing(theirs) == (STAMP, frame, readings)
+
+
+@pytest.mark.parametrize("frame", FRAMES)
+def test_twist_stamped_matches_rclpy(frame):
+    m = header(TwistStamped(), frame)
+    m.twist.linear.x, m.twist.linear.y, m.twist.angular.z = 0.25, -1e-9, -1.5
+    ours = cdr.encode_twist_stamped(STAMP, frame, (0.25, -1e-9, 0.0), (0.0, 0.0, -1.5))
+    theirs = same_wire(ours, m)
+    assert cdr.decode_twist_stamped(ours) == cdr.decode_twist_stamped(theirs) == \
+        (STAMP, frame, (0.25, -1e-9, 0.0), (0.0, 0.0, -1.5))
+
+
+@pytest.mark.parametrize("frame", FRAMES)
+@pytest.mark.parametrize("data", [b"", b"S", b"S\x03\x01\x03", bytes(range(64))])
+def test_rab_data_matches_rclpy(frame, data):
+    m = header(RabData(), frame)
+    m.data = data
+    ours = cdr.encode_rab_data(STAMP, frame, data)
+    theirs = same_wire(ours, m)
+    assert cdr.decode_rab_data(ours) == cdr.decode_rab_data(theirs) == (STAMP, frame, data)
+
+
+@pytest.mark.parametrize("bad", [b"", b"\x01\x00\x00\x00" + bytes(40), b"\x00\x01\x00\x00\x01"])
+def test_garbage_is_a_clear_error(bad):
+    for decode in (cdr.decode_laser_scan, cdr.decode_range_and_bearing, cdr.decode_twist_stamped,
+                   cdr.decode_rab_data):
+        with pytest.raises(cdr.CdrError):
+            decode(bad)
