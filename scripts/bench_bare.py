@@ -7,7 +7,10 @@ reading per other robot plus the beacon), and ``/clock`` once; each "agent" (use
 ``cmd_vel`` stamped with the tick once it has both sensor messages; the simulator waits for every answer before the
 next tick. Messages are built once and only re-stamped, so the figure is DDS plus rclpy's conversions.
 
-Usage: bench_bare.py sim N TICKS REPORT.json | bench_bare.py agent NAME[,NAME...]
+Variants, to price each message of the design: ``--no-data`` (agents answer ``cmd_vel`` only, the simulator waits
+for it only), ``--no-clock`` (agents without use_sim_time, so nobody but the recorder would read ``/clock``).
+
+Usage: bench_bare.py sim N TICKS REPORT.json [--no-data] | bench_bare.py agent NAME[,NAME...] [--no-data] [--no-clock]
 """
 from __future__ import annotations
 
@@ -28,9 +31,13 @@ from swarm_ros_util import RELIABLE, from_time_msg, make_executor, run_nodes, to
 TICK = 0.1
 
 
+NO_DATA = "--no-data" in sys.argv
+
+
 class BareSim(Node):
     def __init__(self, n: int):
         super().__init__("bare_sim")
+        self.kinds = 1 if NO_DATA else 2
         self.names = [f"fb{i}" for i in range(n)]
         self.clock = self.create_publisher(Clock, "/clock", RELIABLE)
         self.pubs = {}
@@ -54,7 +61,7 @@ class BareSim(Node):
     def on(self, name, kind, msg):
         if round(from_time_msg(msg.header.stamp) / TICK) == self.k:
             self.got.add((name, kind))
-            if len(self.got) == 2 * len(self.names) and not self.future.done():
+            if len(self.got) == self.kinds * len(self.names) and not self.future.done():
                 self.future.set_result(True)
 
     def publish(self):
@@ -66,7 +73,7 @@ class BareSim(Node):
             rp.publish(rab)
 
     def matched(self) -> bool:
-        return all(self.count_publishers(f"/{n}/cmd_vel") and self.count_publishers(f"/{n}/rab_data")
+        return all(self.count_publishers(f"/{n}/cmd_vel") and (NO_DATA or self.count_publishers(f"/{n}/rab_data"))
                    and self.pubs[n][0].get_subscription_count() and self.pubs[n][2].get_subscription_count()
                    for n in self.names)
 
@@ -90,14 +97,15 @@ class BareAgent(Node):
         if len(got) == 2:
             del self.pending[k]
             self.c.header.stamp = self.d.header.stamp = msg.header.stamp
-            self.data.publish(self.d)
+            if not NO_DATA:
+                self.data.publish(self.d)
             self.cmd.publish(self.c)
 
 
 def main():
     role = sys.argv[1]
     if role == "agent":
-        rclpy.init(args=["--ros-args", "-p", "use_sim_time:=true"])
+        rclpy.init(args=["--ros-args", "-p", f"use_sim_time:={'false' if '--no-clock' in sys.argv else 'true'}"])
         nodes = [BareAgent(n) for n in sys.argv[2].split(",")]
         sys.exit(run_nodes(nodes, make_executor("events")))
     n, ticks, report = int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
@@ -109,6 +117,8 @@ def main():
     while not sim.matched() and time.monotonic() < end:
         ex.spin_until_future_complete(Future(), timeout_sec=0.05)
     ex.spin_until_future_complete(Future(), timeout_sec=1.0)    # the same start-up grace as the simulator
+    if not sim.matched():
+        sys.exit("bench_bare: not every agent was discovered within 120 s")
     t0 = time.monotonic()
     while sim.k < ticks:
         sim.got, sim.future = set(), Future()

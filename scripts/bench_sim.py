@@ -47,6 +47,16 @@ def pure_tick_ms(n: int, ticks: int = 100, repeats: int = 5) -> float:
 def lockstep(n: int, seconds: float, executor: str, per_process: int, domain: int) -> dict | None:
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     names = [f"fb{i}" for i in range(n)]
+    with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
+        report = f.name
+    # the simulator first: in LOCALHOST discovery only the first 32 participants of a machine are announced to, so the
+    # one every agent must find has to be among them (agents need not find each other)
+    sim = subprocess.Popen([sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", f"num_robots:={n}",
+                            "-p", f"duration:={float(seconds)}", "-p", f"executor:={executor}",
+                            "-p", "payload_shape:=cross", "-p", "startup_timeout:=120.0",
+                            "-p", f"report_file:={report}"],
+                           env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
     agents = []
     for i in range(0, n, per_process):
         group = names[i:i + per_process]
@@ -54,19 +64,17 @@ def lockstep(n: int, seconds: float, executor: str, per_process: int, domain: in
         cmd += ["--robots", ",".join(group), "--ros-args"] if per_process > 1 else ["--ros-args", "-r", f"__ns:=/{group[0]}"]
         cmd += ["-p", f"swarm_size:={n}", "-p", "use_sim_time:=true"]
         agents.append(subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-    with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
-        report = f.name
+    return _finish(sim, agents, report)
+
+
+def _finish(sim, agents, report) -> dict | None:
     try:
-        sim = subprocess.run([sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", f"num_robots:={n}",
-                              "-p", f"duration:={float(seconds)}", "-p", f"executor:={executor}",
-                              "-p", "payload_shape:=cross", "-p", "startup_timeout:=120.0",
-                              "-p", f"report_file:={report}"],
-                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=900)
-        if sim.returncode != 0:
+        if sim.wait(900) != 0:
             return None
         with open(report) as f:
             return json.load(f)
     except (subprocess.TimeoutExpired, OSError, ValueError):
+        sim.kill()
         return None
     finally:
         for a in agents:
@@ -79,32 +87,20 @@ def lockstep(n: int, seconds: float, executor: str, per_process: int, domain: in
         os.unlink(report)
 
 
-def bare(n: int, seconds: float, domain: int) -> dict | None:
-    """The messaging floor (scripts/bench_bare.py): the same topics and QoS with trivial nodes."""
+def bare(n: int, seconds: float, domain: int, variant: tuple = ()) -> dict | None:
+    """The messaging floor (scripts/bench_bare.py): the same topics and QoS with trivial nodes; ``variant``:
+    ("--no-data",), ("--no-clock",) or both, to price those messages."""
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "bench_bare.py")
-    agents = [subprocess.Popen([sys.executable, script, "agent", f"fb{i}"], env=env, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL) for i in range(n)]
     with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
         report = f.name
-    try:
-        sim = subprocess.run([sys.executable, script, "sim", str(n), str(int(round(seconds * 10))), report], env=env,
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=900)
-        if sim.returncode != 0:
-            return None
-        with open(report) as f:
-            return json.load(f)
-    except (subprocess.TimeoutExpired, OSError, ValueError):
-        return None
-    finally:
-        for a in agents:
-            a.send_signal(2)
-        for a in agents:
-            try:
-                a.wait(10)
-            except subprocess.TimeoutExpired:
-                a.kill()
-        os.unlink(report)
+    sim = subprocess.Popen([sys.executable, script, "sim", str(n), str(int(round(seconds * 10))), report,
+                            *[v for v in variant if v == "--no-data"]],
+                           env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    agents = [subprocess.Popen([sys.executable, script, "agent", f"fb{i}", *variant], env=env,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for i in range(n)]
+    return _finish(sim, agents, report)
 
 
 def main():
@@ -120,35 +116,42 @@ def main():
     print("pure tick (physics + rays + RAB + metrics), median of 5 x 100 ticks:")
     for n in opts.robots:
         print(f"  {n:3d} robots: {pure_tick_ms(n):.2f} ms per tick")
-    configs = [("bare", "per robot"), ("events", "per robot"), ("events", "one")]
+    # (what runs, agent layout): the real nodes with an executor, or the messaging floor and its variants
+    configs = [("floor", "per robot"), ("events", "per robot"), ("events", "one")]
     if not opts.quick:
-        configs.append(("single", "per robot"))
+        configs += [("single", "per robot"), ("floor --no-clock", "per robot"), ("floor --no-data", "per robot"),
+                    ("floor --no-data --no-clock", "per robot")]
+    labels = {"floor": "messaging floor: the same topics, trivial nodes",
+              "floor --no-clock": "floor, agents without use_sim_time (no /clock to them)",
+              "floor --no-data": "floor without rab_data (cmd_vel only)",
+              "floor --no-data --no-clock": "floor without rab_data and /clock to agents",
+              "events": "real nodes, EventsExecutor", "single": "real nodes, SingleThreadedExecutor"}
     rows = []
     domain = 40 + os.getpid() % 40
     for n in opts.robots:
-        for executor, layout in configs:
+        for kind, layout in configs:
+            if n > 10 and kind not in ("floor", "events"):
+                continue            # 50 processes take 15-30 s to discover each other: only the main rows there
             per = 1 if layout == "per robot" else n
             runs = []
             for _ in range(opts.repeats):
                 domain = domain % 100 + 1
-                r = bare(n, opts.seconds, domain) if executor == "bare" else \
-                    lockstep(n, opts.seconds, executor, per, domain)
+                r = bare(n, opts.seconds, domain, tuple(kind.split()[1:])) if kind.startswith("floor") else \
+                    lockstep(n, opts.seconds, kind, per, domain)
                 if r:
                     runs.append(r["ticks_per_s"])
             med = statistics.median(runs) if runs else float("nan")
             rng = f"[{min(runs):.0f}-{max(runs):.0f}]" if runs else "[failed]"
-            rows.append((n, executor, layout, med, rng, len(runs)))
-            label = "floor " if executor == "bare" else executor
-            print(f"  lockstep {n:3d} robots, {label:6s} executor, agent processes: {layout:9s}: "
-                  f"{med:6.0f} ticks/s {rng} = {med / 10:5.1f}x real time ({len(runs)}/{opts.repeats} runs)",
+            rows.append((n, kind, layout, med, rng))
+            print(f"  lockstep {n:3d} robots, {labels[kind]}, agent processes: {layout}: "
+                  f"{med:.0f} ticks/s {rng} = {med / 10:.1f}x real time ({len(runs)}/{opts.repeats} runs)",
                   flush=True)
     if opts.markdown:
-        print("\n| robots | executor | agent processes | ticks/s, median [min-max] | real-time factor |")
+        print("\n| robots | what runs | agent processes | ticks/s, median [min-max] | real-time factor |")
         print("|---|---|---|---|---|")
-        for n, ex, layout, med, rng, k in rows:
-            ex = "messaging floor: same topics, trivial nodes (events)" if ex == "bare" else ex
-        print(f"| {n} | {ex} | {'one per robot' if layout == 'per robot' else 'one for all'} | {med:.0f} {rng} "
-                  f"| {med / 10:.1f}x |")
+        for n, kind, layout, med, rng in rows:
+            print(f"| {n} | {labels[kind]} | {'one per robot' if layout == 'per robot' else 'one for all'} | "
+                  f"{med:.0f} {rng} | {med / 10:.1f}x |")
 
 
 if __name__ == "__main__":

@@ -13,7 +13,8 @@ pytestmark = pytest.mark.slow
 FAKE = str(Path(__file__).parent / "fake_agent.py")
 
 
-def test_lockstep_with_fake_agents_and_a_silent_one():
+@pytest.mark.parametrize("raw_io", ["true", "false"])   # serialized CDR (default) or rclpy messages: same wire
+def test_lockstep_with_fake_agents_and_a_silent_one(raw_io):
     domain = fresh_domain()
     agent = subprocess.Popen([sys.executable, FAKE, "fb0", "fb1:15"], env=env_for(domain), stdout=subprocess.PIPE,
                              stderr=subprocess.STDOUT, text=True)
@@ -21,7 +22,7 @@ def test_lockstep_with_fake_agents_and_a_silent_one():
         sim = subprocess.run(
             [sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", "num_robots:=2", "-p", "duration:=4.0",
              "-p", "payload_shape:=square", "-p", "placement:=ring", "-p", "agent_timeout:=1.5",
-             "-p", "startup_timeout:=30.0"],
+             "-p", "startup_timeout:=30.0", "-p", f"raw_io:={raw_io}"],
             env=env_for(domain), capture_output=True, text=True, timeout=120)
     finally:
         out = stop(agent)

@@ -93,7 +93,7 @@ class Params:
     #                                   minimum: the error is normal to its side) explores along the payload
     explore_after: float = 5.0        # [s] without the estimated error falling by ``explore_progress``, before exploring
     explore_progress: float = 0.001   # [m]
-    explore_time: float = 12.0        # [s] of exploration: ccw along the payload (far enough to round a corner)
+    explore_time: float = 12.0        # [s] longest exploration along the payload (far enough to round a corner)
     # planned methods
     goal: tuple = ()                  # (x, y) world-frame slot for GOTO_SLOT; empty = potential methods
     goal_tolerance: float = 0.004     # [m]
@@ -157,6 +157,8 @@ class Controller:
         self._side = 0             # current travel direction along the payload: +1 ccw, -1 cw, 0 none
         self._progress = None      # REFINE: (lowest estimated error, sim time it was reached)
         self._explore_since = None  # REFINE: sim time the current exploration began
+        self._explore_dir = 1       # REFINE: direction of the next exploration (+1 ccw, -1 cw)
+        self._explore_from = 0.0    # REFINE: estimated error when the current exploration began
         self.transitions: list[tuple[float, str]] = []
 
     # ---- perception -------------------------------------------------------------------------------------------
@@ -401,8 +403,10 @@ class Controller:
 
         A local minimum (every robot's side normal to the error, e.g. three robots on the cross's arms) is left by
         exploring: a robot with no gradient to follow, while the estimated error stays above ``explore_error`` and
-        has not fallen for ``explore_after`` s, slides ccw along the payload for ``explore_time`` s (far enough to
-        round a corner), then follows the gradient again."""
+        has not fallen for ``explore_after`` s, slides along the payload (ccw first) until going on that way reduces
+        the error (it has rounded a corner), for at most ``explore_time`` s, and gives up if the error more than
+        doubles; then it follows the gradient again. An exploration that found nothing makes the next one go the
+        other way. A robot blocked by a neighbour while the swarm is stuck explores away from it (makes room)."""
         if surface is None or beacon is None:
             return self._approach(beacon, robots)
         ex, ey, e = self._centroid_error(beacon, robots)
@@ -410,22 +414,32 @@ class Controller:
         g = ex * math.cos(t_ccw) + ey * math.sin(t_ccw)    # error along the ccw tangent
         p = self.p
         if self._explore_since is not None:
-            if t - self._explore_since < p.explore_time:
-                if self._blocked(robots, self._tangent(surface, +1)):
+            d = self._explore_dir
+            downhill = -g * d > 2 * p.refine_deadband        # going on this way now reduces the error
+            elapsed = t - self._explore_since
+            worse = e > 2 * self._explore_from + 0.005        # it costs too much: give up, try the other way later
+            if elapsed < p.explore_time and not (downhill and elapsed >= 1.0) and not worse:
+                if self._blocked(robots, self._tangent(surface, d)):
                     return 0.0, 0.0
-                self._side = 1
-                return self._slide(1, p.refine_max_speed, rays, surface)
+                self._side = d
+                return self._slide(d, p.refine_max_speed, rays, surface)
             self._explore_since = None
+            if not downhill:
+                self._explore_dir = -d                      # nothing found this way: next time, the other way
             self._progress = (e, t)
         if self._progress is None or e < self._progress[0] - p.explore_progress:
             self._progress = (e, t)          # the swarm is still making progress
         if abs(g) < p.refine_deadband:
             self._side = 0
             if e > p.explore_error and t - self._progress[1] >= p.explore_after:
-                self._explore_since = t
+                self._explore_since, self._explore_from = t, e
             return 0.0, 0.0
         side = -1 if g > 0 else 1
         if self._blocked(robots, self._tangent(surface, side)):
+            # a neighbour is in the way (often one that wants to come this way): if the swarm is stuck, make room
+            self._side = 0
+            if e > p.explore_error and t - self._progress[1] >= p.explore_after:
+                self._explore_since, self._explore_dir, self._explore_from = t, -side, e
             return 0.0, 0.0
         self._side = side
         speed = min(self.p.refine_max_speed, self.p.refine_gain * abs(g))

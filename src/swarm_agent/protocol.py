@@ -6,6 +6,7 @@ Other robots read them from their RAB readings: this is how "ready" reaches ever
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 MAGIC = 0x53
 READY_FLAG = 1
@@ -24,6 +25,7 @@ def encode(state: int, cycle: int, ready: bool, contact: bool) -> bytes:
     return bytes([MAGIC, state & 0xFF, cycle & 0xFF, (READY_FLAG if ready else 0) | (CONTACT_FLAG if contact else 0)])
 
 
+@lru_cache(maxsize=4096)   # a swarm broadcasts few distinct announcements; every agent decodes each one per tick
 def decode(data: bytes) -> PeerData | None:
     """The peer's announcement, or None for bytes that are not ours (an empty or foreign payload)."""
     if len(data) < 4 or data[0] != MAGIC:

@@ -203,8 +203,11 @@ class Launcher:
             self.spawn("planner", ["oddrugs_planner.node"], essential=False)
             if planned:
                 goals, _ = self.plan_slots(node, payload, poses)
-            self.start_agents(goals)
+            # the simulator before the agents: in LOCALHOST discovery only the first 32 participants on the machine
+            # are announced to, and every agent must find the simulator (agents need not find each other); with
+            # 50 agent processes started first, the simulator could come 51st and some agents never found it
             self.start_sim(payload, poses, planned)
+            self.start_agents(goals)
             return self.monitor(node)
         finally:
             node.destroy_node()

@@ -56,16 +56,15 @@ def proximity(poses: np.ndarray, outline_world: np.ndarray, payload_polygon_worl
     near = np.einsum("ijk,ijk->ij", diff, diff) < reach * reach
     np.fill_diagonal(near, False)
     out = np.full((n, k), np.inf)
-    rows = np.flatnonzero(near.any(axis=1))
-    if len(rows):
-        oc = origins[rows, :, None, :] - xy[None, None, :, :]   # r x 24 x n x 2
-        b = np.einsum("rkmi,rki->rkm", oc, dirs[rows])
-        c = np.einsum("rkmi,rkmi->rkm", oc, oc) - radius * radius
+    ii, jj = np.nonzero(near)                                   # the pairs within reach only
+    if len(ii):
+        oc = origins[ii] - xy[jj][:, None, :]                   # p x 24 x 2
+        b = np.einsum("pki,pki->pk", oc, dirs[ii])
+        c = np.einsum("pki,pki->pk", oc, oc) - radius * radius
         disc = b * b - c
         t = -b - np.sqrt(np.maximum(disc, 0.0))
         t = np.where(c <= 0, 0.0, t)                            # ray starts inside a disc: touching
-        ok = (disc >= 0) & (t >= 0) & (t <= max_range) & near[rows][:, None, :]
-        out[rows] = np.where(ok, t, np.inf).min(axis=2)
+        np.minimum.at(out, ii, np.where((disc >= 0) & (t >= 0) & (t <= max_range), t, np.inf))
     # rays against the payload's edges, for the robots close enough to reach it
     rows = np.flatnonzero(near_payload)
     if len(rows):
