@@ -17,3 +17,12 @@
     peer_timeout: 2.0         # [s] a robot not heard for this long is no longer waited for
     ready_timeout: 30.0       # [s] longest wait in READY
     status_period: 1.0        # [s] heartbeat period on /swarm/status
+    contact_threshold: 0.5    # proximity reading that counts as touching the payload (2 cm)
+    contact_release: 0.25     # touching ends below this reading (about 4 cm)
+    # refinement (beyond the paper; on for potential-refine and hybrid)
+    refine_max_speed: 0.03    # [m/s]
+    refine_deadband: 0.0015   # [m]
+    explore_error: 0.005      # [m] a stuck swarm above this estimated error explores out of its local minimum
+    explore_after: 5.0        # [s] without 1 mm of progress before exploring
+    explore_time: 12.0        # [s] longest exploration along the payload
+    raw_io: true              # proximity, rab, cmd_vel, rab_data as serialized CDR (swarm_ros_util/cdr.py)

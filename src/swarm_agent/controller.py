@@ -233,7 +233,7 @@ class Controller:
                 return self._approach(beacon, robots)
             return self._turn(beacon.bearing)
         if st == APPROACH:
-            if self.contact:
+            if p_max >= p.contact_threshold:        # arrival needs the threshold itself (no hysteresis)
                 self._enter(READY, s.t)
                 return 0.0, 0.0
             return self._approach(beacon, robots)

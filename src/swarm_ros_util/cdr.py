@@ -111,6 +111,22 @@ class _Reader:
             raise CdrError(f"truncated {what}")
 
 
+def _decoder(what: str):
+    """Wrap ``read(reader) -> fields``: bytes that are not a ``what`` raise CdrError naming it, never struct.error."""
+    def wrap(read):
+        def decode(data: bytes):
+            try:
+                r = _Reader(data)
+                out = read(r)
+            except (struct.error, ValueError, UnicodeDecodeError) as exc:
+                raise CdrError(f"bad {what}: {exc}") from None
+            r.check(what)
+            return out
+        decode.__name__, decode.__doc__ = read.__name__, read.__doc__
+        return decode
+    return wrap
+
+
 # ---- sensor_msgs/LaserScan ----------------------------------------------------------------------------------------
 def encode_laser_scan(stamp, frame_id: str, angle_min: float, angle_max: float, angle_increment: float,
                       time_increment: float, scan_time: float, range_min: float, range_max: float,
@@ -124,19 +140,13 @@ def encode_laser_scan(stamp, frame_id: str, angle_min: float, angle_max: float, 
     return bytes(w.b)
 
 
-def decode_laser_scan(data: bytes):
+@_decoder("LaserScan")
+def decode_laser_scan(r: _Reader):
     """-> (stamp, frame_id, ranges, intensities); the float fields between are skipped."""
-    try:
-        r = _Reader(data)
-        stamp, frame = r.header()
-        r.align(4)
-        r.p += _SCAN.size
-        ranges = r.floats32()
-        intensities = r.floats32()
-    except (struct.error, ValueError, UnicodeDecodeError) as exc:
-        raise CdrError(f"bad LaserScan: {exc}") from None
-    r.check("LaserScan")
-    return stamp, frame, ranges, intensities
+    stamp, frame = r.header()
+    r.align(4)
+    r.p += _SCAN.size
+    return stamp, frame, r.floats32(), r.floats32()
 
 
 # ---- swarm_msgs/RangeAndBearing -----------------------------------------------------------------------------------
@@ -154,22 +164,18 @@ def encode_range_and_bearing(stamp, frame_id: str, readings) -> bytes:
     return bytes(w.b)
 
 
-def decode_range_and_bearing(data: bytes):
+@_decoder("RangeAndBearing")
+def decode_range_and_bearing(r: _Reader):
     """-> (stamp, frame_id, [(sender, range, bearing, data), ...])."""
-    try:
-        r = _Reader(data)
-        stamp, frame = r.header()
-        r.align(4)
-        (n,) = r.unpack(_U32)
-        out = []
-        for _ in range(n):
-            sender = r.string()
-            r.align(8)
-            rng, bearing = r.unpack(_F64)
-            out.append((sender, rng, bearing, r.octets()))
-    except (struct.error, ValueError, UnicodeDecodeError) as exc:
-        raise CdrError(f"bad RangeAndBearing: {exc}") from None
-    r.check("RangeAndBearing")
+    stamp, frame = r.header()
+    r.align(4)
+    (n,) = r.unpack(_U32)
+    out = []
+    for _ in range(n):
+        sender = r.string()
+        r.align(8)
+        rng, bearing = r.unpack(_F64)
+        out.append((sender, rng, bearing, r.octets()))
     return stamp, frame, out
 
 
@@ -182,15 +188,12 @@ def encode_twist_stamped(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(
     return bytes(w.b)
 
 
-def decode_twist_stamped(data: bytes):
+@_decoder("TwistStamped")
+def decode_twist_stamped(r: _Reader):
     """-> (stamp, frame_id, (vx, vy, vz), (wx, wy, wz))."""
-    try:
-        r = _Reader(data)
-        stamp, frame = r.header()
-        r.align(8)
-        v = r.unpack(_TWIST)
-    except (struct.error, ValueError, UnicodeDecodeError) as exc:
-        raise CdrError(f"bad TwistStamped: {exc}") from None
+    stamp, frame = r.header()
+    r.align(8)
+    v = r.unpack(_TWIST)
     return stamp, frame, v[:3], v[3:]
 
 
@@ -202,13 +205,8 @@ def encode_rab_data(stamp, frame_id: str, data: bytes) -> bytes:
     return bytes(w.b)
 
 
-def decode_rab_data(data: bytes):
+@_decoder("RabData")
+def decode_rab_data(r: _Reader):
     """-> (stamp, frame_id, data)."""
-    try:
-        r = _Reader(data)
-        stamp, frame = r.header()
-        payload = r.octets()
-    except (struct.error, ValueError, UnicodeDecodeError) as exc:
-        raise CdrError(f"bad RabData: {exc}") from None
-    r.check("RabData")
-    return stamp, frame, payload
+    stamp, frame = r.header()
+    return stamp, frame, r.octets()
