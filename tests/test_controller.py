@@ -186,3 +186,21 @@ def test_refine_leaves_the_cross_local_minimum_by_exploring():
     freed = run(preset("cross"), 3, 60.0, "cluster", 0, base)
     assert stuck.com_error[-1] > 0.02
     assert freed.com_error[-1] < 0.005
+
+
+def test_refine_blocked_by_a_neighbour_makes_room_once_the_swarm_is_stuck():
+    """The error says 'go ahead' but a touching neighbour is right ahead: the robot waits; once the estimated error
+    has not fallen for explore_after seconds it explores the other way, making room."""
+    c = Controller("fb0", Params(swarm_size=2, refine=True))
+    c.state, c.since, c.contact = REFINE, 0.0, True
+    p = [0.0] * 24
+    p[5] = p[6] = 1.0                                      # the payload on the robot's left: ccw = straight ahead
+    gap = 2 * footbot.RADIUS + 0.01                        # the neighbour touches it, straight ahead
+    rab = [Reading("payload", math.hypot(0.2, 0.5), math.atan2(0.5, 0.2)), peer("fb1", gap, 0.0, REFINE)]
+    moving_at = None
+    for k in range(80):
+        left, right = c.step(Sensors(0.1 * k, p, rab))
+        if (left, right) != (0.0, 0.0) and moving_at is None:
+            moving_at = 0.1 * k
+    assert moving_at is not None and moving_at >= c.p.explore_after - 1e-9
+    assert c._explore_dir == -1                            # away from the neighbour
