@@ -431,19 +431,23 @@ class Controller:
             self._progress = (e, t)          # the swarm is still making progress
         if abs(g) < p.refine_deadband:
             self._side = 0
-            if e > p.explore_error and t - self._progress[1] >= p.explore_after:
+            if self._stuck(e, t):
                 self._explore_since, self._explore_from = t, e
             return 0.0, 0.0
         side = -1 if g > 0 else 1
         if self._blocked(robots, self._tangent(surface, side)):
             # a neighbour is in the way (often one that wants to come this way): if the swarm is stuck, make room
             self._side = 0
-            if e > p.explore_error and t - self._progress[1] >= p.explore_after:
+            if self._stuck(e, t):
                 self._explore_since, self._explore_dir, self._explore_from = t, -side, e
             return 0.0, 0.0
         self._side = side
         speed = min(self.p.refine_max_speed, self.p.refine_gain * abs(g))
         return self._slide(side, max(speed, 0.004), rays, surface)
+
+    def _stuck(self, e: float, t: float) -> bool:
+        """REFINE: the estimated error is above the goal and has not fallen for ``explore_after`` seconds."""
+        return e > self.p.explore_error and t - self._progress[1] >= self.p.explore_after
 
     # ---- planned methods: go to a world-frame slot (positioning sensor) ----------------------------------------
     def _goto(self, s: Sensors, beacon, robots, rays, surface) -> tuple[float, float]:

@@ -177,7 +177,6 @@ class World:
                 q = b.rotation_vector
                 c.velocity = (v * q.x, v * q.y)
             self.space.step(dt)
-        self._geometry = None
         self.tick += 1
 
     # ---- readings ---------------------------------------------------------------------------------------------
@@ -208,7 +207,7 @@ class World:
     def _tick_geometry(self):
         """(poses, payload outline, polygon and CoM in the world frame, rim distances) of the current tick, computed
         once per tick for both :meth:`sense` and :meth:`state`."""
-        if self._geometry is None or self._geometry[0] != self.tick:
+        if self._geometry is None or self._geometry[0] != self.tick:     # the poses change only in step()
             poses = self.poses()
             outline, poly, com = self.payload_world()
             self._geometry = (self.tick, poses, outline, poly, com, self.rim_distances(poses, poly))
