@@ -10,7 +10,7 @@ STAMP_MSGS := $(VENV)/.stamp-msgs
 STAMP_PROJ := $(VENV)/.stamp-project
 PYTEST_ARGS ?=
 
-.PHONY: install demo test test-fast bench bench-sim bench-planner experiments experiments-quick clean distclean
+.PHONY: install demo test test-fast bench bench-sim bench-planner experiments experiments-quick equilibria clean distclean
 
 install: $(STAMP_PROJ)
 
@@ -56,6 +56,10 @@ experiments-quick: install
 
 experiments: install
 	$(VENV)/bin/swarm-experiments --jobs 2
+
+# where the paper's dispersion (Eq. 1) can settle on each preset, for several b/a (about 2 min)
+equilibria: install
+	$(VENV)/bin/swarm-equilibria --ratios 0 0.1 0.5 2 10 --starts 100 --out docs/results/equilibria.md
 
 clean:
 	rm -rf build .pytest_cache .hypothesis $(MSGS)/build

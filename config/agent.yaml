@@ -5,7 +5,7 @@
     loops: 2                  # N wall-follow excursions before DONE
     refine: false             # beyond the paper: refine the support centroid after the loops
     a: 1.0                    # Eq. 1 robot-robot repulsion
-    b: 0.1                    # Eq. 1 payload-beacon repulsion
+    b: 0.0                    # Eq. 1 payload-beacon repulsion (0 by default: docs/controller.md)
     disperse_time: 10.0       # t_d [s]
     wall_follow_time: 3.0     # t_f [s]
     step_time: 2.0            # [s]

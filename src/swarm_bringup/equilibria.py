@@ -1,0 +1,148 @@
+"""Where can the paper's dispersion (Eq. 1) leave the swarm? Its settled states, found by optimisation (pure).
+
+Eq. 1's force on robot i, ``F_i = b/d_ip² v̂_pi + Σ_j a/d_ij² v̂_ji``, is minus the gradient of the potential
+
+    U = Σ_{i<j} a/d_ij + Σ_i b/d_ip          (d_ip: distance from robot i to the CoM beacon).
+
+A robot in contact can only slide along the payload, so a dispersion that has settled sits at a local minimum of U
+over the robot centres on the *contact curve* (the outline grown by the robot radius plus the slide gap). This
+module finds such minima from many random starts (scipy's L-BFGS-B on the arc-length coordinates, with the exact
+gradient) and reports their CoM error. It tells what *any* choice of a and b can achieve once the dispersion has
+settled, independently of the controller's speeds, timers and start, and hence whether a CoM-error criterion for the
+paper's method is reachable at all. Only the ratio b/a matters (U scales with a).
+
+Command line: ``swarm-equilibria [--presets ...] [--robots ...] [--ratios ...] [--starts N] [--out file.md]``.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+from scipy.optimize import minimize
+
+from swarm_core import footbot, support
+from swarm_core.payload import PRESETS, Payload, preset
+
+OVERLAP_STIFFNESS = 1e4      # penalty on overlapping robots (discs cannot overlap) [energy units / m²]
+
+
+class ContactCurve:
+    """Robot-centre positions on the grown outline, parameterised by arc length: a periodic cubic spline through
+    points every ``spacing`` m, so that positions and tangents are smooth (the optimiser needs a smooth U)."""
+
+    def __init__(self, payload: Payload, gap: float = 0.005, spacing: float = 0.005):
+        ring = payload.polygon.buffer(footbot.RADIUS + gap, quad_segs=32).exterior
+        self.length = float(ring.length)
+        n = max(16, int(self.length / spacing))
+        s = np.linspace(0.0, self.length, n + 1)
+        xy = np.array([[p.x, p.y] for p in (ring.interpolate(v) for v in s[:-1])])
+        self._spline = CubicSpline(s, np.vstack([xy, xy[:1]]), bc_type="periodic")
+        self._tangent = self._spline.derivative()
+        self.com = np.asarray(payload.com, float)
+
+    def points(self, s: np.ndarray) -> np.ndarray:
+        return self._spline(np.mod(s, self.length))
+
+    def tangents(self, s: np.ndarray) -> np.ndarray:
+        """d(point)/ds (unit length up to the spline's error)."""
+        return self._tangent(np.mod(s, self.length))
+
+
+def potential_and_forces(points: np.ndarray, com, a: float, b: float) -> tuple[float, np.ndarray]:
+    """U at robot centres ``points`` (n x 2) and the force -∇U on each robot (n x 2): Eq. 1, plus the contact
+    penalty that keeps discs from overlapping."""
+    p = np.asarray(points, float)
+    diff = p[:, None, :] - p[None, :, :]                     # p_i - p_j
+    d = np.sqrt((diff ** 2).sum(-1))
+    np.fill_diagonal(d, np.inf)
+    d = np.maximum(d, 1e-9)
+    u = 0.5 * a * np.sum(1.0 / d)
+    force = (a / d ** 3)[..., None] * diff                    # a/d² along v̂_ji (from j to i)
+    overlap = np.clip(2 * footbot.RADIUS - d, 0.0, None)
+    u += 0.5 * OVERLAP_STIFFNESS * np.sum(overlap ** 2)
+    force += (2 * OVERLAP_STIFFNESS * overlap / d)[..., None] * diff
+    f = force.sum(axis=1)
+    if b:
+        rp = p - np.asarray(com, float)
+        dp = np.linalg.norm(rp, axis=1)
+        u += b * np.sum(1.0 / dp)
+        f += (b / dp ** 3)[:, None] * rp                      # b/d_ip² along v̂_pi (away from the beacon)
+    return float(u), f
+
+
+def _energy(s, curve: ContactCurve, a: float, b: float):
+    u, f = potential_and_forces(curve.points(s), curve.com, a, b)
+    return u, -np.sum(f * curve.tangents(s), axis=1)
+
+
+@dataclass(frozen=True)
+class Settled:
+    energy: float
+    com_error: float           # [m]
+    points: np.ndarray         # robot centres (n x 2)
+
+
+def settle(curve: ContactCurve, s0, a: float = 1.0, b: float = 0.0) -> Settled:
+    """The local minimum of U reached from arc-length coordinates ``s0`` (one per robot)."""
+    res = minimize(_energy, np.asarray(s0, float), args=(curve, a, b), jac=True, method="L-BFGS-B",
+                   options={"maxiter": 10000, "ftol": 1e-15, "gtol": 1e-10})
+    pts = curve.points(res.x)
+    return Settled(float(res.fun), float(support.com_error(pts, curve.com)), pts)
+
+
+def settled_states(curve: ContactCurve, n: int, b_over_a: float, starts: int, rng) -> list[Settled]:
+    """The settled state reached from each of ``starts`` uniformly random configurations of ``n`` robots."""
+    return [settle(curve, np.sort(rng.uniform(0.0, curve.length, n)), 1.0, b_over_a) for _ in range(starts)]
+
+
+def table(presets, robots, ratios, starts: int, threshold: float, seed: int, echo=None) -> list[str]:
+    rng = np.random.default_rng(seed)
+    lines = [f"Settled states of Eq. 1 on the contact curve: {starts} random starts per row, seed {seed}. "
+             "CoM error in cm.", "",
+             f"| payload | robots | b/a | lowest-energy state | best state | worst state | "
+             f"starts settling ≤ {threshold * 100:g} cm |", "|---|---|---|---|---|---|---|"]
+    for line in lines:
+        if echo:
+            echo(line)
+    for name in presets:
+        curve = ContactCurve(preset(name))
+        for n in robots:
+            for ratio in ratios:
+                states = settled_states(curve, n, ratio, starts, rng)
+                err = np.array([x.com_error for x in states])
+                low = err[int(np.argmin([x.energy for x in states]))]
+                line = (f"| {name} | {n} | {ratio:g} | {low * 100:.2f} | {err.min() * 100:.2f} | "
+                        f"{err.max() * 100:.2f} | {np.mean(err <= threshold):.0%} |")
+                lines.append(line)
+                if echo:
+                    echo(line)
+    return lines
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="swarm-equilibria", description="The settled states of the paper's "
+                                 "dispersion (Eq. 1) on the payload presets, and their CoM error.")
+    ap.add_argument("--presets", nargs="+", default=list(PRESETS), choices=PRESETS)
+    ap.add_argument("--robots", nargs="+", type=int, default=[3, 5, 10])
+    ap.add_argument("--ratios", nargs="+", type=float, default=[0.0, 0.1, 0.5, 2.0], help="values of b/a (>= 0)")
+    ap.add_argument("--starts", type=int, default=100, help="random starts per row")
+    ap.add_argument("--threshold", type=float, default=0.03, help="CoM error counted as a success [m]")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", help="also write the table to this Markdown file")
+    args = ap.parse_args(argv)
+    if any(n < 2 for n in args.robots) or args.starts < 1 or any(r < 0 for r in args.ratios):
+        ap.error("--robots must be >= 2, --starts >= 1 and --ratios >= 0")
+    lines = table(args.presets, args.robots, args.ratios, args.starts, args.threshold, args.seed,
+                  echo=lambda s: print(s, flush=True))
+    if args.out:
+        with open(args.out, "w", encoding="utf-8") as f:
+            f.write("# Where the paper's dispersion can settle (generated by swarm-equilibria)\n\n"
+                    + "\n".join(lines) + "\n\nCommand: `swarm-equilibria " + " ".join(argv or sys.argv[1:]) + "`\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
