@@ -98,6 +98,13 @@ def settled_states(curve: ContactCurve, n: int, b_over_a: float, starts: int, rn
     return [settle(curve, np.sort(rng.uniform(0.0, curve.length, n)), 1.0, b_over_a) for _ in range(starts)]
 
 
+def best_settled_error(payload: Payload, n: int, b_over_a: float, starts: int = 100, seed: int = 0) -> float:
+    """The smallest CoM error [m] of the states Eq. 1 settles in from ``starts`` random starts: what the paper's
+    dispersion can achieve at best on this payload with ``n`` robots."""
+    curve = ContactCurve(payload)
+    return min(x.com_error for x in settled_states(curve, n, b_over_a, starts, np.random.default_rng(seed)))
+
+
 def table(presets, robots, ratios, starts: int, threshold: float, seed: int, echo=None) -> list[str]:
     rng = np.random.default_rng(seed)
     lines = [f"Settled states of Eq. 1 on the contact curve: {starts} random starts per row, seed {seed}. "
