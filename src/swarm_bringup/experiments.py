@@ -131,7 +131,7 @@ def write_acceptance(rows, path: Path, seeds: int):
             passed += sum(c.endswith("✓") for c in cells)
             total += sum(c != "-" for c in cells)
             bound = equilibria.best_settled_error(preset(s), n, b_over_a, EQ_STARTS) * 100
-            lines.append(f"| {s} | {n} | " + " | ".join(cells) + f" | {bound:.3g} |")
+            lines.append(f"| {s} | {n} | " + " | ".join(cells) + f" | {bound:.2f} |")
     lines += ["", f"{passed} of {total} criteria met."]
     path.write_text("\n".join(lines) + "\n")
 
