@@ -23,6 +23,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
 
+from swarm_agent.controller import Params
 from swarm_core import footbot, support
 from swarm_core.payload import PRESETS, Payload, preset
 
@@ -33,7 +34,8 @@ class ContactCurve:
     """Robot-centre positions on the grown outline, parameterised by arc length: a periodic cubic spline through
     points every ``spacing`` m, so that positions and tangents are smooth (the optimiser needs a smooth U)."""
 
-    def __init__(self, payload: Payload, gap: float = 0.005, spacing: float = 0.005):
+    def __init__(self, payload: Payload, gap: float | None = None, spacing: float = 0.005):
+        gap = Params().slide_gap if gap is None else gap      # the rim-to-payload gap the sliding robots keep
         ring = payload.polygon.buffer(footbot.RADIUS + gap, quad_segs=32).exterior
         self.length = float(ring.length)
         n = max(16, int(self.length / spacing))
