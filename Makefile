@@ -59,7 +59,7 @@ experiments: install
 
 # where the paper's dispersion (Eq. 1) can settle on each preset, for several b/a (about 2 min)
 equilibria: install
-	$(VENV)/bin/swarm-equilibria --ratios 0 0.1 0.5 2 10 --starts 100 --out docs/results/equilibria.md
+	$(VENV)/bin/swarm-equilibria --ratios 0 0.1 0.5 2 10 --starts 100 --out docs/results/equilibria.md --plot docs/results/equilibria.png
 
 clean:
 	rm -rf build .pytest_cache .hypothesis $(MSGS)/build

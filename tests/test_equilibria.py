@@ -52,12 +52,14 @@ def test_three_robots_settle_spread_out_on_the_circle():
 
 
 def test_three_robots_on_the_square_always_settle_far_off():
-    """The structural limit of Eq. 1 the README reports: on the square every settled state of three robots is a
-    robot mid-side and two in the far corners (or worse), about 19 cm off, for b = 0 and the default b/a."""
+    """The structural limit of Eq. 1 the README reports: on the square every settled state of three robots puts
+    them in three of the four corners, about 19 cm off, for b = 0 and for b/a = 0.1."""
     curve = equilibria.ContactCurve(preset("square"))
     for ratio in (0.0, 0.1):
         states = equilibria.settled_states(curve, 3, ratio, 8, np.random.default_rng(1))
         assert min(st.com_error for st in states) > 0.10
+        for st in states:                          # every robot at a corner (the outline's half-width is 0.4 m)
+            assert np.abs(st.points).min(axis=1).min() > 0.38
 
 
 def test_cli_table_and_bad_arguments(tmp_path, capsys):
