@@ -65,7 +65,8 @@ def test_three_robots_on_the_square_always_settle_far_off():
 def test_cli_table_and_bad_arguments(tmp_path, capsys):
     out = tmp_path / "eq.md"
     assert equilibria.main(["--presets", "circle", "--robots", "3", "--ratios", "0", "--starts", "2",
-                            "--out", str(out)]) == 0
+                            "--out", str(out), "--plot", str(tmp_path / "eq.png")]) == 0
+    assert (tmp_path / "eq.png").read_bytes()[:4] == b"\x89PNG"
     text = out.read_text()
     assert "| circle | 3 | 0 |" in text and "swarm-equilibria" in text
     with pytest.raises(SystemExit) as e:
