@@ -73,3 +73,13 @@ def test_cli_table_and_bad_arguments(tmp_path, capsys):
         equilibria.main(["--robots", "1"])
     assert e.value.code == 2
     assert "--robots must be >= 2" in capsys.readouterr().err
+
+
+def test_closest_to_balance_within_the_criterion():
+    """On the circle a balanced, stable state lies within 3 cm; on the square (3 robots) nothing within 3 cm is
+    near balance (a robot still feels far more than the controller's dead band) and it does not stay there."""
+    rng = np.random.default_rng(2)
+    circle = equilibria.closest_to_balance(equilibria.ContactCurve(preset("circle")), 3, 0.0, 0.03, 6, rng)
+    assert circle.force < 1e-3 and circle.com_error <= 0.03 and circle.stable
+    square = equilibria.closest_to_balance(equilibria.ContactCurve(preset("square")), 3, 0.0, 0.03, 6, rng)
+    assert square.force > 0.3 and not square.stable

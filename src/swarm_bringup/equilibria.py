@@ -107,12 +107,56 @@ def best_settled_error(payload: Payload, n: int, b_over_a: float, starts: int = 
     return min(x.com_error for x in settled_states(curve, n, b_over_a, starts, np.random.default_rng(seed)))
 
 
+@dataclass(frozen=True)
+class Balance:
+    force: float               # the largest tangential force on any robot there
+    com_error: float           # [m]
+    stable: bool               # a small perturbation settles back within the bound
+
+
+def closest_to_balance(curve: ContactCurve, n: int, b_over_a: float, bound: float, starts: int, rng,
+                       kick: float = 0.002) -> Balance | None:
+    """Among configurations whose CoM error is at most ``bound``, the one nearest to force balance: SLSQP on the
+    sum of squared tangential forces under the error constraint, from ``starts`` random starts. ``stable`` tells
+    whether it is a settled state a dispersion can stay in: shifting every robot by up to ``kick`` m along the
+    payload and letting U settle again ends within ``bound``. A dispersion that stops at a small force (the
+    controller's ``force_deadband``) can end in the ``bound`` region only near such a configuration."""
+    def forces(s):
+        return _energy(s, curve, 1.0, b_over_a)[1]
+
+    def slack(s):
+        e = curve.points(s).mean(axis=0) - curve.com
+        return bound * bound - float(e @ e)
+
+    best = None
+    for _ in range(starts):
+        res = minimize(lambda s: float(np.sum(forces(s) ** 2)), np.sort(rng.uniform(0.0, curve.length, n)),
+                       method="SLSQP", constraints=[{"type": "ineq", "fun": slack}],
+                       options={"maxiter": 500, "ftol": 1e-14})
+        if slack(res.x) < -1e-9:
+            continue
+        f = float(np.abs(forces(res.x)).max())
+        if best is None or f < best[0]:
+            best = (f, res.x)
+    if best is None:
+        return None
+    f, s = best
+    err = float(support.com_error(curve.points(s), curve.com))
+    after = settle(curve, s + rng.uniform(-kick, kick, n), 1.0, b_over_a)
+    return Balance(f, err, bool(after.com_error <= bound))
+
+
 def table(presets, robots, ratios, starts: int, threshold: float, seed: int, echo=None) -> list[str]:
     rng = np.random.default_rng(seed)
+    lim = f"{threshold * 100:g} cm"
     lines = [f"Settled states of Eq. 1 on the contact curve: {starts} random starts per row, seed {seed}. "
-             "CoM error in cm.", "",
+             "CoM error in cm. Where no settled state is within the threshold, the last two columns give the "
+             f"configuration within {lim} nearest to force balance that the search found (its largest tangential "
+             "force on a robot, in the units of Eq. 1 with a = 1; the controller stops a robot below `force_deadband` = "
+             f"{Params().force_deadband:g}), and whether it is stable (a 2 mm nudge settles back within {lim}).", "",
              f"| payload | robots | b/a | lowest-energy state | best state | worst state | "
-             f"starts settling ≤ {threshold * 100:g} cm |", "|---|---|---|---|---|---|---|"]
+             f"starts settling ≤ {lim} | nearest to balance found within {lim}: largest force | stable |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for line in lines:
         if echo:
             echo(line)
@@ -123,8 +167,13 @@ def table(presets, robots, ratios, starts: int, threshold: float, seed: int, ech
                 states = settled_states(curve, n, ratio, starts, rng)
                 err = np.array([x.com_error for x in states])
                 low = err[int(np.argmin([x.energy for x in states]))]
+                bal = "- | -"
+                if err.min() > threshold:
+                    b = closest_to_balance(curve, n, ratio, threshold, max(10, starts // 2), rng)
+                    bal = "none found | -" if b is None else \
+                        f"{b.force:.3f} (at {b.com_error * 100:.2f} cm) | {'yes' if b.stable else 'no'}"
                 line = (f"| {name} | {n} | {ratio:g} | {low * 100:.2f} | {err.min() * 100:.2f} | "
-                        f"{err.max() * 100:.2f} | {np.mean(err <= threshold):.0%} |")
+                        f"{err.max() * 100:.2f} | {np.mean(err <= threshold):.0%} | {bal} |")
                 lines.append(line)
                 if echo:
                     echo(line)
