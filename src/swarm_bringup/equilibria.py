@@ -7,11 +7,14 @@ Eq. 1's force on robot i, ``F_i = b/d_ip² v̂_pi + Σ_j a/d_ij² v̂_ji``, is m
 A robot in contact can only slide along the payload, so a dispersion that has settled sits at a local minimum of U
 over the robot centres on the *contact curve* (the outline grown by the robot radius plus the slide gap). This
 module finds such minima from many random starts (scipy's L-BFGS-B on the arc-length coordinates, with the exact
-gradient) and reports their CoM error. It tells what *any* choice of a and b can achieve once the dispersion has
-settled, independently of the controller's speeds, timers and start, and hence whether a CoM-error criterion for the
-paper's method is reachable at all. Only the ratio b/a matters (U scales with a).
+gradient) and reports their CoM error. It tells what a choice of b/a can achieve once the dispersion has settled,
+independently of the controller's speeds, timers and start, and hence whether a CoM-error criterion for the paper's
+method is within reach. (Only the ratio b/a matters: U scales with a.) It is a numerical search, not a proof: a
+minimum whose basin is very small can be missed. So where no settled state meets the criterion, it also looks for
+the configuration within the criterion nearest to force balance, and tests whether that configuration is stable.
 
-Command line: ``swarm-equilibria [--presets ...] [--robots ...] [--ratios ...] [--starts N] [--out file.md]``.
+Command line: ``swarm-equilibria [--presets ...] [--robots ...] [--ratios ...] [--starts N] [--out file.md]
+[--plot file.png]``.
 """
 from __future__ import annotations
 
