@@ -67,7 +67,7 @@ class Params:
     avoid_range: float = 0.25         # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
     # Eq. 1 (repulsion), in m^2-scaled units
     a: float = 1.0                    # robot-robot repulsion gain
-    b: float = 0.0                    # payload-beacon repulsion gain (0: it only raises the settled error, docs/controller.md)
+    b: float = 0.0                    # payload-beacon repulsion gain (0 by default: see docs/controller.md)
     disperse_time: float = 10.0       # t_d [s] (paper: 10 s)
     disperse_max_speed: float = 0.10  # [m/s] speed = max * tanh(|F_t| / force_scale)
     force_scale: float = 1.0          # tangential force that gives 76 % of the top speed

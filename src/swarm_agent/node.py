@@ -24,7 +24,8 @@ from swarm_msgs.msg import AgentStatus, RabData, RangeAndBearing
 
 from swarm_core import footbot
 from swarm_core.units import stamp_to_s
-from swarm_ros_util import RELIABLE, ParameterError, cdr, declare, fail, from_time_msg, make_executor, run_nodes
+from swarm_ros_util import (RELIABLE, ParameterError, cdr, declare, decode_raw, fail, from_time_msg, make_executor,
+                            run_nodes, tick_of)
 
 from .controller import FAILED, STATE_NAMES, Controller, Params, Reading, Sensors
 
@@ -74,20 +75,20 @@ class AgentNode(Node):
 
     # ---- one tick ---------------------------------------------------------------------------------------------
     _DECODE = {"prox": cdr.decode_laser_scan, "rab": cdr.decode_range_and_bearing}
+    _TOPIC = {"prox": "proximity", "rab": "rab"}
 
     def _on(self, kind, msg):
         if self.raw_io and kind in self._DECODE:
-            try:
-                stamp, _, *fields = self._DECODE[kind](msg)
-            except cdr.CdrError as exc:
-                self.get_logger().warning(f"{kind}: dropped a malformed message ({exc})", throttle_duration_sec=5.0)
+            got = decode_raw(self, f"/{self.robot}/{self._TOPIC[kind]}", self._DECODE[kind], msg)
+            if got is None:
                 return
             # prox: (stamp, intensities); rab: (stamp, [(sender, range, bearing, data), ...])
+            stamp, fields = got
             msg = (stamp, fields[-1])
             t = stamp_to_s(*stamp)
         else:
             t = from_time_msg(msg.header.stamp)
-        k = int(round(t / self.tick))
+        k = tick_of(t, self.tick)
         if k <= self._answered:
             if k == self._answered and self._answer is not None:
                 self._publish_answer(*self._answer)   # the simulator resent this tick: our answer was lost

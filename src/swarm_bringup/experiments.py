@@ -20,7 +20,6 @@ import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
-from swarm_agent.controller import Params
 from swarm_core.payload import preset
 
 from . import equilibria
@@ -116,7 +115,7 @@ def write_acceptance(rows, path: Path, seeds: int):
              "settled dispersion found meets the `potential` criterion.", "",
              "| payload | robots | viable after dispersion starts [s] | potential: final CoM error [cm] | "
              "potential-refine: final CoM error [cm] | Eq. 1's best settled state [cm] |", "|---|---|---|---|---|---|"]
-    b_over_a = Params().b / Params().a
+    b_over_a = equilibria.default_b_over_a()
     ok = lambda v, lim: "never ✗" if v is None else f"{v:.3g} {'✓' if v <= lim else '✗'}"  # noqa: E731
     passed = total = 0
     for s in SHAPES:

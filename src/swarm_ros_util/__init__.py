@@ -29,10 +29,21 @@ def from_time_msg(stamp) -> float:
     return stamp_to_s(stamp.sec, stamp.nanosec)
 
 
-def tick_of(stamp, tick_period: float) -> int:
-    """The tick a stamp (builtin_interfaces/Time, or seconds) belongs to."""
-    t = stamp if isinstance(stamp, float) else from_time_msg(stamp)
+def tick_of(t: float, tick_period: float) -> int:
+    """The tick a time stamp ``t`` [s] belongs to."""
     return int(round(t / tick_period))
+
+
+def decode_raw(node, topic: str, decode, data):
+    """A serialized message decoded by one of :mod:`swarm_ros_util.cdr`'s decoders -> (stamp as (sec, nanosec),
+    the fields after the frame id); None, with a throttled warning naming ``topic``, for bytes that are not one."""
+    from .cdr import CdrError
+    try:
+        stamp, _, *fields = decode(data)
+    except CdrError as exc:
+        node.get_logger().warning(f"{topic}: dropped a malformed message ({exc})", throttle_duration_sec=5.0)
+        return None
+    return stamp, fields
 
 
 def make_executor(kind: str, context=None):

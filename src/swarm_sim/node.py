@@ -24,8 +24,8 @@ from swarm_msgs.msg import RabData, RabReading, RangeAndBearing, SwarmState
 from swarm_core import footbot
 from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset
 from swarm_core.units import stamp_to_s
-from swarm_ros_util import (LATCHED, RELIABLE, ParameterError, cdr, declare, fail, make_executor, run_nodes, tick_of,
-                            to_time_msg)
+from swarm_ros_util import (LATCHED, RELIABLE, ParameterError, cdr, declare, decode_raw, fail, from_time_msg,
+                            make_executor, run_nodes, tick_of, to_time_msg)
 
 from .lockstep import Barrier
 from .placement import initial_poses
@@ -147,25 +147,15 @@ class SimNode(Node):
             f"{len(names)} robots around '{payload.name}' ({self.mode}, {1 / cfg.tick:g} Hz, seed {cfg.seed})")
 
     # ---- inputs -----------------------------------------------------------------------------------------------
-    def _decode(self, name, topic, decode, msg):
-        """(stamp in s, decoded fields) of a raw message, or None (and a warning) for bytes that are not one."""
-        try:
-            stamp, _, *fields = decode(msg)
-        except cdr.CdrError as exc:
-            self.get_logger().warning(f"/{name}/{topic}: dropped a malformed message ({exc})",
-                                      throttle_duration_sec=5.0)
-            return None
-        return stamp_to_s(*stamp), fields
-
     def _on_cmd(self, name, msg):
         if self.raw_io:
-            got = self._decode(name, "cmd_vel", cdr.decode_twist_stamped, msg)
+            got = decode_raw(self, f"/{name}/cmd_vel", cdr.decode_twist_stamped, msg)
             if got is None:
                 return
-            t, (lin, ang) = got
-            v, w = lin[0], ang[2]
+            stamp, (lin, ang) = got
+            t, v, w = stamp_to_s(*stamp), lin[0], ang[2]
         else:
-            t, v, w = msg.header.stamp, msg.twist.linear.x, msg.twist.angular.z
+            t, v, w = from_time_msg(msg.header.stamp), msg.twist.linear.x, msg.twist.angular.z
         if self.mode == "realtime":
             self.world.set_command(name, v, w)
             return
@@ -176,12 +166,13 @@ class SimNode(Node):
 
     def _on_data(self, name, msg):
         if self.raw_io:
-            got = self._decode(name, "rab_data", cdr.decode_rab_data, msg)
+            got = decode_raw(self, f"/{name}/rab_data", cdr.decode_rab_data, msg)
             if got is None:
                 return
-            t, (data,) = got
+            stamp, (data,) = got
+            t = stamp_to_s(*stamp)
         else:
-            t, data = msg.header.stamp, bytes(msg.data)
+            t, data = from_time_msg(msg.header.stamp), bytes(msg.data)
         if self.mode == "realtime":
             self.world.set_rab_data(name, data)
             return
