@@ -52,7 +52,7 @@ def main():
     print("| payload | n | OddRuGS best / median / worst | first supported step, median (seeds) | OddRuGS time "
           "| exact cost | exact gap | exact time | exact ≤ best OddRuGS |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for shape, n, b, m, w, f, nf, t, ec, gap, et, msg in rows:
+    for shape, n, b, m, w, f, nf, t, ec, gap, et, _msg in rows:
         print(f"| {shape} | {n} | {b:.4f} / {m:.4f} / {w:.4f} | {'-' if f is None else int(f)} ({nf}/{o.seeds}) "
               f"| {t * 1000:.0f} ms | {ec:.5f} | {gap:.2g} | {et:.2f} s | {'yes' if ec <= b + 1e-12 else 'NO'} |")
     if o.json:

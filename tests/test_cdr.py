@@ -1,4 +1,4 @@
-"""swarm_ros_util.cdr: the hand-written wire format of the lockstep messages is what rclpy sends and reads.
+"""swarm_core.cdr: the hand-written wire format of the lockstep messages is what rclpy sends and reads.
 
 Fast CDR leaves alignment padding uninitialised, so bytes are compared by length and through rclpy's own
 deserializer, and our decoder is run on rclpy's bytes."""
@@ -11,7 +11,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import LaserScan
 from swarm_msgs.msg import RabData, RabReading, RangeAndBearing
 
-from swarm_ros_util import cdr
+from swarm_core import cdr
 
 FRAMES = ["", "a", "fb0/base_link", "fb10/base_link", "robot_with_a_long_name/base_link", "ab", "abc", "abcd"]
 STAMP = (123, 456789)

@@ -4,10 +4,12 @@ import math
 import pytest
 
 from swarm_agent import protocol
-from swarm_agent.controller import (ALIGN, APPROACH, DISPERSE, DONE, READY, REFINE, STEP, WALL_FOLLOW, Controller,
-                                    Params, Reading, Sensors, repulsion, wall_follow_wheels)
+from swarm_agent.controller import Controller, Params, Reading, Sensors, repulsion, wall_follow_wheels
+from swarm_agent.states import State
 from swarm_core import footbot
 
+ALIGN, APPROACH, READY, DISPERSE, WALL_FOLLOW, STEP, REFINE, DONE = (
+    State.ALIGN, State.APPROACH, State.READY, State.DISPERSE, State.WALL_FOLLOW, State.STEP, State.REFINE, State.DONE)
 NOTHING = [0.0] * 24
 
 

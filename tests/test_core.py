@@ -1,6 +1,5 @@
 """swarm_core: payload validation and the single implementation of the support metrics."""
 import json
-import math
 
 import numpy as np
 import pytest
@@ -107,8 +106,8 @@ def test_collinear_supports_least_squares():
 
 
 def test_footbot_kinematics_round_trip():
-    l, r = footbot.twist_to_wheels(0.1, 0.5)
-    assert footbot.wheels_to_twist(l, r) == pytest.approx((0.1, 0.5))
+    left, right = footbot.twist_to_wheels(0.1, 0.5)
+    assert footbot.wheels_to_twist(left, right) == pytest.approx((0.1, 0.5))
     assert footbot.clamp_wheels(0.6, 0.3, 0.3) == pytest.approx((0.3, 0.15))
     assert footbot.proximity_reading(0.005) == 1.0
     d = 0.05

@@ -37,6 +37,7 @@ class StateListener:
     def __init__(self, domain):
         import rclpy
         from swarm_msgs.msg import SwarmState
+
         from swarm_ros_util import RELIABLE
         self.ctx = rclpy.Context()
         self.ctx.init(domain_id=int(domain))

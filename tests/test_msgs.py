@@ -3,7 +3,6 @@ import math
 import subprocess
 import sys
 import textwrap
-import time
 
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
@@ -44,6 +43,7 @@ def test_round_trip(msg):
 
 def test_constants_and_field_comments_installed():
     import pathlib
+
     from swarm_msgs.msg import AgentStatus, RabReading
     assert RabReading.PAYLOAD_BEACON == "payload"
     assert len({AgentStatus.ALIGN, AgentStatus.APPROACH, AgentStatus.READY, AgentStatus.DISPERSE,

@@ -4,13 +4,14 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from oddrugs_planner import reference
-from oddrugs_planner.exact import _hull_costs_triples, exact
+from oddrugs_planner.exact import _hull_costs_triples
 from oddrugs_planner.oddrugs import _neighbours_step, oddrugs
 from oddrugs_planner.plan import plan
-from oddrugs_planner.problem import PlanError, make_problem
+from oddrugs_planner.problem import make_problem
 from swarm_core import support
 
 

@@ -6,7 +6,7 @@ import pytest
 
 from swarm_core import footbot
 from swarm_core.payload import make_payload, preset
-from swarm_sim import placement, sensors
+from swarm_sim import placement
 from swarm_sim.lockstep import Barrier
 from swarm_sim.world import World, WorldConfig
 

@@ -29,12 +29,12 @@ def test_lockstep_with_fake_agents_and_a_silent_one(raw_io):
     log = sim.stdout + sim.stderr
     assert sim.returncode == 0, log
     assert re.search(r"robot fb1 failed: no answer to tick 15", log), log
-    ticks = {m[0]: list(map(int, m[1:])) for m in (l.split()[1:] for l in out.splitlines() if l.startswith("TICKS"))}
+    ticks = {m[0]: list(map(int, m[1:])) for m in (ln.split()[1:] for ln in out.splitlines() if ln.startswith("TICKS"))}
     first, last, count, consecutive = ticks["fb0"]
     assert first == 0 and consecutive == 1            # every tick answered in order: the sim waited for each
     assert last == 40 and count == 41                 # ticks 0..40 (4 s at 10 Hz); not held up by the silent robot
     assert ticks["fb1"][1] == 14                      # fb1 answered ticks 0..14, then went silent
-    state = next(l for l in out.splitlines() if l.startswith("STATE"))
+    state = next(ln for ln in out.splitlines() if ln.startswith("STATE"))
     assert "failed=[False, True]" in state and "tick=40" in state
 
 

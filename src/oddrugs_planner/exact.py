@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .problem import Options, Problem
+from .problem import Infeasible, Options, Problem
 
 EXHAUSTIVE_LIMIT = 400_000        # sets enumerated for the nearest-sum objective (vectorised)
 EXHAUSTIVE_LIMIT_SLOW = 20_000    # sets enumerated for the other objectives (one support evaluation each)
@@ -81,7 +81,6 @@ class _Sums:
 
 def _local_search(prob: Problem, rng, restarts: int, deadline: float, sums: _Sums | None):
     """Best-improvement single swaps from random starts. Returns (best set, its cost, number of evaluations)."""
-    k, n = len(prob.vertices), prob.n
     best, best_key, evals = None, None, 0
     for r in range(restarts):
         if time.perf_counter() > deadline and best is not None:
@@ -327,13 +326,13 @@ def exact(prob: Problem, opts: Options) -> ExactResult:
     if small is not None:
         best, nodes = _exhaustive(prob, small, sums)
         if best is None:
-            raise ValueError(f"no placement of {n} robots keeps the minimum spacing of {prob.min_spacing} m")
+            raise Infeasible(f"no placement of {n} robots keeps the minimum spacing of {prob.min_spacing} m")
         return ExactResult(best, prob.cost(best), 0.0, nodes, "exhaustive", time.perf_counter() - t0)
     ls_sums = sums if sums is not None else (_Sums(prob) if prob.objective == "load" and prob.centroid == "points"
                                              else None)
     best, evals = _local_search(prob, rng, restarts=20, deadline=t0 + min(opts.time_limit, 5.0) / 2, sums=ls_sums)
     if best is None:
-        raise ValueError(f"no placement of {n} robots keeps the minimum spacing of {prob.min_spacing} m")
+        raise Infeasible(f"no placement of {n} robots keeps the minimum spacing of {prob.min_spacing} m")
     cost = prob.cost(best)
     if cost <= ZERO:
         return ExactResult(best, cost, 0.0, evals, "local search reached 0", time.perf_counter() - t0)

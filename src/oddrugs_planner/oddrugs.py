@@ -19,7 +19,7 @@ import numpy as np
 
 from swarm_core import support
 
-from .problem import Options, Problem
+from .problem import Infeasible, Options, Problem
 
 
 @dataclass
@@ -63,13 +63,13 @@ def start_indices(prob: Problem) -> list:
         if prob.spacing_ok(out + [i]):
             out.append(i)
     if len(out) < prob.n:
-        raise ValueError(f"cannot place {prob.n} robots {prob.min_spacing} m apart on consecutive vertices")
+        raise Infeasible(f"cannot place {prob.n} robots {prob.min_spacing} m apart on consecutive vertices")
     return out
 
 
 def oddrugs(prob: Problem, opts: Options, redraws: int = 100, deadline: float | None = None) -> OddrugsResult:
     t0 = time.perf_counter()
-    k, n = len(prob.vertices), prob.n
+    k = len(prob.vertices)
     rng = np.random.default_rng(opts.seed)
     pos = list(opts.initial_indices) if opts.initial_indices else start_indices(prob)
     near = None

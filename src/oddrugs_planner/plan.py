@@ -1,15 +1,12 @@
 """One entry point for both planners: a request's fields in, a complete answer out (pure, no rclpy)."""
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from .exact import exact
 from .oddrugs import oddrugs
-from .problem import PlanError, make_problem
+from .problem import Infeasible, PlanError, make_problem
 
 
 @dataclass
@@ -51,7 +48,7 @@ def plan(vertices, com, num_robots, algorithm="oddrugs", objective="com", **kw) 
             r = exact(prob, opts)
             idx, history, first, steps, gap = r.indices, [], -1, r.nodes, r.gap
             note = f"exact ({r.method}): " + ("proven optimal" if gap == 0 else f"gap {gap:.3g}")
-    except ValueError as exc:
+    except Infeasible as exc:
         return PlanResult(False, str(exc), opts.algorithm, prob.objective, solve_time_s=time.perf_counter() - t0)
     m = prob.evaluate(idx)
     supported = bool(m.viable)

@@ -25,6 +25,10 @@ class PlanError(ValueError):
     """A request that cannot be planned; the message names the problem."""
 
 
+class Infeasible(PlanError):
+    """A valid request with no solution (e.g. no placement keeps the minimum spacing)."""
+
+
 @dataclass
 class Problem:
     vertices: np.ndarray

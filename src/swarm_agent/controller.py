@@ -4,11 +4,15 @@
 24-ray proximity ring and the range-and-bearing readings (other robots and the payload's CoM beacon, with the bytes
 they broadcast). It never sees the ground truth.
 
-States (the paper's Fig. 1, and two of this project's):
+States (the paper's Fig. 1, and two of this project's; :class:`~swarm_agent.states.State`):
 
 ALIGN -> APPROACH -> READY -> DISPERSE -> WALL_FOLLOW -> STEP -> (APPROACH ... N loops) -> DONE
                                                                          \\-> REFINE (option ``refine``)
 GOTO_SLOT -> HOLD [-> READY -> REFINE]            planned methods (``goal`` set; needs the positioning sensor)
+
+Each state is one handler in :attr:`Controller.HANDLERS` (state -> method name); a handler gets this tick's
+:class:`Percept` and returns the wheel speeds. A new behaviour is a subclass that adds or replaces handlers, registered
+as a method in :mod:`swarm_agent.methods`.
 
 Eq. 1 (repulsion): ``F_i = b / d_ip^2 * v_pi + sum_j a / d_ij^2 * v_ji`` with ``v_pi`` the unit vector from the
 payload beacon to robot i and ``v_ji`` from robot j to robot i, all from range-and-bearing readings.
@@ -20,27 +24,20 @@ Design choices where the paper is silent are the defaults of :class:`Params`, ex
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
-from typing import NamedTuple, Sequence
+from typing import NamedTuple
 
 from swarm_core import footbot
+from swarm_core.sensors.range_and_bearing import BEACON, Reading
 from swarm_core.units import cm_s_to_m_s
 
 from . import protocol
+from .states import State
 
-# state ids: the same numbers as the constants of swarm_msgs/AgentStatus
-ALIGN, APPROACH, READY, DISPERSE, WALL_FOLLOW, STEP, REFINE, DONE, GOTO_SLOT, HOLD, FAILED = range(11)
-STATE_NAMES = ("ALIGN", "APPROACH", "READY", "DISPERSE", "WALL_FOLLOW", "STEP", "REFINE", "DONE", "GOTO_SLOT",
-               "HOLD", "FAILED")
-BEACON = "payload"
-
-
-class Reading(NamedTuple):
-    """One range-and-bearing reading: emitter name, range [m], bearing in base_link [rad], broadcast bytes."""
-    sender: str
-    range: float
-    bearing: float
-    data: bytes = b""
+__all__ = ["BEACON", "Controller", "Params", "Percept", "Reading", "Sensors", "State", "repulsion",
+           "wall_follow_wheels"]
+_MIN_RANGE = 1e-6          # readings closer than this carry no direction (numerical guard, not a tunable)
 
 
 @dataclass
@@ -51,62 +48,105 @@ class Sensors:
     pose: tuple | None = None                 # (x, y, yaw) from the positioning sensor, planned methods only
 
 
+def P(default, description: str):
+    """A :class:`Params` field with its description (the agent node's ROS parameter descriptor)."""
+    return field(default=default, metadata={"description": description})
+
+
 @dataclass
 class Params:
     """Every constant of the controller. Paper values where it gives them; see docs/controller.md for the rest."""
-    swarm_size: int = 0               # robots to wait for in READY (0 = every robot heard)
-    loops: int = 2                    # N: wall-follow excursions; the (N+1)-th dispersion ends in DONE (or REFINE)
-    refine: bool = False              # beyond the paper: decentralized refinement of the support centroid after the loops
+    swarm_size: int = P(0, "robots to wait for in READY (0 = every robot heard)")
+    loops: int = P(2, "N: wall-follow excursions; the (N+1)-th dispersion ends in DONE (or REFINE)")
+    refine: bool = P(False, "beyond the paper: decentralized refinement of the support centroid after the loops")
     # approach
-    approach_speed: float = 0.10      # [m/s]
-    turn_gain: float = 2.0            # [rad/s per rad] heading controller
-    align_tolerance: float = 0.2      # [rad] ALIGN ends when the beacon is this close to the front
-    contact_threshold: float = 0.5    # proximity reading that counts as touching (0.5 = 2 cm from the rim)
-    contact_release: float = 0.25     # touching ends below this reading (about 4 cm): hysteresis, so that a robot
-    #                                   rounding a corner does not flicker in and out of the others' estimate
-    avoid_range: float = 0.25         # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
+    approach_speed: float = P(0.10, "[m/s] approach speed")
+    turn_gain: float = P(2.0, "[rad/s per rad] heading controller gain")
+    turn_max_rate: float = P(1.5, "[rad/s] top turn rate when turning in place")
+    drive_max_rate: float = P(2.0, "[rad/s] top turn rate while driving")
+    search_turn: float = P(1.0, "[rad] heading error used to turn in place while no beacon is heard")
+    align_tolerance: float = P(0.2, "[rad] ALIGN ends when the beacon is this close to the front")
+    contact_threshold: float = P(0.5, "proximity reading that counts as touching (0.5 = 2 cm from the rim)")
+    contact_release: float = P(0.25, "touching ends below this reading (about 4 cm): hysteresis, so that a robot "
+                                     "rounding a corner does not flicker in and out of the others' estimate")
+    robot_ray_margin: float = P(0.15, "[rad] a proximity ray this close to a heard robot's disc sees that robot, "
+                                      "not the payload")
+    robot_ray_reach: float = P(0.03, "[m] beyond 2R + the proximity range, a heard robot masks no ray")
+    avoid_range: float = P(0.25, "[m] rim-to-rim distance below which a robot ahead pushes an approaching one aside")
+    avoid_weight: float = P(2.0, "weight of the push aside at contact (falls off quadratically to avoid_range)")
+    avoid_push: float = P(0.5, "share of the push that points away from the robot ahead (the rest goes round it)")
     # Eq. 1 (repulsion), in m^2-scaled units
-    a: float = 1.0                    # robot-robot repulsion gain
-    b: float = 0.0                    # payload-beacon repulsion gain (0 by default: see docs/controller.md)
-    disperse_time: float = 10.0       # t_d [s] (paper: 10 s)
-    disperse_max_speed: float = 0.10  # [m/s] speed = max * tanh(|F_t| / force_scale)
-    force_scale: float = 1.0          # tangential force that gives 76 % of the top speed
-    force_deadband: float = 0.05      # tangential force below which the robot stays put
+    a: float = P(1.0, "Eq. 1 robot-robot repulsion gain")
+    b: float = P(0.0, "Eq. 1 payload-beacon repulsion gain (0 by default: see docs/controller.md)")
+    disperse_time: float = P(10.0, "t_d [s] (paper: 10 s)")
+    disperse_max_speed: float = P(0.10, "[m/s] speed = max * tanh(|F_t| / force_scale)")
+    force_scale: float = P(1.0, "tangential force that gives 76 % of the top speed")
+    force_deadband: float = P(0.05, "tangential force below which the robot stays put")
+    force_release: float = P(0.5, "a moving robot stops below force_release * force_deadband (hysteresis)")
     # Eq. 2 (wall following), ARGoS units
-    outer_speed_cm_s: float = 3.0     # v_o (paper: 3 cm/s)
-    inner_base_cm_s: float = 1.0      # the "+1" of Eq. 2 [cm/s]
-    turning_coefficient: float = 15.0  # c_t [cm/s per unit of reading]
-    offset: float = 0.7               # o, desired highest reading (0.7 = 1.4 cm from the payload)
-    wall_follow_time: float = 3.0     # t_f [s]
-    slide_gap: float = 0.005          # [m] rim-to-payload gap kept while sliding (DISPERSE, STEP, REFINE, GOTO_SLOT)
-    slide_gap_gain: float = 20.0      # [rad/m] heading bend per metre of gap error
-    step_time: float = 2.0            # the "another step along the repulsion force" [s]
+    outer_speed_cm_s: float = P(3.0, "Eq. 2 v_o [cm/s] (paper: 3 cm/s)")
+    inner_base_cm_s: float = P(1.0, "the '+1' of Eq. 2 [cm/s]")
+    turning_coefficient: float = P(15.0, "Eq. 2 c_t [cm/s per unit of reading]")
+    offset: float = P(0.7, "Eq. 2 o, desired highest reading (0.7 = 1.4 cm from the payload)")
+    wall_follow_time: float = P(3.0, "t_f [s]")
+    slide_gap: float = P(0.005, "[m] rim-to-payload gap kept while sliding (DISPERSE, STEP, REFINE, READY)")
+    slide_gap_gain: float = P(20.0, "[rad/m] heading bend per metre of gap error")
+    slide_max_bend: float = P(0.5, "[rad] largest heading bend towards or away from the payload")
+    slide_turn_first: float = P(0.7, "[rad] sliding: a larger heading error turns in place first")
+    step_time: float = P(2.0, "the 'another step along the repulsion force' [s]")
+    blocked_gap: float = P(0.02, "[m] a robot closer than this (rim to rim) right ahead blocks the way")
+    blocked_angle: float = P(math.pi / 3, "[rad] half-width of 'right ahead' for blocked_gap")
     # READY
-    peer_timeout: float = 2.0         # [s] a robot not heard for this long is no longer waited for
-    ready_timeout: float = 30.0       # [s] longest wait in READY (a robot that cannot reach the payload must not block)
-    make_room_speed: float = 0.05     # [m/s] top speed of READY robots making room for peers not yet ready
+    peer_timeout: float = P(2.0, "[s] a robot not heard for this long is no longer waited for")
+    ready_timeout: float = P(30.0, "[s] longest wait in READY (a robot that cannot reach the payload must not block)")
+    make_room_speed: float = P(0.05, "[m/s] top speed of READY robots making room for peers not yet ready")
     # refinement (beyond the paper)
-    refine_gain: float = 1.0          # tangential speed per metre of centroid error along the tangent [1/s]
-    refine_max_speed: float = 0.03    # [m/s]
-    refine_deadband: float = 0.0015   # [m] centroid error (along the tangent) below which the robot stays put
-    explore_error: float = 0.005      # [m] estimated error above which a robot with no gradient to follow (a local
-    #                                   minimum: the error is normal to its side) explores along the payload
-    explore_after: float = 5.0        # [s] without the estimated error falling by ``explore_progress``, before exploring
-    explore_progress: float = 0.001   # [m]
-    explore_time: float = 12.0        # [s] longest exploration along the payload (far enough to round a corner)
+    refine_gain: float = P(1.0, "tangential speed per metre of centroid error along the tangent [1/s]")
+    refine_max_speed: float = P(0.03, "[m/s] top refinement speed")
+    refine_min_speed: float = P(0.004, "[m/s] slowest refinement speed outside the dead band")
+    refine_deadband: float = P(0.0015, "[m] centroid error (along the tangent) below which the robot stays put")
+    explore_error: float = P(0.005, "[m] estimated error above which a robot with no gradient to follow (a local "
+                                    "minimum: the error is normal to its side) explores along the payload")
+    explore_after: float = P(5.0, "[s] without the estimated error falling by explore_progress, before exploring")
+    explore_progress: float = P(0.001, "[m] fall of the estimated error that counts as progress")
+    explore_time: float = P(12.0, "[s] longest exploration along the payload (far enough to round a corner)")
+    explore_min_time: float = P(1.0, "[s] shortest exploration before a descent can end it")
+    explore_downhill: float = P(2.0, "an exploration ends when going on reduces the error by this many dead bands")
+    explore_give_up: float = P(2.0, "an exploration gives up when the error exceeds this factor of its start ...")
+    explore_give_up_margin: float = P(0.005, "[m] ... plus this margin")
     # planned methods
-    goal: tuple = ()                  # (x, y) world-frame slot for GOTO_SLOT; empty = potential methods
-    goal_tolerance: float = 0.004     # [m]
-    lane_radius: float = 0.0          # [m] radius round the CoM of the travel lane (0 = slot distance + 0.25 m)
-    hold_then_refine: bool = False    # hybrid: after every robot holds its slot, refine
+    goal: tuple = P((), "(x, y) world-frame slot for GOTO_SLOT; empty = potential methods")
+    goal_tolerance: float = P(0.004, "[m] a slot is reached within this distance")
+    goal_speed_gain: float = P(0.6, "[1/s] final approach to the slot: speed = gain * distance + goal_min_speed")
+    goal_min_speed: float = P(0.004, "[m/s] see goal_speed_gain")
+    goal_turn_first: float = P(0.6, "[rad] on the way to a slot, a larger heading error turns in place first")
+    lane_radius: float = P(0.0, "[m] radius round the CoM of the travel lane (0 = slot distance + lane_margin)")
+    lane_margin: float = P(0.25, "[m] default lane radius beyond the slot's distance from the CoM")
+    lane_join_angle: float = P(0.12, "[rad] farther round the CoM than this from the slot, travel along the lane")
+    lane_carrot: float = P(0.35, "[rad] how far ahead round the lane the steering target is")
+    lane_band: float = P(0.05, "[m] within this of the lane radius, the robot is on the lane")
+    lane_spiral: float = P(0.15, "[m] inside the lane, the target is this much farther out")
+    goto_avoid_range: float = P(0.15, "[m] on the way to a slot, a robot ahead closer than this (rim to rim) is avoided")
+    goto_avoid_weight: float = P(1.5, "weight of that avoidance at contact")
+    goto_avoid_until: float = P(0.05, "[m] no avoidance this close to the slot")
+    hold_band: float = P(2.0, "HOLD corrects once the slot is farther than hold_band * goal_tolerance")
+    hold_turn_min: float = P(0.01, "[m] HOLD turns in place only when farther than this")
+    hold_gain: float = P(0.5, "[1/s] HOLD creep speed per metre of error")
+    hold_max_speed: float = P(0.01, "[m/s] HOLD creep speed cap")
+    hold_turn_scale: float = P(0.3, "HOLD heading gain as a share of turn_gain")
+    hold_then_refine: bool = P(False, "hybrid: after every robot holds its slot, refine")
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Params":
+    def from_dict(cls, d: dict) -> Params:
         names = {f.name for f in fields(cls)}
         unknown = set(d) - names
         if unknown:
             raise ValueError(f"unknown controller parameter(s): {', '.join(sorted(unknown))}")
         return cls(**d)
+
+    @classmethod
+    def descriptions(cls) -> dict:
+        return {f.name: f.metadata.get("description", "") for f in fields(cls)}
 
 
 @dataclass
@@ -117,6 +157,21 @@ class Peer:
     data: protocol.PeerData | None
 
 
+class Percept(NamedTuple):
+    """What one tick's sensors say, as the state handlers use it."""
+    sensors: Sensors
+    beacon: Reading | None        # the CoM beacon's reading, if heard
+    robots: list                  # the other robots' readings
+    rays: list                    # (angle, reading) of the proximity rays that see the payload
+    p_max: float                  # highest of those readings (0 = none)
+    surface: float | None         # direction of the payload surface in base_link [rad]
+    elapsed: float                # seconds in the current state
+
+    @property
+    def t(self) -> float:
+        return self.sensors.t
+
+
 def wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
@@ -125,7 +180,7 @@ def repulsion(rab: Sequence[Reading], a: float, b: float) -> tuple[float, float]
     """Eq. 1 in the robot's frame: b/d_ip^2 away from the beacon plus a/d_ij^2 away from every robot heard."""
     fx = fy = 0.0
     for r in rab:
-        if r.range <= 1e-6:
+        if r.range <= _MIN_RANGE:
             continue
         gain = b if r.sender == BEACON else a
         k = gain / (r.range * r.range)
@@ -143,10 +198,25 @@ def wall_follow_wheels(inside_left: bool, p_s: float, outer_cm_s: float, inner_b
 
 
 class Controller:
+    # state -> handler method name; a subclass extends or replaces entries
+    HANDLERS = {
+        State.ALIGN: "_on_align",
+        State.APPROACH: "_on_approach",
+        State.READY: "_on_ready",
+        State.DISPERSE: "_on_disperse",
+        State.WALL_FOLLOW: "_on_wall_follow",
+        State.STEP: "_on_disperse",
+        State.REFINE: "_on_refine",
+        State.DONE: "_on_stopped",
+        State.GOTO_SLOT: "_on_goto_slot",
+        State.HOLD: "_on_hold",
+        State.FAILED: "_on_stopped",
+    }
+
     def __init__(self, name: str, params: Params | None = None):
         self.name = name
         self.p = params or Params()
-        self.state = GOTO_SLOT if self.p.goal else ALIGN
+        self.state = State.GOTO_SLOT if self.p.goal else State.ALIGN
         self.cycle = 0
         self.ready = False
         self.since = None          # sim time the current state began
@@ -160,12 +230,14 @@ class Controller:
         self._explore_dir = 1       # REFINE: direction of the next exploration (+1 ccw, -1 cw)
         self._explore_from = 0.0    # REFINE: estimated error when the current exploration began
         self.transitions: list[tuple[float, str]] = []
+        self._handlers = {State(s): getattr(self, h) for s, h in self.HANDLERS.items()}
 
     # ---- perception -------------------------------------------------------------------------------------------
     def _payload_rays(self, proximity, rab) -> list[tuple[float, float]]:
         """(angle, reading) of the rays that see the payload: hits not explained by a nearby robot (RAB)."""
-        robots = [(r.bearing, math.asin(min(1.0, footbot.RADIUS / max(r.range, 1e-6))) + 0.15)
-                  for r in rab if r.sender != BEACON and r.range < 2 * footbot.RADIUS + footbot.PROXIMITY_RANGE + 0.03]
+        reach = 2 * footbot.RADIUS + footbot.PROXIMITY_RANGE + self.p.robot_ray_reach
+        robots = [(r.bearing, math.asin(min(1.0, footbot.RADIUS / max(r.range, _MIN_RANGE))) + self.p.robot_ray_margin)
+                  for r in rab if r.sender != BEACON and r.range < reach]
         out = []
         for ang, val in zip(footbot.PROXIMITY_ANGLES, proximity):
             if val <= 0.0:
@@ -198,14 +270,18 @@ class Controller:
         return {n: p for n, p in self.peers.items() if t - p.heard <= self.p.peer_timeout}
 
     # ---- state machine ----------------------------------------------------------------------------------------
-    def _enter(self, state: int, t: float) -> None:
+    def _enter(self, state: State, t: float) -> None:
         if state != self.state or self.since is None:
-            self.transitions.append((t, STATE_NAMES[state]))
-        self.state = state
+            self.transitions.append((t, State(state).name))
+        self.state = State(state)
         self.since = t
-        if state == READY:
+        if state == State.READY:
             self.ready = True
             self.ready_since = t
+
+    def fail(self) -> None:
+        """Stop for good (the node calls this when the controller raised)."""
+        self.state = State.FAILED
 
     def broadcast(self) -> bytes:
         """What this robot puts in its range-and-bearing data this tick."""
@@ -221,57 +297,68 @@ class Controller:
         self.contact = p_max >= (self.p.contact_release if self.contact else self.p.contact_threshold)
         surface = self._direction(rays)
         self.com_error_estimate = self._centroid_error(beacon, robots)[2] if beacon else float("nan")
-        dt = s.t - self.since
-        st = self.state
-        p = self.p
+        view = Percept(s, beacon, robots, rays, p_max, surface, s.t - self.since)
+        return self._handlers[self.state](view)
 
-        if st == ALIGN:
-            if beacon is None:
-                return self._turn(1.0)
-            if abs(beacon.bearing) < p.align_tolerance:
-                self._enter(APPROACH, s.t)
-                return self._approach(beacon, robots)
-            return self._turn(beacon.bearing)
-        if st == APPROACH:
-            if p_max >= p.contact_threshold:        # arrival needs the threshold itself (no hysteresis)
-                self._enter(READY, s.t)
+    # ---- state handlers ---------------------------------------------------------------------------------------
+    def _on_align(self, v: Percept):
+        if v.beacon is None:
+            return self._turn(self.p.search_turn)
+        if abs(v.beacon.bearing) < self.p.align_tolerance:
+            self._enter(State.APPROACH, v.t)
+            return self._approach(v.beacon, v.robots)
+        return self._turn(v.beacon.bearing)
+
+    def _on_approach(self, v: Percept):
+        if v.p_max >= self.p.contact_threshold:        # arrival needs the threshold itself (no hysteresis)
+            self._enter(State.READY, v.t)
+            return 0.0, 0.0
+        return self._approach(v.beacon, v.robots)
+
+    def _on_ready(self, v: Percept):
+        if self._all_ready(v.t):
+            self._enter(State.REFINE if self.p.hold_then_refine else State.DISPERSE, v.t)
+            return 0.0, 0.0
+        return self._make_room(v.robots, v.rays, v.surface, v.t)
+
+    def _on_disperse(self, v: Percept):
+        """DISPERSE (t_d) and STEP (step_time): the repulsion; then WALL_FOLLOW, the next cycle, or the end."""
+        p = self.p
+        last = self.state == State.STEP
+        if v.elapsed >= (p.step_time if last else p.disperse_time):
+            if last:
+                return self._end_loop(v.t)
+            if self.cycle >= p.loops:      # the last dispersion ends the run
+                self._enter(State.REFINE if p.refine else State.DONE, v.t)
                 return 0.0, 0.0
-            return self._approach(beacon, robots)
-        if st == READY:
-            if self._all_ready(s.t):
-                self._enter(REFINE if self.p.hold_then_refine else DISPERSE, s.t)
-                return 0.0, 0.0
-            return self._make_room(robots, rays, surface, s.t)
-        if st == DISPERSE or st == STEP:
-            limit = p.disperse_time if st == DISPERSE else p.step_time
-            if dt >= limit:
-                if st == STEP:
-                    return self._end_loop(s.t)
-                if self.cycle >= p.loops:      # the last dispersion ends the run
-                    self._enter(REFINE if p.refine else DONE, s.t)
-                    return 0.0, 0.0
-                self._enter(WALL_FOLLOW, s.t)
-            return self._disperse(beacon, robots, rays, surface, s.t)
-        if st == WALL_FOLLOW:
-            if dt >= p.wall_follow_time:
-                self._enter(STEP, s.t)
-                return self._disperse(beacon, robots, rays, surface, s.t)
-            return self._wall_follow(rays, beacon)
-        if st == REFINE:
-            return self._refine(beacon, robots, rays, surface, s.t)
-        if st == GOTO_SLOT:
-            return self._goto(s, beacon, robots, rays, surface)
-        if st == HOLD:
-            if p.hold_then_refine and self._hold_done(s.t):
-                self._enter(READY, s.t)
-            return self._hold(s)
-        return 0.0, 0.0  # DONE, FAILED
+            self._enter(State.WALL_FOLLOW, v.t)
+        return self._disperse(v.beacon, v.robots, v.rays, v.surface, v.t)
+
+    def _on_wall_follow(self, v: Percept):
+        if v.elapsed >= self.p.wall_follow_time:
+            self._enter(State.STEP, v.t)
+            return self._disperse(v.beacon, v.robots, v.rays, v.surface, v.t)
+        return self._wall_follow(v.rays, v.beacon)
+
+    def _on_refine(self, v: Percept):
+        return self._refine(v.beacon, v.robots, v.rays, v.surface, v.t)
+
+    def _on_goto_slot(self, v: Percept):
+        return self._goto(v.sensors, v.beacon, v.robots)
+
+    def _on_hold(self, v: Percept):
+        if self.p.hold_then_refine and self._hold_done(v.t):
+            self._enter(State.READY, v.t)
+        return self._hold(v.sensors)
+
+    def _on_stopped(self, v: Percept):
+        return 0.0, 0.0
 
     def _end_loop(self, t):
         """After STEP: the next cycle starts with APPROACH (usually in contact already, so READY at once)."""
         self.cycle += 1
         self.ready = False
-        self._enter(APPROACH, t)
+        self._enter(State.APPROACH, t)
         return 0.0, 0.0
 
     def _all_ready(self, t: float) -> bool:
@@ -291,32 +378,48 @@ class Controller:
 
     # ---- behaviours -------------------------------------------------------------------------------------------
     def _turn(self, error: float) -> tuple[float, float]:
-        w = max(-1.5, min(1.5, self.p.turn_gain * error))
+        w = max(-self.p.turn_max_rate, min(self.p.turn_max_rate, self.p.turn_gain * error))
         return footbot.twist_to_wheels(0.0, w)
 
     def _drive(self, heading_error: float, speed: float) -> tuple[float, float]:
-        w = max(-2.0, min(2.0, self.p.turn_gain * heading_error))
+        w = max(-self.p.drive_max_rate, min(self.p.drive_max_rate, self.p.turn_gain * heading_error))
         v = speed * max(0.0, math.cos(heading_error))
         return footbot.twist_to_wheels(v, w)
+
+    @staticmethod
+    def _avoid(gx: float, gy: float, robots, rng: float, weight: float, push: float, ahead: float | None = None):
+        """The direction (gx, gy) plus, for every robot ahead closer than ``rng`` rim to rim, a push away from it
+        and round it (weight falling off quadratically with the gap). "Ahead" is within 90 degrees of ``ahead``
+        (base_link), or of the current direction, updated robot by robot, when ``ahead`` is None."""
+        for r in robots:
+            gap = r.range - 2 * footbot.RADIUS
+            if gap >= rng:
+                continue
+            off = wrap(r.bearing - (math.atan2(gy, gx) if ahead is None else ahead))
+            if abs(off) > math.pi / 2:
+                continue
+            w = weight * ((rng - gap) / rng) ** 2
+            slip = r.bearing - math.pi / 2 if off > 0 else r.bearing + math.pi / 2
+            gx += w * (push * math.cos(r.bearing + math.pi) + math.cos(slip))
+            gy += w * (push * math.sin(r.bearing + math.pi) + math.sin(slip))
+        return gx, gy
 
     def _approach(self, beacon, robots) -> tuple[float, float]:
         """Head for the beacon; a robot closer than ``avoid_range`` (rim to rim) pushes this one away and round it."""
         if beacon is None:
-            return self._turn(1.0)
-        gx, gy = math.cos(beacon.bearing), math.sin(beacon.bearing)
-        for r in robots:
-            gap = r.range - 2 * footbot.RADIUS
-            if gap >= self.p.avoid_range or abs(wrap(r.bearing - beacon.bearing)) > math.pi / 2:
-                continue
-            w = 2.0 * ((self.p.avoid_range - gap) / self.p.avoid_range) ** 2
-            slip = r.bearing - math.pi / 2 if wrap(r.bearing - beacon.bearing) > 0 else r.bearing + math.pi / 2
-            gx += w * (0.5 * math.cos(r.bearing + math.pi) + math.cos(slip))
-            gy += w * (0.5 * math.sin(r.bearing + math.pi) + math.sin(slip))
+            return self._turn(self.p.search_turn)
+        gx, gy = self._avoid(math.cos(beacon.bearing), math.sin(beacon.bearing), robots, self.p.avoid_range,
+                             self.p.avoid_weight, self.p.avoid_push, ahead=beacon.bearing)
         return self._drive(math.atan2(gy, gx), self.p.approach_speed)
 
     def _tangent(self, surface: float, side: int) -> float:
         """Heading (base_link) that moves along the payload: ccw (+1) keeps it on the left, cw (-1) on the right."""
         return wrap(surface - side * math.pi / 2)
+
+    def _along(self, surface: float, x: float, y: float) -> float:
+        """Component of the vector (x, y) (base_link) along the payload's counter-clockwise tangent."""
+        t_ccw = self._tangent(surface, +1)
+        return x * math.cos(t_ccw) + y * math.sin(t_ccw)
 
     def _slide(self, side: int, speed: float, rays, surface) -> tuple[float, float]:
         """Move along the payload in direction ``side`` at ``speed`` m/s, steering to keep ``slide_gap`` from it.
@@ -325,25 +428,23 @@ class Controller:
         reading, inverting the sensor model) is too large and away when too small."""
         p_s = max(v for _, v in rays)
         gap = footbot.proximity_distance(p_s) if p_s < 1.0 else 0.0
-        bend = max(-0.5, min(0.5, self.p.slide_gap_gain * (gap - self.p.slide_gap)))
+        bend = max(-self.p.slide_max_bend, min(self.p.slide_max_bend, self.p.slide_gap_gain * (gap - self.p.slide_gap)))
         err = wrap(self._tangent(surface, side) + side * bend)
-        if abs(err) > 0.7:   # facing the wrong way: turn in place first
+        if abs(err) > self.p.slide_turn_first:   # facing the wrong way: turn in place first
             return self._turn(err)
         return self._drive(err, speed)
 
     def _blocked(self, robots, heading: float) -> bool:
-        """Another robot right ahead along ``heading`` (closer than 2 cm rim to rim)."""
-        return any(r.range < 2 * footbot.RADIUS + 0.02 and abs(wrap(r.bearing - heading)) < math.pi / 3
-                   for r in robots)
+        """Another robot right ahead along ``heading`` (closer than ``blocked_gap`` rim to rim)."""
+        return any(r.range < 2 * footbot.RADIUS + self.p.blocked_gap
+                   and abs(wrap(r.bearing - heading)) < self.p.blocked_angle for r in robots)
 
     def _disperse(self, beacon, robots, rays, surface, t) -> tuple[float, float]:
         """Eq. 1 projected on the payload's tangent: slide the way the repulsion pushes, staying in contact."""
         if surface is None:
             return self._approach(beacon, robots)
-        fx, fy = repulsion(list(robots) + ([beacon] if beacon else []), self.p.a, self.p.b)
-        t_ccw = self._tangent(surface, +1)
-        f_t = fx * math.cos(t_ccw) + fy * math.sin(t_ccw)
-        if abs(f_t) < self.p.force_deadband * (0.5 if self._side else 1.0):   # hysteresis
+        f_t = self._along(surface, *repulsion(list(robots) + ([beacon] if beacon else []), self.p.a, self.p.b))
+        if abs(f_t) < self.p.force_deadband * (self.p.force_release if self._side else 1.0):   # hysteresis
             self._side = 0
             return 0.0, 0.0
         self._side = 1 if f_t > 0 else -1
@@ -359,9 +460,7 @@ class Controller:
                       for p in self.live_peers(t).values())
         if not waiting:
             return 0.0, 0.0
-        fx, fy = repulsion(robots, self.p.a, 0.0)
-        t_ccw = self._tangent(surface, +1)
-        f_t = fx * math.cos(t_ccw) + fy * math.sin(t_ccw)
+        f_t = self._along(surface, *repulsion(robots, self.p.a, 0.0))
         if abs(f_t) < self.p.force_deadband:
             return 0.0, 0.0
         side = 1 if f_t > 0 else -1
@@ -410,15 +509,14 @@ class Controller:
         if surface is None or beacon is None:
             return self._approach(beacon, robots)
         ex, ey, e = self._centroid_error(beacon, robots)
-        t_ccw = self._tangent(surface, +1)
-        g = ex * math.cos(t_ccw) + ey * math.sin(t_ccw)    # error along the ccw tangent
+        g = self._along(surface, ex, ey)                   # error along the ccw tangent
         p = self.p
         if self._explore_since is not None:
             d = self._explore_dir
-            downhill = -g * d > 2 * p.refine_deadband        # going on this way now reduces the error
+            downhill = -g * d > p.explore_downhill * p.refine_deadband     # going on this way now reduces the error
             elapsed = t - self._explore_since
-            worse = e > 2 * self._explore_from + 0.005        # it costs too much: give up, try the other way later
-            if elapsed < p.explore_time and not (downhill and elapsed >= 1.0) and not worse:
+            worse = e > p.explore_give_up * self._explore_from + p.explore_give_up_margin   # too costly: give up
+            if elapsed < p.explore_time and not (downhill and elapsed >= p.explore_min_time) and not worse:
                 if self._blocked(robots, self._tangent(surface, d)):
                     return 0.0, 0.0
                 self._side = d
@@ -442,69 +540,68 @@ class Controller:
                 self._explore_since, self._explore_dir, self._explore_from = t, -side, e
             return 0.0, 0.0
         self._side = side
-        speed = min(self.p.refine_max_speed, self.p.refine_gain * abs(g))
-        return self._slide(side, max(speed, 0.004), rays, surface)
+        speed = min(p.refine_max_speed, p.refine_gain * abs(g))
+        return self._slide(side, max(speed, p.refine_min_speed), rays, surface)
 
     def _stuck(self, e: float, t: float) -> bool:
         """REFINE: the estimated error is above the goal and has not fallen for ``explore_after`` seconds."""
         return e > self.p.explore_error and t - self._progress[1] >= self.p.explore_after
 
     # ---- planned methods: go to a world-frame slot (positioning sensor) ----------------------------------------
-    def _goto(self, s: Sensors, beacon, robots, rays, surface) -> tuple[float, float]:
+    def _goto(self, s: Sensors, beacon, robots) -> tuple[float, float]:
         """Reach the world-frame slot: out to a lane circle round the CoM beacon (clear of the payload and of the
         robots already holding their slots), along it the short way, then straight in to the slot."""
         if s.pose is None:
             return 0.0, 0.0
+        p = self.p
         x, y, yaw = s.pose
-        gx, gy = self.p.goal
+        gx, gy = p.goal
         dist = math.hypot(gx - x, gy - y)
-        if dist < self.p.goal_tolerance:
-            self._enter(HOLD, s.t)
+        if dist < p.goal_tolerance:
+            self._enter(State.HOLD, s.t)
             return 0.0, 0.0
         tx, ty = gx, gy
         if beacon is not None:
             bx = x + beacon.range * math.cos(yaw + beacon.bearing)
             by = y + beacon.range * math.sin(yaw + beacon.bearing)
-            lane = self.p.lane_radius or math.hypot(gx - bx, gy - by) + 0.25
+            lane = p.lane_radius or math.hypot(gx - bx, gy - by) + p.lane_margin
             th_me = math.atan2(y - by, x - bx)
             dth = wrap(math.atan2(gy - by, gx - bx) - th_me)
-            if abs(dth) > 0.12:
+            if abs(dth) > p.lane_join_angle:
                 # a carrot on the lane, a little ahead round the circle (spiralling out if still inside it)
-                step = math.copysign(min(abs(dth), 0.35), dth)
-                r = lane if math.hypot(x - bx, y - by) > lane - 0.05 else \
-                    min(lane, math.hypot(x - bx, y - by) + 0.15)
+                step = math.copysign(min(abs(dth), p.lane_carrot), dth)
+                r = lane if math.hypot(x - bx, y - by) > lane - p.lane_band else \
+                    min(lane, math.hypot(x - bx, y - by) + p.lane_spiral)
                 tx, ty = bx + r * math.cos(th_me + step), by + r * math.sin(th_me + step)
         heading = math.atan2(ty - y, tx - x)
         hx, hy = math.cos(heading - yaw), math.sin(heading - yaw)
-        for r in robots:                       # keep clear of the others on the way
-            gap = r.range - 2 * footbot.RADIUS
-            if gap < 0.15 and abs(wrap(r.bearing - math.atan2(hy, hx))) < math.pi / 2 and dist > 0.05:
-                w = 1.5 * ((0.15 - gap) / 0.15) ** 2
-                slip = r.bearing - math.pi / 2 if wrap(r.bearing - math.atan2(hy, hx)) > 0 else r.bearing + math.pi / 2
-                hx += w * (0.5 * math.cos(r.bearing + math.pi) + math.cos(slip))
-                hy += w * (0.5 * math.sin(r.bearing + math.pi) + math.sin(slip))
+        if dist > p.goto_avoid_until:           # keep clear of the others on the way
+            hx, hy = self._avoid(hx, hy, robots, p.goto_avoid_range, p.goto_avoid_weight, p.avoid_push)
         err = math.atan2(hy, hx)
         final = (tx, ty) == (gx, gy)
-        speed = min(self.p.approach_speed, 0.6 * dist + 0.004) if final else self.p.approach_speed
-        if abs(err) > 0.6:
+        speed = min(p.approach_speed, p.goal_speed_gain * dist + p.goal_min_speed) if final else p.approach_speed
+        if abs(err) > p.goal_turn_first:
             return self._turn(err)
         return self._drive(err, speed)
 
     def _hold(self, s: Sensors) -> tuple[float, float]:
         if s.pose is None:
             return 0.0, 0.0
+        p = self.p
         x, y, yaw = s.pose
-        dx, dy = self.p.goal[0] - x, self.p.goal[1] - y
+        dx, dy = p.goal[0] - x, p.goal[1] - y
         dist = math.hypot(dx, dy)
-        if dist < 2 * self.p.goal_tolerance:
+        if dist < p.hold_band * p.goal_tolerance:
             return 0.0, 0.0
         to_goal = wrap(math.atan2(dy, dx) - yaw)
-        if abs(to_goal) > 0.6 and dist > 0.01:
+        if abs(to_goal) > p.goal_turn_first and dist > p.hold_turn_min:
             return self._turn(to_goal)
         # small errors: creep forwards or backwards without turning round
-        v = max(-0.01, min(0.01, 0.5 * dist * math.cos(to_goal)))
-        return footbot.twist_to_wheels(v, self.p.turn_gain * wrap(to_goal if v >= 0 else to_goal + math.pi) * 0.3)
+        v = max(-p.hold_max_speed, min(p.hold_max_speed, p.hold_gain * dist * math.cos(to_goal)))
+        return footbot.twist_to_wheels(v, p.turn_gain * wrap(to_goal if v >= 0 else to_goal + math.pi)
+                                       * p.hold_turn_scale)
 
     def _hold_done(self, t: float) -> bool:
         peers = self.live_peers(t)
-        return all(p.data is not None and p.data.state in (HOLD, READY, REFINE) for p in peers.values())
+        return all(p.data is not None and p.data.state in (State.HOLD, State.READY, State.REFINE)
+                   for p in peers.values())

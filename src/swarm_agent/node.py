@@ -1,8 +1,10 @@
 """ROS 2 node of one agent: turns its robot's sensor messages into :class:`Controller` inputs and back.
 
-Subscribes ``/<robot>/proximity`` (LaserScan), ``/<robot>/rab`` (RangeAndBearing) and, for planned methods,
-``/<robot>/odom`` (nav_msgs/Odometry, the positioning sensor). Publishes ``/<robot>/cmd_vel`` (TwistStamped,
-stamped with the tick it answers), ``/<robot>/rab_data`` (RabData) and ``/swarm/status`` (AgentStatus).
+All topics but ``/swarm/status`` are relative to the node's namespace (the robot), so ``--ros-args -r`` remaps them:
+it subscribes the sensor units of :mod:`swarm_core.sensors` (``proximity``: LaserScan, ``rab``: RangeAndBearing and,
+for methods that need it, ``odom``: nav_msgs/Odometry) and publishes the actuator units of
+:mod:`swarm_core.actuators` (``cmd_vel``: TwistStamped, ``rab_data``: RabData, both stamped with the tick they answer)
+and ``/swarm/status`` (AgentStatus).
 
 Run one robot per process (``swarm-agent --ros-args -r __ns:=/fb0``) or several in one process
 (``swarm-agent --robots fb0,fb1,fb2``), which is the way past about 50 robots.
@@ -16,44 +18,45 @@ import traceback
 from dataclasses import fields
 
 import rclpy
-from geometry_msgs.msg import TwistStamped
-from nav_msgs.msg import Odometry
 from rclpy.node import Node
-from sensor_msgs.msg import LaserScan
-from swarm_msgs.msg import AgentStatus, RabData, RangeAndBearing
+from swarm_msgs.msg import AgentStatus
 
-from swarm_core import footbot
+from swarm_core import actuators, footbot, sensors
 from swarm_core.units import stamp_to_s
-from swarm_ros_util import (RELIABLE, ParameterError, cdr, declare, decode_raw, fail, from_time_msg, make_executor,
-                            run_nodes, tick_of)
+from swarm_ros_util import RELIABLE, Outlet, ParameterError, declare, fail, make_executor, run_nodes, subscribe, tick_of
 
-from .controller import FAILED, STATE_NAMES, Controller, Params, Reading, Sensors
-
-
-def _yaw(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+from . import methods
+from .controller import Params, Sensors
 
 
 class AgentNode(Node):
     def __init__(self, robot: str | None = None, **kw):
         super().__init__("agent", namespace=f"/{robot}" if robot else None, **kw)
         self.robot = robot or self.get_namespace().strip("/") or "fb0"
-        defaults = Params()
+        name = declare(self, "method", "potential", f"the method this agent runs: {', '.join(methods.NAMES)} (it "
+                                                     "sets the defaults of the parameters below; each overrides it)")
+        if name not in methods.METHODS:
+            raise ParameterError(f"parameter 'method': unknown method {name!r}; choose one of "
+                                 f"{', '.join(methods.NAMES)}")
+        method = methods.METHODS[name]
+        defaults = method.params_with()
+        docs = Params.descriptions()
         values = {}
         for f in fields(Params):
             default = [float("nan"), float("nan")] if f.name == "goal" else getattr(defaults, f.name)
-            values[f.name] = declare(self, f.name, default)
+            values[f.name] = declare(self, f.name, default, docs[f.name])
         self.status_period = declare(self, "status_period", 1.0, "sim seconds between heartbeats on /swarm/status")
         tick_rate = declare(self, "tick_rate", 10.0, "must match the simulator's")
-        self.raw_io = declare(self, "raw_io", True, "proximity, rab, cmd_vel and rab_data as serialized CDR "
-                                                    "(swarm_ros_util.cdr), skipping rclpy's message conversion")
+        raw = declare(self, "raw_io", True, "sensor and actuator topics as serialized CDR (swarm_core.cdr), "
+                                            "skipping rclpy's message conversion")
         goal = values.pop("goal")
         values["goal"] = tuple(goal[:2]) if len(goal) >= 2 and not any(math.isnan(g) for g in goal[:2]) else ()
-        self.controller = Controller(self.robot, Params.from_dict(values))
+        if method.needs_plan and not values["goal"]:
+            raise ParameterError(f"method {method.name} needs parameter 'goal' (the robot's planned slot [x, y])")
+        self.controller = method.controller(self.robot, Params.from_dict(values))
         if tick_rate <= 0:
             raise ParameterError(f"parameter 'tick_rate' must be positive, got {tick_rate}")
         self.tick = 1.0 / tick_rate
-        self.use_pose = bool(values["goal"])
         self._pending: dict[int, dict] = {}
         self._answered = -1
         self._answer = None
@@ -61,95 +64,53 @@ class AgentNode(Node):
         self._last_state = None
         self._failed = False
 
-        ns = f"/{self.robot}"
-        self.cmd_pub = self.create_publisher(TwistStamped, f"{ns}/cmd_vel", RELIABLE)
-        self.data_pub = self.create_publisher(RabData, f"{ns}/rab_data", RELIABLE)
+        self.outlets = {u.NAME: Outlet(self, u, u.NAME, raw) for u in actuators.UNITS}
         self.status_pub = self.create_publisher(AgentStatus, "/swarm/status", RELIABLE)
-        self.create_subscription(LaserScan, f"{ns}/proximity", lambda m: self._on("prox", m), RELIABLE,
-                                 raw=self.raw_io)
-        self.create_subscription(RangeAndBearing, f"{ns}/rab", lambda m: self._on("rab", m), RELIABLE,
-                                 raw=self.raw_io)
-        if self.use_pose:
-            self.create_subscription(Odometry, f"{ns}/odom", lambda m: self._on("odom", m), RELIABLE)
-        self.need = {"prox", "rab"} | ({"odom"} if self.use_pose else set())
+        use_pose = method.needs_odometry or bool(values["goal"])
+        self.inputs = [u for u in sensors.UNITS if u is not sensors.positioning or use_pose]
+        for u in self.inputs:
+            subscribe(self, u, u.NAME, lambda stamp, value, f=u.FIELD: self._on(f, stamp, value), raw)
+        self.need = {u.FIELD for u in self.inputs}
 
     # ---- one tick ---------------------------------------------------------------------------------------------
-    _DECODE = {"prox": cdr.decode_laser_scan, "rab": cdr.decode_range_and_bearing}
-    _TOPIC = {"prox": "proximity", "rab": "rab"}
-
-    def _on(self, kind, msg):
-        if self.raw_io and kind in self._DECODE:
-            got = decode_raw(self, f"/{self.robot}/{self._TOPIC[kind]}", self._DECODE[kind], msg)
-            if got is None:
-                return
-            # prox: (stamp, intensities); rab: (stamp, [(sender, range, bearing, data), ...])
-            stamp, fields = got
-            msg = (stamp, fields[-1])
-            t = stamp_to_s(*stamp)
-        else:
-            t = from_time_msg(msg.header.stamp)
-        k = tick_of(t, self.tick)
+    def _on(self, field: str, stamp, value):
+        k = tick_of(stamp_to_s(*stamp), self.tick)
         if k <= self._answered:
             if k == self._answered and self._answer is not None:
                 self._publish_answer(*self._answer)   # the simulator resent this tick: our answer was lost
             return
-        got = self._pending.setdefault(k, {})
-        got[kind] = msg
+        got = self._pending.setdefault(k, {"stamp": stamp})
+        got[field] = value
         if self.need <= got.keys():
             for old in [t for t in self._pending if t <= k]:
                 del self._pending[old]
             self._step(k, got)
 
     def _step(self, k, got):
-        pose = None
-        if "odom" in got:
-            o = got["odom"].pose.pose
-            pose = (o.position.x, o.position.y, _yaw(o.orientation))
-        if self.raw_io:
-            stamp, intensities = got["prox"]
-            t = stamp_to_s(*stamp)
-            sensors = Sensors(t, intensities.tolist(), [Reading(*r) for r in got["rab"][1]], pose)
-        else:
-            stamp = got["prox"].header.stamp
-            stamp = (stamp.sec, stamp.nanosec)
-            t = stamp_to_s(*stamp)
-            sensors = Sensors(t, list(got["prox"].intensities),
-                              [Reading(r.sender, r.range, r.bearing, bytes(r.data)) for r in got["rab"].readings],
-                              pose)
+        stamp = got.pop("stamp")
+        t = stamp_to_s(*stamp)
+        sensors_now = Sensors(t, **got)
         left = right = 0.0
         if not self._failed:
             try:
-                left, right = self.controller.step(sensors)
+                left, right = self.controller.step(sensors_now)
             except Exception:  # noqa: BLE001 - a controller bug stops this robot, not the run
                 self._failed = True
-                self.controller.state = FAILED
+                self.controller.fail()
                 self.get_logger().error(f"controller of {self.robot} failed at t = {t:.1f} s; robot stopped:\n"
                                         f"{traceback.format_exc(limit=4)}")
-        v, w = footbot.wheels_to_twist(left, right)
+        twist = footbot.wheels_to_twist(left, right)
         data = self.controller.broadcast()
-        self._answered, self._answer = k, (stamp, v, w, data)
-        self._publish_answer(stamp, v, w, data)
+        self._answered, self._answer = k, (stamp, twist, data)
+        self._publish_answer(stamp, twist, data)
         st = self.controller.state
         if st != self._last_state or t - self._last_status >= self.status_period - 1e-9:
             self._publish_status(stamp, t)
 
-    def _publish_answer(self, stamp, v, w, data):
+    def _publish_answer(self, stamp, twist, data):
         """rab_data then cmd_vel for the tick of ``stamp`` (sec, nanosec)."""
-        frame = f"{self.robot}/base_link"
-        if self.raw_io:
-            self.data_pub.publish(cdr.encode_rab_data(stamp, "", data))
-            self.cmd_pub.publish(cdr.encode_twist_stamped(stamp, frame, (float(v), 0.0, 0.0), (0.0, 0.0, float(w))))
-            return
-        d = RabData()
-        d.header.stamp.sec, d.header.stamp.nanosec = stamp
-        d.data = data
-        self.data_pub.publish(d)
-        c = TwistStamped()
-        c.header.stamp.sec, c.header.stamp.nanosec = stamp
-        c.header.frame_id = frame
-        c.twist.linear.x = float(v)
-        c.twist.angular.z = float(w)
-        self.cmd_pub.publish(c)
+        self.outlets[actuators.rab_emitter.NAME].publish(stamp, self.robot, data)
+        self.outlets[actuators.wheels.NAME].publish(stamp, self.robot, twist)
 
     def _publish_status(self, stamp, t):
         c = self.controller
@@ -157,8 +118,8 @@ class AgentNode(Node):
         m.header.stamp.sec, m.header.stamp.nanosec = stamp
         m.header.frame_id = f"{self.robot}/base_link"
         m.robot = self.robot
-        m.state = c.state
-        m.state_name = STATE_NAMES[c.state]
+        m.state = int(c.state)
+        m.state_name = c.state.name
         m.ready = c.ready
         m.cycle = c.cycle
         m.contact = c.contact
@@ -180,7 +141,7 @@ def main(args=None):
     names = [n for n in opts.robots.split(",") if n] or [None]
     try:
         nodes = [AgentNode(n) for n in names]
-    except ValueError as exc:
+    except ParameterError as exc:
         rclpy.try_shutdown()
         fail(f"swarm_agent: {exc}")
     sys.exit(run_nodes(nodes, make_executor(opts.executor)))

@@ -16,10 +16,9 @@ from mcap.exceptions import McapError
 from mcap.reader import NonSeekingReader, make_reader
 from mcap_ros2.decoder import DecoderFactory
 
+from swarm_agent.states import State
 from swarm_core import support
 from swarm_core.units import stamp_to_s
-
-DISPERSE_STATE = 3
 
 
 class BagError(RuntimeError):
@@ -95,7 +94,7 @@ def load_run(path, keep_states=False) -> RunData:
     d = RunData()
     t, err, via, wall = [], [], [], []
     wanted = {"/swarm/state", "/swarm/status", "/payload/polygon"}
-    for topic, _, log_t, pub_t, m in iter_messages(path, decode=wanted):
+    for topic, _, _log_t, pub_t, m in iter_messages(path, decode=wanted):
         d.counts[topic] = d.counts.get(topic, 0) + 1
         if topic == "/swarm/state":
             t.append(stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec))
@@ -108,7 +107,7 @@ def load_run(path, keep_states=False) -> RunData:
             if keep_states:
                 d.states.append(m)
         elif topic == "/swarm/status":
-            if m.state == DISPERSE_STATE and not math.isfinite(d.disperse_t):
+            if m.state == State.DISPERSE and not math.isfinite(d.disperse_t):
                 d.disperse_t = stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec)
         elif topic == "/payload/polygon":
             d.polygon = np.array([[p.x, p.y] for p in m.polygon.points])

@@ -10,23 +10,22 @@ from __future__ import annotations
 import argparse
 import csv
 import itertools
-import json
 import math
 import os
 import statistics
 import subprocess
 import sys
-import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
-from swarm_core.payload import preset
+from swarm_agent import methods
+from swarm_core.payload import PRESETS, preset
 
 from . import equilibria
 from .bag import BagError, load_run, summary
 
-METHODS = ("potential", "potential-refine", "oddrugs", "hybrid")
-SHAPES = ("circle", "square", "cross", "peanut")
+METHODS = methods.NAMES
+SHAPES = PRESETS
 SIZES = (3, 5, 10)
 EQ_STARTS = 100      # random starts per case for the acceptance table's settled-state bound
 QUICK = dict(methods=METHODS, shapes=("circle", "cross"), sizes=(3, 10), seeds=1)
@@ -90,7 +89,7 @@ def write_table(rows, path: Path, seeds: int):
     key = lambda r: (METHODS.index(r["method"]), SHAPES.index(r["shape"]), r["robots"])  # noqa: E731
     for (m, s, n), grp in itertools.groupby(sorted(rows, key=key), key=lambda r: (r["method"], r["shape"], r["robots"])):
         grp = list(grp)
-        cells = ["n/a" if k == "viable_after_dispersion_s" and m in ("oddrugs", "hybrid") else
+        cells = ["n/a" if k == "viable_after_dispersion_s" and methods.get(m).needs_plan else
                  _fmt([r[k] for r in grp], scale) for k, _, scale in TABLE]
         viable = sum(1 for r in grp if r["final_viable"] in (True, "True"))
         lines.append(f"| {m} | {s} | {n} | " + " | ".join(cells) + f" | {viable}/{len(grp)} |")
@@ -139,6 +138,7 @@ def figures(rows, out: Path, methods, shapes, sizes):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     from .figures import draw_configuration, plot_error
     seed0 = {(r["method"], r["shape"], r["robots"]): r for r in rows if int(r["seed"]) == 0}
     colors = dict(zip(sizes, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
@@ -176,6 +176,7 @@ def planner_study(out: Path, seeds: int):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
+
     from oddrugs_planner import reference
     from oddrugs_planner.plan import plan
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))

@@ -7,9 +7,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numpy as np
-
-from swarm_agent.controller import Controller, Params, Reading, Sensors
+from swarm_agent import methods
+from swarm_agent.controller import Sensors
 from swarm_core import footbot
 from swarm_core.payload import Payload
 from swarm_sim.placement import initial_poses
@@ -27,25 +26,27 @@ class OfflineRun:
 
 
 def run(payload: Payload, n: int, duration: float, placement="cluster", seed: int = 0,
-        params: Params | dict | None = None, goals=None, config: WorldConfig | None = None) -> OfflineRun:
+        params=None, goals=None, config: WorldConfig | None = None, method: str = "potential") -> OfflineRun:
+    """``params``: a Params or a dict of overrides of ``method``'s parameters."""
     names = [f"fb{i}" for i in range(n)]
-    world = World(payload, names, initial_poses(payload, n, placement, seed), config or WorldConfig(seed=seed))
-    base = params if isinstance(params, dict) else (params.__dict__ if params else {})
+    m = methods.get(method)
+    if config is None:
+        config = WorldConfig(seed=seed, publish_odom=goals is not None or m.needs_odometry)
+    world = World(payload, names, initial_poses(payload, n, placement, seed), config)
+    base = params if isinstance(params, dict) else (dict(params.__dict__) if params else {})
     ctrls = []
     for i, name in enumerate(names):
         d = dict(base, swarm_size=n)
         if goals is not None:
             d["goal"] = tuple(goals[i])
-        ctrls.append(Controller(name, Params.from_dict(d)))
+        ctrls.append(m.controller(name, m.params_with(d)))
     out = OfflineRun(world=world, controllers=ctrls)
+    units = world.units
     while world.t < duration - 1e-9:
         sensed = world.sense()
-        poses = world.poses() if goals is not None else None
         cmds = {}
         for i, (name, c) in enumerate(zip(names, ctrls)):
-            s = Sensors(sensed.t, sensed.proximity[i], [Reading(r.sender, r.range, r.bearing, r.data)
-                                                        for r in sensed.rab[i]],
-                        tuple(poses[i]) if poses is not None else None)
+            s = Sensors(sensed.t, **{u.FIELD: u.value(sensed.readings[u.NAME][i]) for u in units})
             left, right = c.step(s)
             cmds[name] = footbot.wheels_to_twist(left, right)
             world.set_rab_data(name, c.broadcast())

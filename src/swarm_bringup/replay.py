@@ -56,6 +56,7 @@ def _channels(path):
 
 def play(path, rate: float, topics, loop: bool, delay: float) -> int:
     import rclpy
+
     from .recorder import import_type
     if rate <= 0:
         print("error: --rate must be positive", file=sys.stderr)

@@ -25,7 +25,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 from shapely.geometry import MultiPoint, Point, Polygon
 
 CENTROID_METHODS = ("points", "hull")

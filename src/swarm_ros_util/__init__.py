@@ -34,16 +34,47 @@ def tick_of(t: float, tick_period: float) -> int:
     return int(round(t / tick_period))
 
 
-def decode_raw(node, topic: str, decode, data):
-    """A serialized message decoded by one of :mod:`swarm_ros_util.cdr`'s decoders -> (stamp as (sec, nanosec),
-    the fields after the frame id); None, with a throttled warning naming ``topic``, for bytes that are not one."""
-    from .cdr import CdrError
-    try:
-        stamp, _, *fields = decode(data)
-    except CdrError as exc:
-        node.get_logger().warning(f"{topic}: dropped a malformed message ({exc})", throttle_duration_sec=5.0)
-        return None
-    return stamp, fields
+def message_class(type_name: str):
+    """The rclpy message class of 'pkg/msg/Type'."""
+    import importlib
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+class Outlet:
+    """One topic's publisher with its message adapter, chosen once at start-up: serialized CDR (``raw``, the
+    unit's ``encode``) or rclpy message objects (its ``to_message``). ``unit``: a sensor or actuator unit
+    (:mod:`swarm_core.sensors`, :mod:`swarm_core.actuators`)."""
+
+    def __init__(self, node, unit, topic: str, raw: bool, qos=None):
+        self.publisher = node.create_publisher(message_class(unit.MSG_TYPE), topic, qos or RELIABLE)
+        self._encode = unit.encode if raw else unit.to_message
+
+    def publish(self, stamp, robot: str, value) -> None:
+        self.publisher.publish(self._encode(stamp, robot, value))
+
+    def get_subscription_count(self) -> int:
+        return self.publisher.get_subscription_count()
+
+
+def subscribe(node, unit, topic: str, callback, raw: bool, qos=None):
+    """Subscribe to ``topic`` with ``unit``'s message adapter (serialized CDR when ``raw``, rclpy objects
+    otherwise, chosen once); ``callback(stamp, value)`` gets the unit's named value. Bytes that are not the expected
+    message are dropped with a throttled warning naming the topic."""
+    from swarm_core.cdr import CdrError
+    decode = unit.decode if raw else unit.from_message
+    sub = None
+
+    def on(msg):
+        try:
+            stamp, value = decode(msg)
+        except CdrError as exc:
+            node.get_logger().warning(f"{sub.topic_name}: dropped a malformed message ({exc})",
+                                      throttle_duration_sec=5.0)
+            return
+        callback(stamp, value)
+    sub = node.create_subscription(message_class(unit.MSG_TYPE), topic, on, qos or RELIABLE, raw=raw)
+    return sub
 
 
 def make_executor(kind: str, context=None):
@@ -140,7 +171,7 @@ def call_service(client, request, executor, timeout: float, wait: float = 5.0, g
     if not client.wait_for_service(timeout_sec=wait):
         return None, "unavailable"
     executor.spin_until_future_complete(Future(), timeout_sec=grace)
-    for attempt, limit in enumerate((timeout / 2, timeout / 2)):
+    for _attempt, limit in enumerate((timeout / 2, timeout / 2)):
         fut = client.call_async(request)
         executor.spin_until_future_complete(fut, timeout_sec=limit)
         if fut.done() and fut.result() is not None:

@@ -1,8 +1,9 @@
 """ROS 2 node of the simulator: a thin adapter between :class:`swarm_sim.world.World` and the graph.
 
-Per robot (namespace ``/<robot>``): publishes ``proximity`` (sensor_msgs/LaserScan) and ``rab``
-(swarm_msgs/RangeAndBearing); subscribes ``cmd_vel`` (geometry_msgs/TwistStamped) and ``rab_data``
-(swarm_msgs/RabData). Global: ``/clock``, ``/swarm/state`` (swarm_msgs/SwarmState), and the latched
+Per robot (namespace ``/<robot>``): publishes every enabled sensor unit of :mod:`swarm_core.sensors` (``proximity``:
+sensor_msgs/LaserScan, ``rab``: swarm_msgs/RangeAndBearing, ``odom``: nav_msgs/Odometry with ``publish_odom``);
+subscribes the actuator units of :mod:`swarm_core.actuators` (``cmd_vel``: geometry_msgs/TwistStamped,
+``rab_data``: swarm_msgs/RabData). Global: ``/clock``, ``/swarm/state`` (swarm_msgs/SwarmState), and the latched
 ``/payload/polygon`` (geometry_msgs/PolygonStamped) and ``/payload/com`` (geometry_msgs/PointStamped).
 """
 from __future__ import annotations
@@ -10,28 +11,39 @@ from __future__ import annotations
 import math
 import sys
 import time
+from dataclasses import fields
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import Point32, PointStamped, PolygonStamped, Pose2D, TwistStamped
+from geometry_msgs.msg import Point32, PointStamped, PolygonStamped, Pose2D
 from rclpy.node import Node
 from rclpy.task import Future
-from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import LaserScan
-from swarm_msgs.msg import RabData, RabReading, RangeAndBearing, SwarmState
+from swarm_msgs.msg import SwarmState
 
-from swarm_core import footbot
+from swarm_core import actuators
 from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset
 from swarm_core.units import stamp_to_s
-from swarm_ros_util import (LATCHED, RELIABLE, ParameterError, cdr, declare, decode_raw, fail, from_time_msg,
-                            make_executor, run_nodes, tick_of, to_time_msg)
+from swarm_ros_util import (
+    LATCHED,
+    RELIABLE,
+    Outlet,
+    ParameterError,
+    declare,
+    fail,
+    make_executor,
+    run_nodes,
+    subscribe,
+    tick_of,
+    to_time_msg,
+)
 
 from .lockstep import Barrier
-from .placement import initial_poses
-from .world import World, WorldConfig
+from .placement import PlacementError, initial_poses
+from .world import ConfigError, World, WorldConfig
 
-WORLD_FIELDS = {k: v for k, v in WorldConfig().__dict__.items() if k not in ("tick", "seed")}
+WORLD_FIELDS = {f.name: (f.default, f.metadata.get("description", "")) for f in fields(WorldConfig)
+                if f.name not in ("tick", "seed")}
 
 
 class SimNode(Node):
@@ -39,52 +51,51 @@ class SimNode(Node):
         super().__init__("swarm_sim", **kw)
         self.params = {}
 
-        def p(name, default):
-            self.params[name] = declare(self, name, default)
-        p("robots", [""])                 # robot names; [""] = num_robots names "<prefix><i>"
-        p("num_robots", 3)
-        p("robot_prefix", "fb")
-        p("payload_shape", "cross")       # circle | square | cross | peanut
-        p("payload_file", "")             # JSON/YAML outline; overrides payload_shape
-        p("com", [float("nan")])          # [x, y] CoM in the payload frame; NaN = area centroid / file's value
-        p("placement", "cluster")         # cluster | ring
-        p("initial_poses", [float("nan")])  # explicit [x0, y0, yaw0, x1, ...] (overrides placement)
-        p("seed", 0)
-        p("tick_rate", 10.0)              # ticks per simulated second [Hz]
-        p("mode", "lockstep")             # lockstep | realtime
-        p("rate_factor", 1.0)             # realtime: simulated seconds per wall second
-        p("duration", 0.0)                # simulated seconds to run; 0 = until stopped
-        p("agent_timeout", 5.0)           # lockstep: wall seconds an agent may stay silent before it is failed
-        p("startup_timeout", 60.0)        # lockstep: wall seconds to wait for agents to appear and first answer
-        p("resend_period", 0.5)           # lockstep: wall seconds before sensors are resent to silent agents
-        p("executor", "events")           # events (rclpy EventsExecutor, 1.5x faster here) | single
-        p("raw_io", True)                 # per-robot topics as serialized CDR (swarm_ros_util.cdr), skipping rclpy's
-        #                                   message conversion; the bytes on the wire are the same either way
-        p("publish_odom", False)          # positioning sensor /<robot>/odom (planned methods need it)
-        p("min_subscribers", 1)           # before tick 0, wait for this many readers of each robot's topics
-        #                                   (2 = its agent and a recorder, so that a bag misses nothing)
-        p("state_subscribers", 0)         # before tick 0, wait for this many readers of /swarm/state and /clock
-        p("wait_for_readers", [""])       # before tick 0, wait until these nodes (e.g. recorder) read every sim topic
-        p("report_file", "")              # write a JSON report of the run's speed here at the end
-        p("startup_grace", 1.0)           # wall seconds between "all readers matched" and tick 0: a match is
-        #                                   reported before the reader side is ready, and early messages get lost
-        for k, v in WORLD_FIELDS.items():
-            p(k, v)
+        def p(name, default, doc=""):
+            self.params[name] = declare(self, name, default, doc)
+        p("robots", [""], "robot names; [''] = num_robots names '<robot_prefix><i>'")
+        p("num_robots", 3, "number of robots when 'robots' is empty")
+        p("robot_prefix", "fb", "prefix of the generated robot names")
+        p("payload_shape", "cross", "payload preset: circle | square | cross | peanut")
+        p("payload_file", "", "JSON/YAML outline; overrides payload_shape")
+        p("com", [float("nan")], "[x, y] CoM in the payload frame; NaN = area centroid / the file's value")
+        p("placement", "cluster", "initial placement: cluster | ring")
+        p("initial_poses", [float("nan")], "explicit [x0, y0, yaw0, x1, ...] (overrides placement)")
+        p("seed", 0, "random seed of placement and sensor noise")
+        p("tick_rate", 10.0, "ticks per simulated second [Hz]")
+        p("mode", "lockstep", "lockstep | realtime")
+        p("rate_factor", 1.0, "realtime: simulated seconds per wall second")
+        p("duration", 0.0, "simulated seconds to run; 0 = until stopped")
+        p("agent_timeout", 5.0, "lockstep: wall seconds an agent may stay silent before it is failed")
+        p("startup_timeout", 60.0, "lockstep: wall seconds to wait for agents to appear and first answer")
+        p("resend_period", 0.5, "lockstep: wall seconds before sensors are resent to silent agents")
+        p("executor", "events", "events (rclpy EventsExecutor, 1.5x faster here) | single")
+        p("raw_io", True, "per-robot topics as serialized CDR (swarm_core.cdr), skipping rclpy's message "
+                          "conversion; the bytes on the wire are the same either way")
+        p("min_subscribers", 1, "before tick 0, wait for this many readers of each robot's topics (2 = its agent "
+                                "and a recorder, so that a bag misses nothing)")
+        p("state_subscribers", 0, "before tick 0, wait for this many readers of /swarm/state and /clock")
+        p("wait_for_readers", [""], "before tick 0, wait until these nodes (e.g. recorder) read every sim topic")
+        p("report_file", "", "write a JSON report of the run's speed here at the end")
+        p("startup_grace", 1.0, "wall seconds between 'all readers matched' and tick 0: a match is reported before "
+                                "the reader side is ready, and early messages get lost")
+        for k, (default, doc) in WORLD_FIELDS.items():
+            p(k, default, doc)
         g = self.params.__getitem__
         names = [n for n in g("robots") if n]
         if not names:
             if g("num_robots") < 1:
-                raise ValueError(f"num_robots must be at least 1, got {g('num_robots')}")
+                raise ParameterError(f"num_robots must be at least 1, got {g('num_robots')}")
             names = [f"{g('robot_prefix')}{i}" for i in range(g("num_robots"))]
         if len(set(names)) != len(names):
-            raise ValueError(f"robot names must be unique: {names}")
+            raise ParameterError(f"robot names must be unique: {names}")
         com = g("com")
         com = None if len(com) < 2 or any(math.isnan(c) for c in com) else com[:2]
         payload = load_payload_file(g("payload_file")) if g("payload_file") else preset(g("payload_shape"), com)
         if com is not None and g("payload_file"):
             payload = make_payload(payload.vertices, com, payload.name)
         if g("tick_rate") <= 0:
-            raise ValueError("tick_rate must be positive")
+            raise ParameterError("tick_rate must be positive")
         cfg = WorldConfig(tick=1.0 / g("tick_rate"), seed=g("seed"), **{k: g(k) for k in WORLD_FIELDS})
         ip = g("initial_poses")
         placement = g("placement") if len(ip) < 3 or any(math.isnan(x) for x in ip) else \
@@ -93,17 +104,16 @@ class SimNode(Node):
         self.names = names
         self.mode = g("mode")
         if self.mode not in ("lockstep", "realtime"):
-            raise ValueError(f"mode must be lockstep or realtime, got {self.mode!r}")
+            raise ParameterError(f"mode must be lockstep or realtime, got {self.mode!r}")
         self.duration = g("duration")
         self.resend_period = g("resend_period")
         self.rate_factor = g("rate_factor")
         self.executor_kind = g("executor")
         if self.executor_kind not in ("events", "single"):
-            raise ValueError(f"executor must be events or single, got {self.executor_kind!r}")
+            raise ParameterError(f"executor must be events or single, got {self.executor_kind!r}")
         if self.rate_factor <= 0:
-            raise ValueError(f"rate_factor must be positive, got {self.rate_factor}")
-        self.publish_odom = g("publish_odom")
-        self.raw_io = g("raw_io")
+            raise ParameterError(f"rate_factor must be positive, got {self.rate_factor}")
+        raw = g("raw_io")
         self.min_subscribers = g("min_subscribers")
         self.state_subscribers = g("state_subscribers")
         self.wait_for_readers = [n for n in g("wait_for_readers") if n]
@@ -118,65 +128,34 @@ class SimNode(Node):
         self.state_pub = self.create_publisher(SwarmState, "/swarm/state", RELIABLE)
         self.poly_pub = self.create_publisher(PolygonStamped, "/payload/polygon", LATCHED)
         self.com_pub = self.create_publisher(PointStamped, "/payload/com", LATCHED)
-        self.prox_pub, self.rab_pub, self.odom_pub = {}, {}, {}
+        # every enabled sensor unit: one outlet per robot; every actuator unit: one subscription per robot
+        self.units = self.world.units
+        self.outlets = {(u.NAME, n): Outlet(self, u, f"/{n}/{u.NAME}", raw) for n in names for u in self.units}
         for name in names:
-            self.prox_pub[name] = self.create_publisher(LaserScan, f"/{name}/proximity", RELIABLE)
-            self.rab_pub[name] = self.create_publisher(RangeAndBearing, f"/{name}/rab", RELIABLE)
-            if self.publish_odom:
-                self.odom_pub[name] = self.create_publisher(Odometry, f"/{name}/odom", RELIABLE)
-            self.create_subscription(TwistStamped, f"/{name}/cmd_vel", lambda m, n=name: self._on_cmd(n, m), RELIABLE,
-                                     raw=self.raw_io)
-            self.create_subscription(RabData, f"/{name}/rab_data", lambda m, n=name: self._on_data(n, m), RELIABLE,
-                                     raw=self.raw_io)
-        self._scan = {}
-        for name in names:
-            s = LaserScan()
-            s.header.frame_id = f"{name}/base_link"
-            s.angle_min = footbot.PROXIMITY_ANGLES[0]
-            s.angle_increment = math.pi / 12
-            s.angle_max = footbot.PROXIMITY_ANGLES[-1]
-            s.range_min, s.range_max = 0.0, footbot.PROXIMITY_RANGE
-            s.scan_time = cfg.tick
-            self._scan[name] = s
-        self._rab = {name: RangeAndBearing() for name in names}
-        for name in names:
-            self._rab[name].header.frame_id = f"{name}/base_link"
-        self._readings = {}
+            subscribe(self, actuators.wheels, f"/{name}/{actuators.wheels.NAME}",
+                      lambda stamp, value, n=name: self._on_cmd(n, stamp, value), raw)
+            subscribe(self, actuators.rab_emitter, f"/{name}/{actuators.rab_emitter.NAME}",
+                      lambda stamp, value, n=name: self._on_data(n, stamp, value), raw)
         self._publish_payload()
         self.get_logger().info(
             f"{len(names)} robots around '{payload.name}' ({self.mode}, {1 / cfg.tick:g} Hz, seed {cfg.seed})")
 
     # ---- inputs -----------------------------------------------------------------------------------------------
-    def _on_cmd(self, name, msg):
-        if self.raw_io:
-            got = decode_raw(self, f"/{name}/cmd_vel", cdr.decode_twist_stamped, msg)
-            if got is None:
-                return
-            stamp, (lin, ang) = got
-            t, v, w = stamp_to_s(*stamp), lin[0], ang[2]
-        else:
-            t, v, w = from_time_msg(msg.header.stamp), msg.twist.linear.x, msg.twist.angular.z
+    def _on_cmd(self, name, stamp, twist):
+        v, w = twist
         if self.mode == "realtime":
             self.world.set_command(name, v, w)
             return
-        k = tick_of(t, self.world.config.tick)
+        k = tick_of(stamp_to_s(*stamp), self.world.config.tick)
         if self.barrier.answer(name, "cmd", k, time.monotonic()):
             self.world.set_command(name, v, w)
             self._check_complete()
 
-    def _on_data(self, name, msg):
-        if self.raw_io:
-            got = decode_raw(self, f"/{name}/rab_data", cdr.decode_rab_data, msg)
-            if got is None:
-                return
-            stamp, (data,) = got
-            t = stamp_to_s(*stamp)
-        else:
-            t, data = from_time_msg(msg.header.stamp), bytes(msg.data)
+    def _on_data(self, name, stamp, data):
         if self.mode == "realtime":
             self.world.set_rab_data(name, data)
             return
-        k = tick_of(t, self.world.config.tick)
+        k = tick_of(stamp_to_s(*stamp), self.world.config.tick)
         if self.barrier.answer(name, "data", k, time.monotonic()):
             # takes effect for the next tick's readings: same for every robot, whatever the arrival order
             self._data_tick[name] = data
@@ -204,45 +183,13 @@ class SimNode(Node):
         raw_stamp = (stamp.sec, stamp.nanosec)
         if only is None:
             self.clock_pub.publish(Clock(clock=stamp))
-        poses = self.world.poses() if self.publish_odom else None
         for i, name in enumerate(self.names):
             if self.world.failed[i] or (only is not None and name not in only):
                 continue
-            if poses is not None:
-                o = Odometry()
-                o.header.stamp, o.header.frame_id, o.child_frame_id = stamp, "world", f"{name}/base_link"
-                o.pose.pose.position.x, o.pose.pose.position.y = float(poses[i, 0]), float(poses[i, 1])
-                o.pose.pose.orientation.z = math.sin(poses[i, 2] / 2)
-                o.pose.pose.orientation.w = math.cos(poses[i, 2] / 2)
-                self.odom_pub[name].publish(o)
-            scan = self._scan[name]
-            if self.raw_io:
-                frame = scan.header.frame_id
-                self.prox_pub[name].publish(cdr.encode_laser_scan(
-                    raw_stamp, frame, scan.angle_min, scan.angle_max, scan.angle_increment, 0.0, scan.scan_time,
-                    scan.range_min, scan.range_max, sensed.distances[i], sensed.proximity[i]))
-                self.rab_pub[name].publish(cdr.encode_range_and_bearing(
-                    raw_stamp, frame, sensed.rab[i]))
-                continue
-            scan.header.stamp = stamp
-            scan.ranges = sensed.distances[i].tolist()
-            scan.intensities = sensed.proximity[i].tolist()
-            self.prox_pub[name].publish(scan)
-            rab = self._rab[name]
-            rab.header.stamp = stamp
-            rab.readings = [self._reading(name, r) for r in sensed.rab[i]]
-            self.rab_pub[name].publish(rab)
+            for u in self.units:
+                self.outlets[(u.NAME, name)].publish(raw_stamp, name, sensed.readings[u.NAME][i])
         if only is None:
             self._publish_state(stamp)
-
-    def _reading(self, receiver, sample):
-        """The RabReading of ``sample`` for ``receiver``: one message object per (receiver, sender), updated in
-        place (building ten fresh ones per robot per tick cost 0.45 ms at 10 robots)."""
-        r = self._readings.get((receiver, sample.sender))
-        if r is None:
-            r = self._readings[(receiver, sample.sender)] = RabReading(sender=sample.sender)
-        r.range, r.bearing, r.data = sample.range, sample.bearing, sample.data
-        return r
 
     def _publish_state(self, stamp):
         g = self.world.state()
@@ -274,13 +221,13 @@ class SimNode(Node):
     def _missing(self, n) -> str:
         """What robot ``n`` still lacks before tick 0 ('' when nothing): its agent, or enough readers."""
         k = self.min_subscribers
-        if self.count_publishers(f"/{n}/cmd_vel") == 0 or self.count_publishers(f"/{n}/rab_data") == 0:
+        acts = [f"/{n}/{u.NAME}" for u in actuators.UNITS]
+        if any(self.count_publishers(t) == 0 for t in acts):
             return "no agent appeared"
-        counts = {f"/{n}/proximity": self.prox_pub[n].get_subscription_count(),
-                  f"/{n}/rab": self.rab_pub[n].get_subscription_count(),
-                  f"/{n}/cmd_vel": self.count_subscribers(f"/{n}/cmd_vel") - 1,   # minus the simulator itself
-                  f"/{n}/rab_data": self.count_subscribers(f"/{n}/rab_data") - 1}
-        need = {t: k - (0 if t.endswith(("proximity", "rab")) else 1) for t in counts}
+        counts = {f"/{n}/{u.NAME}": self.outlets[(u.NAME, n)].get_subscription_count() for u in self.units}
+        need = {t: k for t in counts}
+        for t in acts:                          # readers of the agent's topics other than the simulator itself
+            counts[t], need[t] = self.count_subscribers(t) - 1, k - 1
         short = [f"{t} has {c} of {need[t]} readers" for t, c in counts.items() if c < need[t]]
         return "; ".join(short)
 
@@ -289,7 +236,7 @@ class SimNode(Node):
         if not self.wait_for_readers:
             return []
         topics = ["/clock", "/swarm/state", "/payload/polygon", "/payload/com"]
-        topics += [t for n in self.names for t in (f"/{n}/proximity", f"/{n}/rab")]
+        topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units]
         out = []
         for t in topics:
             readers = {i.node_name for i in self.get_subscriptions_info_by_topic(t)}
@@ -356,7 +303,7 @@ class SimNode(Node):
         """Wait until the readers have acknowledged the last tick's messages: a reliable sample still in flight is
         lost when its writer's process exits, and the bag would miss the end of the run."""
         from rclpy.duration import Duration
-        pubs = [self.clock_pub, self.state_pub, *self.prox_pub.values(), *self.rab_pub.values()]
+        pubs = [self.clock_pub, self.state_pub, *(o.publisher for o in self.outlets.values())]
         end = time.monotonic() + timeout
         for pub in pubs:
             left = end - time.monotonic()
@@ -400,7 +347,7 @@ def main(args=None):
     rclpy.init(args=args)
     try:
         node = SimNode()
-    except (PayloadError, ParameterError, ValueError) as exc:
+    except (PayloadError, ParameterError, PlacementError, ConfigError) as exc:
         rclpy.try_shutdown()
         fail(f"swarm_sim: {exc}")
     executor = make_executor(node.executor_kind)

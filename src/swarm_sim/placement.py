@@ -13,6 +13,10 @@ from swarm_core.payload import Payload
 PLACEMENTS = ("cluster", "ring")
 
 
+class PlacementError(ValueError):
+    """Initial poses that cannot be used; the message names the problem."""
+
+
 def cluster(payload: Payload, n: int, rng: np.random.Generator, gap: float = 0.25, per_row: int = 5) -> np.ndarray:
     """All robots side by side on the payload's -x side, ``gap`` m from it, rows of ``per_row`` facing random ways."""
     x0, y0, x1, y1 = payload.polygon.bounds
@@ -45,7 +49,7 @@ def ring(payload: Payload, n: int, rng: np.random.Generator, near: float = 0.3, 
             continue
         out.append((x, y, rng.uniform(-math.pi, math.pi)))
     if len(out) < n:
-        raise ValueError(f"could not place {n} robots in a ring {near}-{far} m around the payload; "
+        raise PlacementError(f"could not place {n} robots in a ring {near}-{far} m around the payload; "
                          f"use fewer robots or the cluster placement")
     return np.array(out)
 
@@ -53,7 +57,7 @@ def ring(payload: Payload, n: int, rng: np.random.Generator, near: float = 0.3, 
 def explicit(poses) -> np.ndarray:
     p = np.asarray(poses, dtype=float)
     if p.ndim != 2 or p.shape[1] not in (2, 3) or not np.all(np.isfinite(p)):
-        raise ValueError("explicit poses must be finite [x, y] or [x, y, yaw] rows")
+        raise PlacementError("explicit poses must be finite [x, y] or [x, y, yaw] rows")
     if p.shape[1] == 2:
         p = np.c_[p, np.zeros(len(p))]
     return p
@@ -67,12 +71,12 @@ def initial_poses(payload: Payload, n: int, placement, seed: int) -> np.ndarray:
         elif placement == "ring":
             poses = ring(payload, n, rng)
         else:
-            raise ValueError(f"unknown placement {placement!r}; choose one of {', '.join(PLACEMENTS)} or give poses")
+            raise PlacementError(f"unknown placement {placement!r}; choose one of {', '.join(PLACEMENTS)} or give poses")
     else:
         poses = explicit(placement)
         if len(poses) != n:
-            raise ValueError(f"{len(poses)} explicit poses for {n} robots")
+            raise PlacementError(f"{len(poses)} explicit poses for {n} robots")
     inside = shapely.contains_xy(payload.polygon.buffer(footbot.RADIUS), poses[:, 0], poses[:, 1])
     if np.any(inside):
-        raise ValueError(f"robot {int(np.flatnonzero(inside)[0])} starts overlapping the payload")
+        raise PlacementError(f"robot {int(np.flatnonzero(inside)[0])} starts overlapping the payload")
     return poses

@@ -7,7 +7,7 @@ Same payload, poses, seed and commands give bit-identical trajectories.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, make_dataclass
 
 import numpy as np
 import pymunk
@@ -16,14 +16,17 @@ import shapely
 from shapely import affinity
 
 from swarm_core import footbot, support
+from swarm_core import sensors as sensor_units
 from swarm_core.payload import Payload
 
-from . import sensors
+
+class ConfigError(ValueError):
+    """A world configuration that cannot be simulated."""
 
 
 @dataclass
-class WorldConfig:
-    """Every physical and sensor setting; the node exposes each as a ROS parameter of the same name."""
+class PhysicsConfig:
+    """The physical settings; :class:`WorldConfig` adds every sensor unit's settings (:mod:`swarm_core.sensors`)."""
     tick: float = 0.1                    # control period [s] (10 Hz, like the ARGoS examples)
     substeps: int = 10                   # physics steps per tick
     payload_mass: float = 20.0           # [kg]
@@ -34,25 +37,40 @@ class WorldConfig:
     max_force: float = footbot.MAX_FORCE
     max_torque: float = footbot.MAX_TORQUE
     max_wheel_speed: float = footbot.MAX_WHEEL_SPEED   # [m/s]
-    proximity_noise: float = 0.0         # amplitude of uniform noise added to proximity readings
-    rab_range: float = footbot.RAB_RANGE  # [m]
-    rab_range_noise: float = 0.0         # std of Gaussian range noise [m]
-    rab_bearing_noise: float = 0.0       # std of Gaussian bearing noise [rad]
-    rab_drop: float = 0.0                # probability that one RAB packet is lost
-    rab_occlusion: bool = False          # the payload blocks robot-to-robot RAB lines of sight
     contact_tolerance: float = 0.02      # rim-to-payload distance that still counts as carrying (gripper reach) [m]
     collision_slop: float = 0.001        # pymunk's default 0.1 is 10 cm in metre units
     seed: int = 0
 
 
+# Every physical and sensor setting; the simulator node exposes each as a ROS parameter of the same name.
+WorldConfig = make_dataclass(
+    "WorldConfig", [(k, type(d), field(default=d, metadata={"description": doc}))
+                    for k, (d, doc) in sensor_units.settings().items()], bases=(PhysicsConfig,))
+WorldConfig.__module__ = __name__
+WorldConfig.__doc__ = "Every physical (PhysicsConfig) and sensor (swarm_core.sensors units) setting of the world."
+
+
 @dataclass
 class Sensed:
-    """All robots' sensor readings of one tick (row i = robot i)."""
+    """All robots' sensor readings of one tick: ``readings[unit name][i]`` = robot i's reading of that unit."""
     t: float
     tick: int
-    distances: np.ndarray        # n x 24, rim to obstacle [m], inf = nothing within range
-    proximity: np.ndarray        # n x 24 ARGoS readings in [0, 1]
-    rab: list                    # per robot: list of sensors.RabSample
+    readings: dict
+
+    @property
+    def proximity(self) -> np.ndarray:
+        """n x 24 ARGoS proximity readings in [0, 1]."""
+        return np.array([r.intensities for r in self.readings["proximity"]]).reshape(-1, len(footbot.PROXIMITY_ANGLES))
+
+    @property
+    def distances(self) -> np.ndarray:
+        """n x 24 rim-to-obstacle distances [m], inf = nothing within range."""
+        return np.array([r.distances for r in self.readings["proximity"]]).reshape(-1, len(footbot.PROXIMITY_ANGLES))
+
+    @property
+    def rab(self) -> list:
+        """Per robot: its range-and-bearing readings."""
+        return self.readings["rab"]
 
 
 @dataclass
@@ -81,12 +99,12 @@ class World:
     def __init__(self, payload: Payload, names, poses, config: WorldConfig | None = None):
         self.config = cfg = config or WorldConfig()
         if cfg.tick <= 0 or cfg.substeps < 1:
-            raise ValueError("tick must be > 0 and substeps >= 1")
+            raise ConfigError("tick must be > 0 and substeps >= 1")
         self.payload = payload
         self.names = list(names)
         poses = np.asarray(poses, dtype=float)
         if len(poses) != len(self.names):
-            raise ValueError(f"{len(poses)} poses for {len(self.names)} robots")
+            raise ConfigError(f"{len(poses)} poses for {len(self.names)} robots")
         self.n = len(self.names)
         self.index = {name: i for i, name in enumerate(self.names)}
         self.rng = np.random.default_rng(cfg.seed)
@@ -95,6 +113,7 @@ class World:
         self.rab_data = [b""] * self.n
         self._cmd = np.zeros((self.n, 2))
         self._geometry = None      # per-tick cache of _tick_geometry()
+        self.units = [u for u in sensor_units.UNITS if u.enabled(cfg)]
 
         self.space = space = pymunk.Space()
         space.gravity = (0.0, 0.0)
@@ -169,7 +188,7 @@ class World:
         # The drive joints (anchors at both bodies' centres, max_bias 0) constrain velocities only, so the control
         # body's pose never matters: per substep only its velocity follows the robot's heading.
         cmd = self._cmd.tolist()
-        for c, (v, w) in zip(self.controls, cmd):
+        for c, (_, w) in zip(self.controls, cmd):
             c.angular_velocity = w
         moving = [(b, c, v) for b, c, (v, _) in zip(self.bodies, self.controls, cmd)]
         for _ in range(self.config.substeps):
@@ -214,17 +233,10 @@ class World:
         return self._geometry[1:]
 
     def sense(self) -> Sensed:
+        """Every enabled sensor unit's readings for every robot, in the order of ``swarm_core.sensors.UNITS``."""
         poses, outline, poly, com, rim = self._tick_geometry()
-        dist = sensors.proximity(poses, outline, poly, rim < footbot.PROXIMITY_RANGE + 1e-3)
-        prox = sensors.readings_from_distances(dist)
-        if self.config.proximity_noise > 0:
-            prox = np.clip(prox + self.rng.uniform(-self.config.proximity_noise, self.config.proximity_noise,
-                                                   prox.shape), 0.0, 1.0)
-        rab = sensors.range_and_bearing(
-            self.names, poses, ~self.failed, self.rab_data, com, self.rng, self.config.rab_range,
-            self.config.rab_range_noise, self.config.rab_bearing_noise, self.config.rab_drop,
-            poly if self.config.rab_occlusion else None)
-        return Sensed(self.t, self.tick, dist, prox, rab)
+        scene = sensor_units.Scene(self.names, poses, outline, poly, com, rim, ~self.failed, self.rab_data)
+        return Sensed(self.t, self.tick, {u.NAME: u.simulate(scene, self.config, self.rng) for u in self.units})
 
     def state(self) -> GroundTruth:
         poses, _, _, com, rim = self._tick_geometry()

@@ -1,7 +1,7 @@
-"""Foot-bot sensors, vectorised with numpy: the 24-ray proximity ring and the range-and-bearing sensor.
+"""The foot-bot's 24-ray proximity ring (ARGoS reading model), on ``/<robot>/proximity`` as sensor_msgs/LaserScan.
 
-Both work on plain arrays (robot poses, payload outline in the world frame), so they are testable against
-hand-computed geometry and cost well under a millisecond per tick for tens of robots.
+``ranges`` = rim-to-obstacle distance along each ray [m] (inf = nothing within 0.1 m), ``intensities`` = the ARGoS
+readings in [0, 1]; frame ``<robot>/base_link``. The controller gets the 24 readings.
 """
 from __future__ import annotations
 
@@ -11,9 +11,25 @@ from typing import NamedTuple
 import numpy as np
 import shapely
 
-from swarm_core import footbot
+from swarm_core import cdr, footbot
 
+NAME = "proximity"
+FIELD = "proximity"
+MSG_TYPE = "sensor_msgs/msg/LaserScan"
+SETTINGS = {"proximity_noise": (0.0, "amplitude of uniform noise added to proximity readings")}
 ANGLES = np.asarray(footbot.PROXIMITY_ANGLES)
+INCREMENT = math.pi / 12
+
+
+class Ring(NamedTuple):
+    """One robot's ring in one tick."""
+    distances: np.ndarray    # 24 rim-to-obstacle distances [m], inf = no hit
+    intensities: np.ndarray  # 24 ARGoS readings in [0, 1]
+    scan_time: float         # the tick period [s]
+
+
+def enabled(cfg) -> bool:
+    return True
 
 
 def readings_from_distances(d: np.ndarray) -> np.ndarray:
@@ -35,7 +51,7 @@ def _ray_segments(origins, dirs, a, b, max_range):
     return np.where(ok, t, np.inf).min(axis=1)
 
 
-def proximity(poses: np.ndarray, outline_world: np.ndarray, payload_polygon_world, near_payload: np.ndarray,
+def distances(poses: np.ndarray, outline_world: np.ndarray, payload_polygon_world, near_payload: np.ndarray,
               max_range: float = footbot.PROXIMITY_RANGE, radius: float = footbot.RADIUS) -> np.ndarray:
     """Distances (n x 24) from each robot's rim to the first obstacle along each ray; inf when nothing is hit.
 
@@ -76,60 +92,41 @@ def proximity(poses: np.ndarray, outline_world: np.ndarray, payload_polygon_worl
     return out
 
 
-class RabSample(NamedTuple):
-    """What one receiver hears of one emitter in one tick (a tuple: the wire encoder takes it as it is)."""
-    sender: str
-    range: float
-    bearing: float
-    data: bytes
+def simulate(scene, cfg, rng) -> list[Ring]:
+    dist = distances(scene.poses, scene.outline, scene.polygon, scene.rim < footbot.PROXIMITY_RANGE + 1e-3)
+    prox = readings_from_distances(dist)
+    if cfg.proximity_noise > 0:
+        prox = np.clip(prox + rng.uniform(-cfg.proximity_noise, cfg.proximity_noise, prox.shape), 0.0, 1.0)
+    return [Ring(d, p, cfg.tick) for d, p in zip(dist, prox)]
 
 
-def wrap(a):
-    return (np.asarray(a) + math.pi) % (2 * math.pi) - math.pi
+def value(reading: Ring):
+    return reading.intensities
 
 
-def range_and_bearing(names, poses, alive, data, beacon_xy, rng: np.random.Generator, rab_range: float,
-                      range_noise: float = 0.0, bearing_noise: float = 0.0, drop: float = 0.0,
-                      occluder=None, beacon_name: str = "payload") -> list[list[RabSample]]:
-    """Per receiver: readings of every live emitter within ``rab_range`` and of the CoM beacon.
+# ---- the wire ------------------------------------------------------------------------------------------------------
+def encode(stamp, robot: str, r: Ring) -> bytes:
+    return cdr.encode_laser_scan(stamp, f"{robot}/base_link", ANGLES[0], ANGLES[-1], INCREMENT, 0.0, r.scan_time,
+                                 0.0, footbot.PROXIMITY_RANGE, r.distances, r.intensities)
 
-    Bearings are in the receiver's frame, counter-clockwise from its front, wrapped to [-pi, pi]. ``occluder``: a
-    shapely geometry (the payload, world frame) that blocks robot-to-robot lines of sight when given. Noise and drops
-    draw from ``rng`` in a fixed order, so the same seed gives the same readings.
-    """
-    n = len(poses)
-    xy = poses[:, :2]
-    diff = xy[None, :, :] - xy[:, None, :]                     # [i, j] = j - i
-    rng_ij = np.hypot(diff[..., 0], diff[..., 1])
-    bear_ij = wrap(np.arctan2(diff[..., 1], diff[..., 0]) - poses[:, 2:3])
-    heard = (rng_ij <= rab_range) & ~np.eye(n, dtype=bool) & np.asarray(alive)[None, :]
-    if occluder is not None and n > 1:
-        ii, jj = np.nonzero(np.triu(heard | heard.T, 1))
-        if len(ii):
-            lines = shapely.linestrings(np.stack([xy[ii], xy[jj]], axis=1))
-            blocked = shapely.crosses(lines, occluder) | shapely.within(lines, occluder)
-            heard[ii[blocked], jj[blocked]] = False
-            heard[jj[blocked], ii[blocked]] = False
-    bdiff = np.asarray(beacon_xy)[None, :] - xy
-    b_rng = np.hypot(bdiff[:, 0], bdiff[:, 1])
-    b_bear = wrap(np.arctan2(bdiff[:, 1], bdiff[:, 0]) - poses[:, 2])
-    noisy = range_noise > 0 or bearing_noise > 0
-    out: list[list[RabSample]] = []
-    for i in range(n):
-        js = np.flatnonzero(heard[i])
-        r = rng_ij[i, js]
-        b = bear_ij[i, js]
-        rb, bb = b_rng[i:i + 1], b_bear[i:i + 1]
-        if noisy:
-            r = np.maximum(0.0, r + rng.normal(0.0, range_noise, len(js)) if range_noise > 0 else r)
-            b = wrap(b + rng.normal(0.0, bearing_noise, len(js))) if bearing_noise > 0 else b
-            rb = np.maximum(0.0, rb + rng.normal(0.0, range_noise, 1)) if range_noise > 0 else rb
-            bb = wrap(bb + rng.normal(0.0, bearing_noise, 1)) if bearing_noise > 0 else bb
-        if drop > 0:
-            keep = rng.random(len(js)) >= drop
-            js, r, b = js[keep], r[keep], b[keep]
-        row = [RabSample(names[j], rr, be, data[j]) for j, rr, be in zip(js.tolist(), r.tolist(), b.tolist())]
-        if b_rng[i] <= rab_range:
-            row.append(RabSample(beacon_name, float(rb[0]), float(bb[0]), b""))
-        out.append(row)
-    return out
+
+def decode(data: bytes):
+    stamp, _, _, intensities = cdr.decode_laser_scan(data)
+    return stamp, intensities.tolist()
+
+
+def to_message(stamp, robot: str, r: Ring):
+    from sensor_msgs.msg import LaserScan
+    s = LaserScan()
+    s.header.stamp.sec, s.header.stamp.nanosec = stamp
+    s.header.frame_id = f"{robot}/base_link"
+    s.angle_min, s.angle_max, s.angle_increment = float(ANGLES[0]), float(ANGLES[-1]), INCREMENT
+    s.range_min, s.range_max = 0.0, footbot.PROXIMITY_RANGE
+    s.scan_time = float(r.scan_time)
+    s.ranges = r.distances.tolist()
+    s.intensities = r.intensities.tolist()
+    return s
+
+
+def from_message(msg):
+    return (msg.header.stamp.sec, msg.header.stamp.nanosec), list(msg.intensities)

@@ -17,7 +17,7 @@ swarm_sim:
     startup_timeout: 60.0       # wall seconds for agents to appear
     startup_grace: 1.0          # wall seconds after every reader is matched, before tick 0
     executor: events            # events | single
-    raw_io: true                # per-robot topics as serialized CDR (swarm_ros_util/cdr.py): same bytes, no rclpy conversion
+    raw_io: true                # per-robot topics as serialized CDR (swarm_core/cdr.py): same bytes, no rclpy conversion
     max_wheel_speed: 0.3        # [m/s]
     proximity_noise: 0.0        # uniform noise amplitude on proximity readings
     rab_range: 3.0              # [m]

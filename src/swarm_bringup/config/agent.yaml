@@ -25,4 +25,4 @@
     explore_error: 0.005      # [m] a stuck swarm above this estimated error explores out of its local minimum
     explore_after: 5.0        # [s] without 1 mm of progress before exploring
     explore_time: 12.0        # [s] longest exploration along the payload
-    raw_io: true              # proximity, rab, cmd_vel, rab_data as serialized CDR (swarm_ros_util/cdr.py)
+    raw_io: true              # proximity, rab, cmd_vel, rab_data as serialized CDR (swarm_core/cdr.py)

@@ -210,3 +210,28 @@ def decode_rab_data(r: _Reader):
     """-> (stamp, frame_id, data)."""
     stamp, frame = r.header()
     return stamp, frame, r.octets()
+
+
+# ---- nav_msgs/Odometry --------------------------------------------------------------------------------------------
+_ODOM = struct.Struct("<7d36d6d36d")
+
+
+def encode_odometry(stamp, frame_id: str, child_frame_id: str, position=(0.0, 0.0, 0.0),
+                    orientation=(0.0, 0.0, 0.0, 1.0), linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0)) -> bytes:
+    """Pose and twist without covariance (zeros), as the positioning sensor sends it."""
+    w = _Writer()
+    w.header(stamp, frame_id)
+    w.string(child_frame_id)
+    w.align(8)
+    w.b += _ODOM.pack(*position, *orientation, *([0.0] * 36), *linear, *angular, *([0.0] * 36))
+    return bytes(w.b)
+
+
+@_decoder("Odometry")
+def decode_odometry(r: _Reader):
+    """-> (stamp, frame_id, child_frame_id, (x, y, z), (qx, qy, qz, qw), (vx, vy, vz), (wx, wy, wz))."""
+    stamp, frame = r.header()
+    child = r.string()
+    r.align(8)
+    v = r.unpack(_ODOM)
+    return stamp, frame, child, v[0:3], v[3:7], v[43:46], v[46:49]

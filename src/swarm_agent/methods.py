@@ -1,0 +1,48 @@
+"""The methods a swarm can run (``--method``), in one registry used by the agent node, the launcher and the
+experiments. Pure: no rclpy.
+
+A method is a controller class (its state handlers), the :class:`~swarm_agent.controller.Params` it changes from
+their defaults, and what the rest of the graph must provide: a plan (grasp slots from ``/plan_grasp``, one ``goal``
+per robot) and the positioning sensor (``/<robot>/odom``). Adding a method is one entry here (plus, for a new
+behaviour, a :class:`Controller` subclass with its handlers).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .controller import Controller, Params
+
+
+@dataclass(frozen=True)
+class Method:
+    name: str
+    summary: str
+    params: dict = field(default_factory=dict)     # Params overrides (the defaults of this method's agents)
+    needs_plan: bool = False                       # the launcher asks /plan_grasp and gives each agent a goal
+    needs_odometry: bool = False                   # the simulator publishes /<robot>/odom for it
+    controller: type = Controller
+
+    def params_with(self, values: dict | None = None) -> Params:
+        """This method's Params: its overrides, then ``values`` (explicit settings win)."""
+        return Params.from_dict({**self.params, **(values or {})})
+
+
+METHODS: dict[str, Method] = {m.name: m for m in (
+    Method("potential", "the paper's artificial-potential controller (Eq. 1 dispersion, Eq. 2 wall following, "
+                        "N loops)"),
+    # one dispersion, then the refinement: the paper's wall-follow loops would leave it no time in 60 s
+    Method("potential-refine", "one dispersion, then this project's on-board refinement of the support centroid",
+           params={"refine": True, "loops": 0}),
+    Method("oddrugs", "grasp slots planned by OddRuGS (/plan_grasp), one assigned to each robot, reached with the "
+                      "positioning sensor", needs_plan=True, needs_odometry=True),
+    Method("hybrid", "the paper's proposed combination: the planned slots as the start, then the on-board refinement",
+           params={"hold_then_refine": True}, needs_plan=True, needs_odometry=True),
+)}
+NAMES = tuple(METHODS)
+
+
+def get(name: str) -> Method:
+    try:
+        return METHODS[name]
+    except KeyError:
+        raise ValueError(f"unknown method {name!r}; choose one of {', '.join(NAMES)}") from None

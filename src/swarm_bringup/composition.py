@@ -1,0 +1,85 @@
+"""The run's composition: which nodes run, in which processes, with which parameters (pure: no rclpy).
+
+Every node's parameters are written once, as one ROS parameter YAML file that every process reads
+(``--params-file``); a user's ``--params`` file is read after it and overrides it.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from swarm_agent import methods
+from swarm_core import footbot
+from swarm_core.payload import Payload
+
+
+@dataclass
+class Process:
+    name: str                 # the child's name (its log file)
+    module: str               # python -m MODULE
+    args: list = field(default_factory=list)
+    ros_args: list = field(default_factory=list)
+    essential: bool = True    # its death ends the run
+
+
+def agent_groups(names: list, per_process: int) -> list[Process]:
+    """Agent processes: ``per_process`` agent nodes each (1: one namespaced node per process)."""
+    k = max(1, per_process)
+    out = []
+    for i in range(0, len(names), k):
+        group = names[i:i + k]
+        if k == 1:
+            out.append(Process(f"agent-{group[0]}", "swarm_agent.node", ros_args=["-r", f"__ns:=/{group[0]}"],
+                               essential=False))
+        else:
+            out.append(Process("agent-" + "-".join(group), "swarm_agent.node", args=["--robots", ",".join(group)],
+                               essential=False))
+    return out
+
+
+def lane_radius(payload: Payload) -> float:
+    """The planned methods' travel lane: a circle round the CoM that clears the payload and the held slots."""
+    return float(np.hypot(*(payload.vertices - payload.com).T).max() + footbot.RADIUS * 3 + 0.05)
+
+
+def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, recording: bool,
+               metadata: str = "") -> dict:
+    """Every node's ROS parameters for this run, as a ``ros__parameters`` mapping keyed by node name."""
+    method = methods.get(opts.method)
+    sim = {"num_robots": opts.robots, "seed": opts.seed, "duration": float(opts.duration), "mode": opts.mode,
+           "rate_factor": float(opts.rate_factor), "executor": opts.executor,
+           "startup_timeout": float(opts.startup_timeout),
+           "initial_poses": [float(x) for x in np.asarray(poses).reshape(-1)],
+           "publish_odom": method.needs_odometry, "min_subscribers": 2 if recording else 1,
+           "state_subscribers": 1 + (1 if recording else 0) + max(0, opts.wait_subscribers)}
+    if recording:
+        sim["wait_for_readers"] = ["recorder"]
+    if opts.payload:
+        sim["payload_file"] = str(opts.payload)
+    else:
+        sim["payload_shape"] = opts.shape
+    agents = {"method": method.name, "swarm_size": opts.robots}
+    if goals is not None:
+        agents["lane_radius"] = lane_radius(payload)
+    out = {"/**": {"use_sim_time": True}, "swarm_sim": sim, "/**/agent": agents}
+    if goals is not None:
+        for n, g in zip(names, goals):
+            out[f"/{n}/agent"] = {"goal": [float(g[0]), float(g[1])]}
+    if recording:
+        out["recorder"] = {"metadata": metadata}
+    return out
+
+
+def write_parameters(params: dict, path: Path) -> Path:
+    """The parameters as one ROS 2 parameter file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump({node: {"ros__parameters": p} for node, p in params.items()}, sort_keys=False))
+    return path
+
+
+def run_metadata(opts) -> str:
+    return json.dumps(dict(vars(opts)), default=str)

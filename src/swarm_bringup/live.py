@@ -1,0 +1,128 @@
+"""The launcher's live view: a progress line while the run goes (from ``/swarm/state`` and ``/swarm/status``),
+which child died, and the summary at the end (from the bag, or from the last state when nothing is recorded)."""
+from __future__ import annotations
+
+import json
+import math
+import signal
+import sys
+import time
+from dataclasses import dataclass, field
+
+
+@dataclass
+class Live:
+    t: float = 0.0
+    wall0: float = 0.0
+    t0: float | None = None
+    com_error: float = float("nan")
+    viable: bool = False
+    failed: list = field(default_factory=list)
+    status: dict = field(default_factory=dict)
+    ticks: int = 0
+    last_state: object = None
+
+
+def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
+    """Spin ``node`` until the simulator exits, an essential child dies or ``stop_requested()`` returns a signal;
+    print progress meanwhile. -> (exit code so far, what was seen)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from swarm_msgs.msg import AgentStatus, SwarmState
+
+    from swarm_ros_util import RELIABLE, from_time_msg
+    live = Live(wall0=time.monotonic())
+
+    def on_state(m):
+        live.last_state = m
+        live.t = from_time_msg(m.header.stamp)
+        if live.t0 is None:
+            live.t0, live.wall0 = live.t, time.monotonic()
+        live.com_error, live.viable, live.ticks = m.com_error, m.viable, m.tick
+        live.failed = [r for r, f in zip(m.robots, m.failed) if f]
+
+    node.create_subscription(SwarmState, "/swarm/state", on_state, RELIABLE)
+    node.create_subscription(AgentStatus, "/swarm/status", lambda m: live.status.__setitem__(m.robot, m), RELIABLE)
+    ex = SingleThreadedExecutor()
+    ex.add_node(node)
+    tty = sys.stdout.isatty() and not opts.quiet
+    last_print = 0.0
+    reported = set()
+    code = 0
+    while True:
+        sig = None
+        try:
+            ex.spin_once(timeout_sec=0.1)
+        except rclpy.executors.ExternalShutdownException:
+            sig = signal.SIGINT
+        sig = stop_requested() or sig
+        if sig:
+            code = 130 if sig == signal.SIGINT else 143
+            print(f"\n{signal.Signals(sig).name}: stopping the run")
+            break
+        for c in supervisor.dead():
+            if c.name in reported or c is sim:
+                continue
+            reported.add(c.name)
+            what = "error" if c.essential else "warning"
+            print(f"\n{what}: {c.name} died (exit {c.proc.returncode}); its last lines:\n{c.tail()}")
+            if c.essential:
+                code = 3
+        if code:
+            break
+        if sim.proc.poll() is not None:
+            if sim.proc.returncode != 0:
+                print(f"\nerror: the simulator exited with {sim.proc.returncode}; last lines:\n{sim.tail(12)}")
+                code = 3
+            break
+        now = time.monotonic()
+        if (tty and now - last_print > 0.25) or (not tty and not opts.quiet and now - last_print > 5.0):
+            last_print = now
+            print(progress_line(live, opts, now), end="" if tty else "\n", flush=True)
+    if tty:
+        print()
+    ex.remove_node(node)
+    return code, live
+
+
+def progress_line(live: Live, opts, now: float) -> str:
+    rtf = (live.t - (live.t0 or 0)) / max(1e-9, now - live.wall0) if live.t0 is not None else 0.0
+    ready = sum(1 for s in live.status.values() if s.ready)
+    err = "   -   " if not math.isfinite(live.com_error) else f"{live.com_error * 100:6.2f} cm"
+    line = (f"t {live.t:6.1f}/{opts.duration:g} s  x{rtf:5.1f}  CoM error {err}  "
+            f"viable {'yes' if live.viable else 'no '}  ready {ready}/{opts.robots}  failed {len(live.failed)}")
+    return ("\r" + line) if sys.stdout.isatty() and not opts.quiet else line
+
+
+def report(code: int, live: Live | None, bag, opts) -> int:
+    """Print the run's summary (from the bag when there is one); -> the final exit code."""
+    last = live.last_state if live else None
+    if not bag and last is not None:
+        from swarm_ros_util import from_time_msg
+        shares = ", ".join(f"{r} {v:.3f}" for r, v, c in zip(last.robots, last.load_shares, last.contact) if c)
+        err = "-" if math.isnan(last.com_error) else f"{last.com_error * 100:.2f} cm"
+        failed = [r for r, f in zip(last.robots, last.failed) if f]
+        print(f"summary (live, not recorded): t {from_time_msg(last.header.stamp):.1f} s, "
+              f"final CoM error {err}, viable {last.viable}; load shares {shares or '-'}"
+              + (f"; failed {', '.join(failed)}" if failed else ""))
+        if code == 0 and not last.viable:
+            code = 1
+    if bag and bag.exists():
+        from .bag import BagError, format_summary, summary
+        try:
+            s = summary(bag)
+        except BagError as exc:
+            print(f"no summary: {exc}")
+            return code or 3
+        (bag.parent / f"{bag.stem}.summary.json").write_text(json.dumps(s, indent=2))
+        print(format_summary(s))
+        if opts.plot:
+            from .bag import load_run
+            from .figures import plot_run
+            png = bag.with_suffix(".png")
+            name = opts.shape if not opts.payload else opts.payload
+            plot_run(load_run(bag), png, title=f"{name} / {opts.method} / {opts.robots} robots")
+            print(f"  figure        {png}")
+        if code == 0 and not s["final_viable"]:
+            code = 1
+    return code

@@ -1,0 +1,72 @@
+"""Starting and stopping the run's OS processes (the launcher's supervision; no rclpy).
+
+Every child runs ``python -m MODULE ARGS --ros-args --params-file ...`` in a session of its own, with its output in
+a log file; :meth:`Supervisor.stop` sends SIGINT, waits, and kills the process group of whatever is left.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+
+@dataclass
+class Child:
+    name: str
+    proc: subprocess.Popen
+    log: Path
+    essential: bool = True
+    expected_exit: bool = False
+
+    def tail(self, n=8) -> str:
+        try:
+            return "\n".join(self.log.read_text(errors="replace").splitlines()[-n:])
+        except OSError:
+            return "(no log)"
+
+
+class Supervisor:
+    def __init__(self, logs: Path, env: dict, params_files: list):
+        self.logs = logs
+        self.env = env
+        self.params_files = [str(p) for p in params_files]
+        self.children: list[Child] = []
+
+    def spawn(self, name: str, module: str, args=(), ros_args=(), essential=True) -> Child:
+        """Start ``python -m module args --ros-args ros_args --params-file <each params file>``."""
+        self.logs.mkdir(parents=True, exist_ok=True)
+        log = self.logs / f"{name}.log"
+        ros = ["--ros-args", *ros_args]
+        for p in self.params_files:
+            ros += ["--params-file", p]
+        with open(log, "w") as f:
+            proc = subprocess.Popen([sys.executable, "-m", module, *args, *ros], stdout=f, stderr=subprocess.STDOUT,
+                                    env=self.env, start_new_session=True)
+        c = Child(name, proc, log, essential)
+        self.children.append(c)
+        return c
+
+    def stop(self, names=None, timeout=8.0):
+        """SIGINT to the chosen running children, then SIGKILL to the process group of any still alive."""
+        chosen = [c for c in self.children if (names is None or c.name in names) and c.proc.poll() is None]
+        for c in chosen:
+            c.expected_exit = True
+            try:
+                c.proc.send_signal(signal.SIGINT)
+            except ProcessLookupError:
+                pass
+        end = time.monotonic() + timeout
+        for c in chosen:
+            try:
+                c.proc.wait(max(0.1, end - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                os.killpg(c.proc.pid, signal.SIGKILL)
+                c.proc.wait()
+
+    def dead(self) -> list[Child]:
+        """Children that exited without being asked to."""
+        return [c for c in self.children if c.proc.poll() is not None and not c.expected_exit]
