@@ -10,7 +10,7 @@ STAMP_MSGS := $(VENV)/.stamp-msgs
 STAMP_PROJ := $(VENV)/.stamp-project
 PYTEST_ARGS ?=
 
-.PHONY: install demo test test-fast bench bench-sim bench-planner experiments experiments-quick equilibria clean distclean
+.PHONY: install demo lint test test-fast bench bench-sim bench-planner experiments experiments-quick equilibria clean distclean
 
 install: $(STAMP_PROJ)
 
@@ -37,10 +37,14 @@ $(STAMP_PROJ): $(STAMP_MSGS) pyproject.toml
 demo: install
 	$(VENV)/bin/swarm-demo
 
-test: install
+# ruff (pinned in the test extra; rules in pyproject.toml) before the suite
+lint: install
+	$(VENV)/bin/ruff check src tests scripts
+
+test: lint
 	$(VPY) -m pytest $(PYTEST_ARGS)
 
-test-fast: install
+test-fast: lint
 	$(VPY) -m pytest -m "not slow" $(PYTEST_ARGS)
 
 bench: bench-planner bench-sim

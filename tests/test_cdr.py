@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 from geometry_msgs.msg import TwistStamped
+from nav_msgs.msg import Odometry
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import LaserScan
 from swarm_msgs.msg import RabData, RabReading, RangeAndBearing
@@ -82,9 +83,22 @@ def test_rab_data_matches_rclpy(frame, data):
     assert cdr.decode_rab_data(ours) == cdr.decode_rab_data(theirs) == (STAMP, frame, data)
 
 
+@pytest.mark.parametrize("frame", FRAMES)
+@pytest.mark.parametrize("child", ["", "fb0/base_link", "abc"])
+def test_odometry_matches_rclpy(frame, child):
+    m = header(Odometry(), frame)
+    m.child_frame_id = child
+    m.pose.pose.position.x, m.pose.pose.position.y = 1.25, -0.5
+    m.pose.pose.orientation.z, m.pose.pose.orientation.w = math.sin(0.3), math.cos(0.3)
+    ours = cdr.encode_odometry(STAMP, frame, child, (1.25, -0.5, 0.0), (0.0, 0.0, math.sin(0.3), math.cos(0.3)))
+    theirs = same_wire(ours, m)
+    assert cdr.decode_odometry(ours) == cdr.decode_odometry(theirs) == \
+        (STAMP, frame, child, (1.25, -0.5, 0.0), (0.0, 0.0, math.sin(0.3), math.cos(0.3)), (0.0,) * 3, (0.0,) * 3)
+
+
 @pytest.mark.parametrize("bad", [b"", b"\x01\x00\x00\x00" + bytes(40), b"\x00\x01\x00\x00\x01"])
 def test_garbage_is_a_clear_error(bad):
     for decode in (cdr.decode_laser_scan, cdr.decode_range_and_bearing, cdr.decode_twist_stamped,
-                   cdr.decode_rab_data):
+                   cdr.decode_rab_data, cdr.decode_odometry):
         with pytest.raises(cdr.CdrError):
             decode(bad)

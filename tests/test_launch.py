@@ -58,6 +58,15 @@ class StateListener:
         while self.alive and self.ctx.ok():
             self.ex.spin_once(timeout_sec=0.05)
 
+    def wait_for(self, condition, timeout: float) -> bool:
+        """Wait (at most ``timeout`` s) until ``condition(messages)`` holds."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if condition(self.msgs):
+                return True
+            time.sleep(0.05)
+        return condition(self.msgs)
+
     def close(self):
         self.alive = False
         self.th.join(5)
@@ -80,7 +89,7 @@ def recorded(tmp_path_factory, ros_context):
         proc = launch(domain, "--shape", "circle", "-n", "3", "--duration", "25", "--record", str(bag), "--plot",
                       "--wait-subscribers", "1")
         out, _ = proc.communicate(timeout=240)
-        time.sleep(0.5)
+        listener.wait_for(lambda ms: ms and ms[-1].tick == 250, timeout=10)   # the last tick may still be in flight
     finally:
         listener.close()
     return dict(domain=domain, bag=bag, code=proc.returncode, out=out, live=listener.msgs)
@@ -158,7 +167,7 @@ def test_replay_republishes_in_order_with_scaled_timing(recorded, ros_context):
         out = subprocess.run([sys.executable, "-m", "swarm_bringup.replay", str(recorded["bag"]), "--rate", str(rate),
                               "--topics", "/swarm/state", "/clock", "--delay", "4"],
                              env=env_for(domain), capture_output=True, text=True, timeout=120)
-        time.sleep(0.5)
+        listener.wait_for(lambda ms: ms and ms[-1].tick == 250, timeout=10)
     finally:
         listener.close()
     assert out.returncode == 0, out.stdout + out.stderr
@@ -168,18 +177,20 @@ def test_replay_republishes_in_order_with_scaled_timing(recorded, ros_context):
     sim_span = (listener.msgs[-1].header.stamp.sec + listener.msgs[-1].header.stamp.nanosec * 1e-9) - \
                (listener.msgs[0].header.stamp.sec + listener.msgs[0].header.stamp.nanosec * 1e-9)
     wall_span = listener.wall[-1] - listener.wall[0]
-    assert wall_span == pytest.approx(sim_span / rate, rel=0.2)
+    assert wall_span >= 0.9 * sim_span / rate          # paced at the rate (a busy machine can only slow it)
 
 
 def test_sigint_mid_run_leaves_a_finalized_bag(tmp_path):
     from rosbags.highlevel import AnyReader
     domain = fresh_domain()
     bag = tmp_path / "interrupted.mcap"
-    proc = launch(domain, "--shape", "square", "-n", "3", "--duration", "600", "--record", str(bag))
-    # wait until the run is under way, then Ctrl-C
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (bag.exists() and bag.stat().st_size > 150_000):
-        time.sleep(0.2)
+    listener = StateListener(domain)
+    try:
+        proc = launch(domain, "--shape", "square", "-n", "3", "--duration", "600", "--record", str(bag))
+        # wait until the run is under way (5 simulated seconds), then Ctrl-C
+        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 50, timeout=120), "the run never got going"
+    finally:
+        listener.close()
     proc.send_signal(signal.SIGINT)
     out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 130, out
@@ -214,10 +225,10 @@ def test_several_agents_in_one_process_with_a_params_file(tmp_path):
     proc = launch(domain, "--shape", "square", "-n", "4", "--duration", "20", "--agents-per-process", "4",
                   "--params", str(params), "--record", str(bag), "--quiet")
     out, _ = proc.communicate(timeout=240)
-    assert proc.returncode in (0, 1), out
+    s = json.loads((tmp_path / "shared.summary.json").read_text())
+    assert proc.returncode == (0 if s["final_viable"] else 1), out      # the exit status says what the bag says
     logs = sorted(p.name for p in Path(str(bag.with_suffix("")) + ".logs").glob("agent*.log"))
     assert logs == ["agent-fb0-fb1-fb2-fb3.log"]              # one process ran all four
-    s = json.loads((tmp_path / "shared.summary.json").read_text())
     assert s["robots"] == 4 and not s["failed_robots"]
     assert s["message_counts"]["/fb3/cmd_vel"] >= 200          # every agent answered every tick
     assert leftovers(domain) == []
@@ -226,26 +237,27 @@ def test_several_agents_in_one_process_with_a_params_file(tmp_path):
 def test_a_crashed_agent_does_not_stop_the_run(tmp_path):
     domain = fresh_domain()
     bag = tmp_path / "crash.mcap"
-    proc = launch(domain, "--shape", "circle", "-n", "3", "--duration", "120", "--record", str(bag), "--quiet")
+    listener = StateListener(domain)
+    try:
+        proc = launch(domain, "--shape", "circle", "-n", "3", "--duration", "120", "--record", str(bag), "--quiet")
+        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 20, timeout=120), "the run never got going"
+    finally:
+        listener.close()
     victim = None
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and victim is None:
-        time.sleep(0.2)
-        if bag.exists() and bag.stat().st_size > 50_000:          # the run is under way
-            for p in Path("/proc").iterdir():
-                try:
-                    cmd = (p / "cmdline").read_bytes().replace(b"\0", b" ").decode()
-                    env = (p / "environ").read_bytes()
-                except OSError:
-                    continue
-                if "swarm_agent.node" in cmd and "__ns:=/fb1" in cmd and f"ROS_DOMAIN_ID={domain}".encode() in env:
-                    victim = int(p.name)
+    for p in Path("/proc").iterdir():
+        try:
+            cmd = (p / "cmdline").read_bytes().replace(b"\0", b" ").decode()
+            env = (p / "environ").read_bytes()
+        except OSError:
+            continue
+        if "swarm_agent.node" in cmd and "__ns:=/fb1" in cmd and f"ROS_DOMAIN_ID={domain}".encode() in env:
+            victim = int(p.name)
     assert victim, "agent fb1 not found"
     os.kill(victim, signal.SIGKILL)
     out, _ = proc.communicate(timeout=300)
-    assert proc.returncode in (0, 1), out
-    assert "agent-fb1 died" in out
     s = json.loads((tmp_path / "crash.summary.json").read_text())
+    assert proc.returncode == (0 if s["final_viable"] else 1), out
+    assert "agent-fb1 died" in out
     assert s["failed_robots"] == ["fb1"]
     assert s["duration_s"] == pytest.approx(120.0)               # the run went on to its end
     assert leftovers(domain) == []

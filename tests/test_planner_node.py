@@ -93,16 +93,24 @@ def test_bad_requests_answered_and_node_keeps_serving(planner, ros_context):
         big = [(float(np.cos(t)), float(np.sin(t))) for t in a]
         slow_req = PlanGrasp.Request(vertices=[Point(x=x, y=y) for x, y in big], num_robots=3, max_steps=200000,
                                      com=Point(x=0.01, y=0.0))
+        # wait until the planner has received it (service introspection announces every request it receives)
+        from service_msgs.msg import ServiceEventInfo
+        received = []
+        events = node.create_subscription(PlanGrasp.Event, "/plan_grasp/_service_event",
+                                 lambda e: received.append(e) if e.info.event_type == ServiceEventInfo.REQUEST_RECEIVED
+                                 and len(e.request) and len(e.request[0].vertices) == 400 else None, 10)
+        deadline = time.monotonic() + 30
+        while events.get_publisher_count() == 0 and time.monotonic() < deadline:
+            ex.spin_once(timeout_sec=0.1)             # the event subscription matches the planner's publisher
         slow = cli.call_async(slow_req)
-        time.sleep(0.5)
-        t0 = time.monotonic()
+        while not received and time.monotonic() < deadline:
+            ex.spin_once(timeout_sec=0.1)
+        assert received, "the planner never received the long request"
         quick = call(num_robots=2, algorithm="exact")
-        quick_time = time.monotonic() - t0
         assert quick.success
-        assert not slow.done(), "the long solve finished too soon to show anything"
+        assert not slow.done(), "the long request was answered before the quick one made after it"
         ex.spin_until_future_complete(slow, timeout_sec=120)
         assert slow.result().success and slow.result().steps > 10000
-        assert quick_time < slow.result().solve_time
     finally:
         ex.shutdown()
         node.destroy_node()

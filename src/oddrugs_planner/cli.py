@@ -22,10 +22,6 @@ from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset
 
 from .reference import points as reference_points
 
-JSON_KEYS = ("success", "message", "algorithm", "objective", "indices", "positions", "cost", "com_error",
-             "supported", "stability_margin", "gap", "steps", "first_supported_step", "load_shares", "solve_time_s",
-             "cost_history")
-
 
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="swarm-plan", description="Call /plan_grasp and print the grasp plan.",
@@ -119,7 +115,7 @@ def main(argv=None) -> int:
     opts = build_parser().parse_args(argv)
     try:
         verts, com = candidates(opts)
-    except (PayloadError, ValueError) as exc:
+    except PayloadError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     if opts.com:

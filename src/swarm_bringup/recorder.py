@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import rclpy
+import yaml
 from mcap.writer import CompressionType, Writer
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -31,29 +32,27 @@ def import_type(type_name: str):
     return getattr(mod, name)
 
 
-def _duration_yaml(d) -> str:
+def _duration(d) -> dict:
+    """A QoS duration as rosbag2 writes it; unset and infinite both as its 'infinite' value."""
     ns = d.nanoseconds if hasattr(d, "nanoseconds") else 0
     if ns <= 0 or ns >= 2**63 - 1:
-        return "{sec: 2147483647, nsec: 4294967295}"
-    return f"{{sec: {ns // 10**9}, nsec: {ns % 10**9}}}"
+        return {"sec": 2147483647, "nsec": 4294967295}
+    return {"sec": ns // 10**9, "nsec": ns % 10**9}
 
 
 def qos_yaml(profiles) -> str:
-    """The publishers' QoS as rosbag2 writes them in ``offered_qos_profiles``."""
+    """The publishers' QoS as rosbag2 writes them in ``offered_qos_profiles`` (a YAML list)."""
     names = {1: "reliable", 2: "best_effort"}
-    items = []
-    for q in profiles:
-        items.append(
-            f"- history: {'keep_all' if q.history == HistoryPolicy.KEEP_ALL else 'keep_last'}\n"
-            f"  depth: {q.depth}\n"
-            f"  reliability: {names.get(int(q.reliability), 'reliable')}\n"
-            f"  durability: {'transient_local' if q.durability == DurabilityPolicy.TRANSIENT_LOCAL else 'volatile'}\n"
-            f"  deadline: {_duration_yaml(q.deadline)}\n"
-            f"  lifespan: {_duration_yaml(q.lifespan)}\n"
-            f"  liveliness: automatic\n"
-            f"  liveliness_lease_duration: {_duration_yaml(q.liveliness_lease_duration)}\n"
-            f"  avoid_ros_namespace_conventions: false")
-    return "\n".join(items)
+    items = [{"history": "keep_all" if q.history == HistoryPolicy.KEEP_ALL else "keep_last",
+              "depth": int(q.depth),
+              "reliability": names.get(int(q.reliability), "reliable"),
+              "durability": "transient_local" if q.durability == DurabilityPolicy.TRANSIENT_LOCAL else "volatile",
+              "deadline": _duration(q.deadline),
+              "lifespan": _duration(q.lifespan),
+              "liveliness": "automatic",
+              "liveliness_lease_duration": _duration(q.liveliness_lease_duration),
+              "avoid_ros_namespace_conventions": False} for q in profiles]
+    return yaml.safe_dump(items, sort_keys=False, default_flow_style=None).rstrip("\n")
 
 
 class Recorder(Node):

@@ -1,5 +1,5 @@
 # Parameters of every agent node (swarm_agent), for all robots at once ("/**").
-# Use: swarm-launch --params config/agent.yaml. Defaults shown; see docs/controller.md for why.
+# Use: swarm-launch --params agent (this installed file) or --params PATH. Defaults shown; see docs/controller.md for why.
 /**:
   ros__parameters:
     loops: 2                  # N wall-follow excursions before DONE

@@ -1,4 +1,4 @@
-# An example experiment variant: noisy, lossy sensors. swarm-launch --params config/noisy.yaml
+# An example experiment variant: noisy, lossy sensors. swarm-launch --params noisy
 swarm_sim:
   ros__parameters:
     proximity_noise: 0.02

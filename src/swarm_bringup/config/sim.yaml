@@ -1,5 +1,5 @@
-# Parameters of the simulator node (swarm_sim). Use: swarm-sim --ros-args --params-file config/sim.yaml
-# or swarm-launch --params config/sim.yaml. Values shown are the defaults; SI units (m, rad, s).
+# Parameters of the simulator node (swarm_sim). Use: swarm-sim --ros-args --params-file src/swarm_bringup/config/sim.yaml
+# or swarm-launch --params sim. Values shown are the defaults; SI units (m, rad, s).
 swarm_sim:
   ros__parameters:
     num_robots: 3

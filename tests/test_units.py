@@ -1,0 +1,137 @@
+"""The seams of the code: sensor and actuator units (both wire paths give the same values), the state enumeration
+(from AgentStatus.msg), the method registry (one source for the agent, the launcher and the experiments), the
+launcher's composition, installed parameter files and relative topic names."""
+import math
+
+import numpy as np
+import pytest
+from swarm_msgs.msg import AgentStatus
+
+from swarm_agent import methods
+from swarm_agent.controller import Controller, Params, Sensors
+from swarm_agent.states import State
+from swarm_core import actuators, sensors
+from swarm_core.payload import preset
+from swarm_sim.placement import initial_poses
+from swarm_sim.world import World, WorldConfig
+
+STAMP = (7, 100000000)
+
+
+def sensed_world(publish_odom=True):
+    p = preset("square")
+    names = ["fb0", "fb1", "fb2"]
+    return World(p, names, initial_poses(p, 3, "ring", 4), WorldConfig(publish_odom=publish_odom)).sense()
+
+
+@pytest.mark.parametrize("unit", sensors.UNITS, ids=lambda u: u.NAME)
+def test_sensor_unit_gives_the_controller_the_same_value_on_both_wire_paths(unit):
+    from rclpy.serialization import serialize_message
+    s = sensed_world()
+    for i, reading in enumerate(s.readings[unit.NAME]):
+        raw_stamp, raw = unit.decode(unit.encode(STAMP, f"fb{i}", reading))
+        obj_stamp, obj = unit.from_message(unit.to_message(STAMP, f"fb{i}", reading))
+        assert raw_stamp == obj_stamp == STAMP
+        # the serialized bytes are the ones rclpy would send for the message object (same length, same decode)
+        assert len(unit.encode(STAMP, f"fb{i}", reading)) == len(serialize_message(unit.to_message(STAMP, f"fb{i}",
+                                                                                                     reading)))
+        expected = unit.value(reading)
+        if unit is sensors.proximity:                       # the wire carries float32
+            assert raw == obj == pytest.approx(np.float32(expected).tolist(), abs=0)
+        elif unit is sensors.positioning:
+            assert raw == pytest.approx(obj) and raw == pytest.approx(expected, abs=1e-12)
+        else:
+            assert raw == obj == expected
+
+
+@pytest.mark.parametrize("unit, value", [(actuators.wheels, (0.07, -0.4)), (actuators.rab_emitter, b"S\x03\x00\x01")],
+                         ids=lambda x: getattr(x, "NAME", ""))
+def test_actuator_unit_round_trips_on_both_wire_paths(unit, value):
+    assert unit.decode(unit.encode(STAMP, "fb3", value)) == (STAMP, value)
+    assert unit.from_message(unit.to_message(STAMP, "fb3", value)) == (STAMP, value)
+
+
+def test_every_unit_fills_a_field_of_the_controller_sensors():
+    fields = set(Sensors.__dataclass_fields__)
+    assert {u.FIELD for u in sensors.UNITS} <= fields
+    assert set(WorldConfig.__dataclass_fields__) >= set(sensors.settings())
+
+
+def test_positioning_runs_only_when_enabled():
+    assert "odom" in sensed_world(True).readings and "odom" not in sensed_world(False).readings
+
+
+def test_states_are_the_constants_of_agent_status():
+    generated = {n: getattr(AgentStatus, n) for n in dir(AgentStatus) if n.isupper() and n != "SLOT_TYPES"}
+    assert {s.name: s.value for s in State} == generated
+    assert set(Controller.HANDLERS) == set(State)          # every state has a handler
+
+
+def test_method_registry_is_what_every_tool_offers():
+    from swarm_bringup import experiments, launch
+    choices = next(a.choices for a in launch.build_parser()._actions if a.dest == "method")
+    assert tuple(choices) == methods.NAMES == experiments.METHODS
+    assert methods.get("potential-refine").params_with() == Params(refine=True, loops=0)
+    assert methods.get("potential-refine").params_with({"loops": 2}).loops == 2      # explicit settings win
+    assert methods.get("hybrid").needs_plan and methods.get("hybrid").needs_odometry
+    with pytest.raises(ValueError, match="unknown method 'slide'"):
+        methods.get("slide")
+
+
+def test_composition_writes_every_node_parameter_once(tmp_path):
+    import yaml
+
+    from swarm_bringup import composition, launch
+    opts = launch.build_parser().parse_args(["--shape", "square", "-n", "3", "--method", "hybrid"])
+    p = preset("square")
+    poses = initial_poses(p, 3, "cluster", 0)
+    goals = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]])
+    params = composition.parameters(opts, ["fb0", "fb1", "fb2"], p, poses, goals, recording=True, metadata="{}")
+    f = yaml.safe_load(composition.write_parameters(params, tmp_path / "p.yaml").read_text())
+    assert f["swarm_sim"]["ros__parameters"]["initial_poses"] == poses.reshape(-1).tolist()   # exact round trip
+    assert f["swarm_sim"]["ros__parameters"]["publish_odom"] is True
+    assert f["/**/agent"]["ros__parameters"]["method"] == "hybrid"
+    assert f["/fb2/agent"]["ros__parameters"]["goal"] == [-1.0, 0.0]
+    assert f["recorder"]["ros__parameters"]["metadata"] == "{}"
+    groups = composition.agent_groups(["fb0", "fb1", "fb2"], 2)
+    assert [g.args for g in groups] == [["--robots", "fb0,fb1"], ["--robots", "fb2"]]
+
+
+def test_installed_parameter_files_are_found_by_name_and_name_real_parameters():
+    import yaml
+
+    from swarm_bringup.config import ConfigFileError, installed, resolve_params
+    assert set(installed()) == {"agent", "sim", "noisy"}
+    assert resolve_params("noisy") == resolve_params("noisy.yaml") == installed()["noisy"]
+    with pytest.raises(ConfigFileError, match="no such file"):
+        resolve_params("noisey")
+    agent = yaml.safe_load(installed()["agent"].read_text())["/**"]["ros__parameters"]
+    assert set(agent) <= set(Params.__dataclass_fields__) | {"status_period", "raw_io", "tick_rate", "method"}
+    sim = yaml.safe_load(installed()["sim"].read_text())
+    sim_params = next(iter(sim.values()))["ros__parameters"]
+    from swarm_sim.node import WORLD_FIELDS
+    assert set(WORLD_FIELDS) & set(sim_params), "sim.yaml names no world parameter"
+
+
+def test_agent_topics_are_relative_so_remapping_works(ros_context):
+    from swarm_agent.node import AgentNode
+    node = AgentNode("fb4", cli_args=["--ros-args", "-r", "proximity:=ring"])
+    try:
+        subs = {s.topic_name for s in node.subscriptions}
+        pubs = {p.topic_name for p in node.publishers}
+    finally:
+        node.destroy_node()
+    assert subs == {"/fb4/ring", "/fb4/rab"}
+    assert {"/fb4/cmd_vel", "/fb4/rab_data", "/swarm/status"} <= pubs
+
+
+def test_agent_method_parameter_sets_its_defaults(ros_context):
+    from rclpy.parameter import Parameter
+
+    from swarm_agent.node import AgentNode
+    node = AgentNode("fb5", parameter_overrides=[Parameter("method", value="potential-refine")])
+    try:
+        assert node.controller.p.refine and node.controller.p.loops == 0
+        assert math.isclose(node.controller.p.a, Params().a)
+    finally:
+        node.destroy_node()
