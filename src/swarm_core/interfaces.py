@@ -38,22 +38,23 @@ def definition_text(pkg: str, kind: str, name: str) -> str:
     return definition_file(pkg, kind, name).read_text()
 
 
+def _parse(parse, pkg: str, kind: str, name: str):
+    try:
+        return parse(pkg, str(definition_file(pkg, kind, name)))
+    except parser.InvalidSpecification as exc:
+        raise InterfaceError(f"{pkg}/{kind}/{name}: {exc}") from None
+
+
 @cache
 def message(pkg: str, name: str) -> parser.MessageSpecification:
     """The parsed ``pkg/msg/name``."""
-    try:
-        return parser.parse_message_file(pkg, str(definition_file(pkg, "msg", name)))
-    except parser.InvalidSpecification as exc:
-        raise InterfaceError(f"{pkg}/msg/{name}: {exc}") from None
+    return _parse(parser.parse_message_file, pkg, "msg", name)
 
 
 @cache
 def service(pkg: str, name: str) -> parser.ServiceSpecification:
     """The parsed ``pkg/srv/name`` (``.request`` and ``.response`` are message specifications)."""
-    try:
-        return parser.parse_service_file(pkg, str(definition_file(pkg, "srv", name)))
-    except parser.InvalidSpecification as exc:
-        raise InterfaceError(f"{pkg}/srv/{name}: {exc}") from None
+    return _parse(parser.parse_service_file, pkg, "srv", name)
 
 
 def constants(pkg: str, name: str) -> dict:
