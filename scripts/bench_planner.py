@@ -1,63 +1,108 @@
 #!/usr/bin/env python3
-"""Planner benchmark (a script, not a test): OddRuGS over 20 seeds against the exact planner, on the reference
-code's discretization (a circle of 128 vertices, radius 4; a box of 124 boundary points), n = 3, 5, 10, 20.
+"""Planner benchmark (a script, not a test): like against like.
 
-Prints a Markdown table (best / median / worst OddRuGS cost, first supported step, time; exact cost, gap, time) and,
-with --json FILE, the raw figures (the experiments use them for the planner study figure).
-Usage: scripts/bench_planner.py [--seeds 20] [--steps 1000] [--stay 0.2] [--centroid points] [--json out.json]
+1. The reference code's discretization in the paper's abstract setting (robots on the listed points,
+   ``grasp="vertices"``): a circle of 128 vertices (radius 4) and a box of 124 boundary points, n = 3, 5, 10, 20,
+   under both cost definitions (``points``: the mean of the chosen points, the project's; ``hull``: the mean of
+   their hull vertices, the reference code's). OddRuGS over many seeds with the paper's rule (stay 0.2) and, as a
+   labelled row, the reference code's stay probability (0.35); median and interquartile range; the exact planner's
+   cost, proof, gap and time; and the reference code's own medians from ../shared/design/PLANNER_BASELINE.md (hull
+   cost, seeds 0-19).
+2. General payloads with executable foot-bot plans (the service's default ``grasp="footbot"``: robot centres round
+   the outline, 2R + 1 cm apart): the four presets, a jittered hexagon and an L-shape, n = 3, 5, 10, 20.
+
+Prints Markdown tables. Usage: scripts/bench_planner.py [--seeds 100] [--time-limit 10] [--quick]
 """
 from __future__ import annotations
 
 import argparse
-import json
-import statistics
 import time
+
+import numpy as np
 
 from oddrugs_planner import reference
 from oddrugs_planner.plan import plan
+from swarm_core.payload import make_payload, preset
+
+# the reference code's measured medians (hull cost, seeds 0-19), PLANNER_BASELINE.md: (stay 0.35, stay 0.2)
+REFERENCE_MEDIANS = {("circle", 3): (1.562, 1.165), ("circle", 5): (1.695, 0.947), ("circle", 10): (1.425, 0.648),
+                     ("circle", 20): (1.041, 0.573), ("box", 3): (1.526, 1.001), ("box", 5): (1.653, 1.264),
+                     ("box", 10): (0.203, 0.096), ("box", 20): (0.034, 0.000)}
+
+
+def quartiles(x):
+    q = np.percentile(x, [25, 50, 75])
+    return f"{q[1]:.3g} [{q[0]:.3g}-{q[2]:.3g}]"
+
+
+def oddrugs_costs(v, com, n, seeds, stay, **kw):
+    return [plan(v, com, n, "oddrugs", stay_probability=stay, seed=s, **kw).cost for s in range(seeds)]
+
+
+def exact_row(v, com, n, limit, **kw):
+    t0 = time.perf_counter()
+    r = plan(v, com, n, "exact", time_limit=limit, **kw)
+    return r, time.perf_counter() - t0
+
+
+def reference_table(o):
+    print(f"\n### Reference discretization, robots on the listed points (OddRuGS: {o.seeds} seeds, 1000 steps)\n")
+    print("| payload | n | cost | OddRuGS, stay 0.2 (the paper): median [IQR] | OddRuGS, stay 0.35 (the reference "
+          "code's value): median [IQR] | reference code's medians, stay 0.35 / 0.2 (hull, seeds 0-19) | exact cost "
+          "| proven | gap | exact time |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for shape in ("circle", "box"):
+        v = reference.points(shape)
+        for n in o.sizes:
+            for centroid in ("points", "hull"):
+                kw = dict(grasp="vertices", centroid=centroid)
+                a = oddrugs_costs(v, (0, 0), n, o.seeds, 0.2, **kw)
+                b = oddrugs_costs(v, (0, 0), n, o.seeds, 0.35, **kw)
+                ex, t = exact_row(v, (0, 0), n, o.time_limit, **kw)
+                ref = REFERENCE_MEDIANS.get((shape, n)) if centroid == "hull" else None
+                print(f"| {shape} | {n} | {centroid} | {quartiles(a)} | {quartiles(b)} | "
+                      f"{'-' if ref is None else f'{ref[0]:.3g} / {ref[1]:.3g}'} | {ex.cost:.4g} | "
+                      f"{'yes' if ex.proven else 'no'} | {ex.gap:.2g} | {t:.2f} s |", flush=True)
+
+
+def general_payloads():
+    rng = np.random.default_rng(3)
+    a = np.arange(6) * np.pi / 3
+    r = 1.3 * (1 + 0.15 * rng.uniform(-1, 1, 6))
+    hexagon = make_payload(np.c_[r * np.cos(a), r * np.sin(a)], (0.11, -0.07), "jittered hexagon")
+    el = make_payload([[0, 0], [1.2, 0], [1.2, 0.4], [0.4, 0.4], [0.4, 1.0], [0, 1.0]], (0.35, 0.3), "L-shape")
+    return [preset(s) for s in ("circle", "square", "cross", "peanut")] + [hexagon, el]
+
+
+def footbot_table(o):
+    print(f"\n### Executable foot-bot plans on general payloads (default request: R = 8.5 cm, 1 cm clearance, 128 "
+          f"candidates; exact time limit {o.time_limit:g} s; OddRuGS {o.seeds} seeds)\n")
+    print("| payload | n | exact CoM error [mm] | proven | gap [mm] | exact time | OddRuGS median [IQR] [mm] |")
+    print("|---|---|---|---|---|---|---|")
+    for p in general_payloads():
+        for n in o.sizes:
+            ex, t = exact_row(p.vertices, p.com, n, o.time_limit)
+            if not ex.success:
+                print(f"| {p.name} | {n} | {ex.message} | | | | |", flush=True)
+                continue
+            costs = np.array(oddrugs_costs(p.vertices, p.com, n, o.seeds, 0.2)) * 1000
+            print(f"| {p.name} | {n} | {ex.cost * 1000:.3g} | {'yes' if ex.proven else 'no'} | {ex.gap * 1000:.2g} "
+                  f"| {t:.2f} s | {quartiles(costs)} |", flush=True)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--seeds", type=int, default=20)
-    ap.add_argument("--steps", type=int, default=1000)
-    ap.add_argument("--stay", type=float, default=0.2)
-    ap.add_argument("--centroid", default="points", choices=("points", "hull"))
+    ap.add_argument("--seeds", type=int, default=100)
     ap.add_argument("--sizes", type=int, nargs="+", default=[3, 5, 10, 20])
-    ap.add_argument("--json", metavar="FILE")
+    ap.add_argument("--time-limit", type=float, default=10.0, help="exact planner limit per case [s]")
+    ap.add_argument("--quick", action="store_true", help="20 seeds, 2 s limit")
     o = ap.parse_args()
-    rows, raw = [], {}
-    for shape in ("circle", "box"):
-        v = reference.points(shape)
-        for n in o.sizes:
-            runs = [plan(v, (0, 0), n, "oddrugs", max_steps=o.steps, stay_probability=o.stay, seed=s,
-                         centroid=o.centroid) for s in range(o.seeds)]
-            costs = [r.cost for r in runs]
-            firsts = [r.first_supported_step for r in runs if r.first_supported_step >= 0]
-            times = [r.solve_time_s for r in runs]
-            t0 = time.perf_counter()
-            ex = plan(v, (0, 0), n, "exact", centroid=o.centroid)
-            ex_time = time.perf_counter() - t0
-            assert ex.success, ex.message
-            rows.append((shape, n, min(costs), statistics.median(costs), max(costs),
-                         statistics.median(firsts) if firsts else None, len(firsts), statistics.median(times),
-                         ex.cost, ex.gap, ex_time, ex.message))
-            raw[f"{shape}-{n}"] = {"oddrugs_costs": costs, "oddrugs_histories": [r.cost_history for r in runs],
-                                   "first_supported": [r.first_supported_step for r in runs],
-                                   "exact_cost": ex.cost, "exact_gap": ex.gap, "exact_time_s": ex_time}
-            print(f"{shape} n={n}: oddrugs best {min(costs):.4f} median {statistics.median(costs):.4f}; "
-                  f"exact {ex.cost:.5f} gap {ex.gap:.2g} in {ex_time:.2f} s", flush=True)
-    print(f"\nOddRuGS: {o.seeds} seeds, {o.steps} steps, stay {o.stay}; centroid '{o.centroid}'; units of the "
-          f"reference (radius 4)\n")
-    print("| payload | n | OddRuGS best / median / worst | first supported step, median (seeds) | OddRuGS time "
-          "| exact cost | exact gap | exact time | exact ≤ best OddRuGS |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for shape, n, b, m, w, f, nf, t, ec, gap, et, _msg in rows:
-        print(f"| {shape} | {n} | {b:.4f} / {m:.4f} / {w:.4f} | {'-' if f is None else int(f)} ({nf}/{o.seeds}) "
-              f"| {t * 1000:.0f} ms | {ec:.5f} | {gap:.2g} | {et:.2f} s | {'yes' if ec <= b + 1e-12 else 'NO'} |")
-    if o.json:
-        with open(o.json, "w") as f:
-            json.dump(raw, f)
+    if o.quick:
+        o.seeds, o.time_limit = 20, 2.0
+    t0 = time.perf_counter()
+    reference_table(o)
+    footbot_table(o)
+    print(f"\n({time.perf_counter() - t0:.0f} s in all)")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,6 @@
-"""oddrugs_planner core: OddRuGS rules, the exact planner against brute force, request validation."""
+"""oddrugs_planner core in the paper's abstract setting (robots on the listed vertices, ``grasp="vertices"``):
+OddRuGS rules, the exact planner against brute force, request validation. The foot-bot grasp is in
+test_planner_v2.py."""
 import itertools
 import math
 
@@ -10,13 +12,17 @@ from hypothesis import strategies as st
 from oddrugs_planner import reference
 from oddrugs_planner.exact import _hull_costs_triples
 from oddrugs_planner.oddrugs import _neighbours_step, oddrugs
-from oddrugs_planner.plan import plan
+from oddrugs_planner.plan import plan as _plan
 from oddrugs_planner.problem import make_problem
 from swarm_core import support
 
 
+def plan(*args, **kw):
+    return _plan(*args, **{"grasp": "vertices", **kw})
+
+
 def problem(vertices, com, n, **kw):
-    return make_problem(vertices, com, n, **kw)
+    return make_problem(vertices, com, n, **{"grasp": "vertices", **kw})
 
 
 def test_oddrugs_moves_only_to_free_adjacent_vertices_and_never_revisits():
@@ -140,7 +146,7 @@ def test_exact_never_worse_than_oddrugs():
 def test_vectorised_hull_triples_agree_with_support():
     v = reference.box()
     sets = np.array([[0, 1, 2], [0, 10, 40], [5, 36, 70], [0, 31, 62]])
-    prob, _ = make_problem(v, (0.1, 0.2), 3, centroid="hull")
+    prob, _ = problem(v, (0.1, 0.2), 3, centroid="hull")
     fast = _hull_costs_triples(prob, sets)
     slow = [support.com_error(v[s], (0.1, 0.2), "hull") for s in sets]
     assert np.allclose(fast, slow)

@@ -41,6 +41,64 @@ def test_cli_json_answer_from_the_service(planner, tmp_path):
     assert png.stat().st_size > 10_000
 
 
+@pytest.mark.parametrize("source", ["shape", "file"])
+def test_cli_default_plan_is_executable_by_foot_bots(planner, tmp_path, source):
+    """The issue's check: default options give robot centres 2R + 1 cm apart, on the grown outline, no overlap."""
+    import numpy as np
+    import shapely
+
+    from swarm_core import footbot
+    from swarm_core.payload import load_payload_file, preset
+    domain, _ = planner
+    if source == "shape":
+        args, payload = ["--shape", "cross"], preset("cross")
+    else:
+        f = tmp_path / "l.yaml"
+        f.write_text("vertices: [[0, 0], [1.2, 0], [1.2, 0.4], [0.4, 0.4], [0.4, 1.0], [0, 1.0]]\ncom: [0.35, 0.3]\n")
+        args, payload = ["--payload", str(f)], load_payload_file(f)
+    out = swarm_plan(domain, *args, "--robots", "10", "--json", "--wait", "30")
+    assert out.returncode == 0, out.stdout + out.stderr
+    d = json.loads(out.stdout.strip().splitlines()[-1])
+    p = np.asarray(d["positions"])
+    assert len(p) == 10 and len(d["contacts"]) == 10
+    gaps = np.hypot(*(p[:, None] - p[None]).transpose(2, 0, 1))[np.triu_indices(10, 1)]
+    assert gaps.min() >= 2 * footbot.RADIUS + 0.01 - 1e-9
+    dist = shapely.distance(payload.polygon, shapely.points(p))
+    assert np.all(dist >= footbot.RADIUS) and np.all(np.abs(dist - footbot.RADIUS - 0.01) <= 1e-3)
+
+
+def test_cli_bad_arguments_are_one_line(planner):
+    domain, _ = planner
+    for args, reason in ((["--spacing", "-1"], "--spacing must be a non-negative number"),
+                         (["--algorithm", "astar"], "invalid choice"),
+                         (["--robots", "0"], "--robots must be at least 1")):
+        out = swarm_plan(domain, *args)
+        assert out.returncode == 2 and reason in out.stderr and "Traceback" not in out.stderr, out.stderr
+
+
+def test_cli_sigint_is_one_line_and_130(planner):
+    import signal
+    domain, _ = planner
+    proc = subprocess.Popen([sys.executable, "-m", "oddrugs_planner.cli", "--reference", "circle", "-n", "20",
+                             "--algorithm", "oddrugs", "--steps", "1000000", "--time-limit", "60", "--wait", "30"],
+                            env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    # wait until the request is on its way: the client's node is in the graph
+    import rclpy
+    ctx = rclpy.Context()
+    ctx.init(domain_id=int(domain))
+    node = rclpy.create_node("sigint_watcher", context=ctx)
+    try:
+        while time.monotonic() < deadline and "swarm_plan_client" not in node.get_node_names():
+            time.sleep(0.1)
+    finally:
+        node.destroy_node()
+        ctx.try_shutdown()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and "SIGINT" in err and "Traceback" not in err, err
+
+
 def test_bad_requests_answered_and_node_keeps_serving(planner, ros_context):
     import rclpy
     from geometry_msgs.msg import Point
@@ -61,6 +119,7 @@ def test_bad_requests_answered_and_node_keeps_serving(planner, ros_context):
         req = PlanGrasp.Request()
         req.vertices = [Point(x=float(x), y=float(y)) for x, y in kw.pop("v", [(0, 0), (1, 0), (1, 1), (0, 1)])]
         req.com = kw.pop("com", Point(x=0.5, y=0.5))
+        req.grasp = kw.pop("grasp", "vertices")              # the abstract setting, unless a case says otherwise
         for k, val in kw.items():
             setattr(req, k, val)
         fut = cli.call_async(req)
@@ -73,6 +132,9 @@ def test_bad_requests_answered_and_node_keeps_serving(planner, ros_context):
         (dict(v=[(0, 0), (1, 0), (float("nan"), 1)], num_robots=1), "not finite"),
         (dict(v=[(0, 0), (1, 1), (1, 0), (0, 1)], num_robots=2), "not a simple polygon"),
         (dict(num_robots=7), "more robots"),
+        (dict(num_robots=40, grasp="footbot"), "do not fit"),
+        (dict(num_robots=3, grasp="footbot", clearance=-0.01), "clearance must be a non-negative"),
+        (dict(num_robots=3, grasp="hover"), "unknown grasp"),
         (dict(num_robots=0), "at least 1"),
         (dict(num_robots=2, algorithm="dijkstra"), "unknown algorithm"),
         (dict(num_robots=2, objective="fast"), "unknown objective"),
@@ -92,7 +154,7 @@ def test_bad_requests_answered_and_node_keeps_serving(planner, ros_context):
         a = np.arange(400) * 2 * np.pi / 400
         big = [(float(np.cos(t)), float(np.sin(t))) for t in a]
         slow_req = PlanGrasp.Request(vertices=[Point(x=x, y=y) for x, y in big], num_robots=3, max_steps=200000,
-                                     com=Point(x=0.01, y=0.0))
+                                     com=Point(x=0.01, y=0.0), grasp="vertices")
         # wait until the planner has received it (service introspection announces every request it receives)
         from service_msgs.msg import ServiceEventInfo
         received = []

@@ -10,7 +10,7 @@ class PlanningError(RuntimeError):
     pass
 
 
-def plan_slots(node, payload, poses, algorithm: str, seed: int, wait: float, timeout: float = 60.0):
+def plan_slots(node, payload, poses, algorithm: str, seed: int, wait: float):
     """Plan slots for the robots at ``poses`` with the running planner and assign one to each.
     -> (goals, n x 2, row i for robot i; the service response). Raises :class:`PlanningError` with the reason."""
     from geometry_msgs.msg import Point
@@ -21,13 +21,13 @@ def plan_slots(node, payload, poses, algorithm: str, seed: int, wait: float, tim
     f = slots.request_fields(payload, len(poses), algorithm, seed)
     req = PlanGrasp.Request(vertices=[Point(x=float(x), y=float(y)) for x, y in f["vertices"]],
                             com=Point(x=float(f["com"][0]), y=float(f["com"][1])), num_robots=f["num_robots"],
-                            algorithm=f["algorithm"], seed=f["seed"], min_spacing=f["min_spacing"],
-                            time_limit=f["time_limit"])
+                            algorithm=f["algorithm"], seed=f["seed"], time_limit=f["time_limit"], grasp=f["grasp"],
+                            robot_radius=f["robot_radius"], clearance=f["clearance"])
     cli = node.create_client(PlanGrasp, "/plan_grasp")
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
-        res, why = call_service(cli, req, executor, timeout=timeout, wait=wait)
+        res, why = call_service(cli, req, executor, solve_time=f["time_limit"], wait=wait)
     finally:
         executor.remove_node(node)
         node.destroy_client(cli)

@@ -4,16 +4,23 @@ vertices (optionally at least ``min_spacing`` apart), with a proof.
 For the project's objective (``com`` with the ``points`` centroid) the cost of a set S is ``|sum(S) - n c| / n``,
 a nearest-sum problem, solved in this order:
 
-1. an incumbent from a vectorised swap local search (random restarts): if it reaches 0 it is optimal;
-2. if C(k, n) is small: exhaustive enumeration;
-3. if C(k, ceil(n/2)) is small: meet in the middle: every set splits into an a-subset and a b-subset; for each
-   a-subset a KD-tree (scipy) finds the nearest b-subset sums, skipping overlapping or too-close ones;
-4. otherwise: depth-first branch and bound whose bound projects the remaining choices on 8 directions (the sum of
-   the m remaining points lies between the m smallest and m largest projections), until the time limit.
+1. if C(k, n) is small: exhaustive enumeration (proven);
+2. an incumbent from a vectorised best-swap local search, at least ``MIN_RESTARTS`` random restarts and more for
+   up to a quarter of the time limit (at most ``SEARCH_SECONDS``): the answer is never worse than that; if it
+   reaches 0 it is optimal;
+3. if both halves are small: meet in the middle: every set splits into an a-subset and a b-subset; a KD-tree (scipy)
+   over the larger half's sums finds, for each subset of the smaller half, the nearest complements, skipping
+   overlapping or too-close ones (proven);
+4. otherwise, or when the time left is too short for it: depth-first branch and bound whose bound projects the
+   remaining choices on 8 directions (the sum of the m remaining points lies between the m smallest and m largest
+   projections), until the time limit; the smallest bound of the open nodes is then a proven lower bound.
+
+The minimum spacing is part of every step (start sets, swaps, halves, branches), not a filter after it.
 
 Other objectives (``load``, the ``hull`` centroid) are not sums: exhaustive when small, otherwise local search; a
 ``load`` optimum of 0 is proven whenever the ``com`` optimum is 0 (equal shares exactly when the centroid is on the
-CoM). The gap reported is the proven distance to optimality (0 = optimal; the cost itself when no bound is known).
+CoM). Every answer carries a proven ``lower_bound`` on the optimum and ``gap = cost - lower_bound`` (0 = proven
+optimal); the lower bound is 0 only when nothing better is proven, and the method says which case it is.
 """
 from __future__ import annotations
 
@@ -29,7 +36,11 @@ from .problem import Infeasible, Options, Problem
 
 EXHAUSTIVE_LIMIT = 400_000        # sets enumerated for the nearest-sum objective (vectorised)
 EXHAUSTIVE_LIMIT_SLOW = 20_000    # sets enumerated for the other objectives (one support evaluation each)
-MITM_LIMIT = 600_000
+MITM_LIMIT = 3_000_000           # subsets in the larger half of meet in the middle
+MITM_SECONDS_PER_SET = 2.5e-6    # measured build + query cost per subset: skip it when the time left is shorter
+MIN_RESTARTS = 50                # local-search restarts before anything else (the answer is never worse)
+SEARCH_SHARE = 0.25              # share of the time limit the local search may use past MIN_RESTARTS ...
+SEARCH_SECONDS = 1.0             # ... but no more than this: then the proofs get the time
 ZERO = 1e-12
 
 
@@ -41,6 +52,11 @@ class ExactResult:
     nodes: int
     method: str
     solve_time: float = 0.0
+    lower_bound: float = 0.0
+
+    @property
+    def proven(self) -> bool:
+        return self.gap <= ZERO
 
 
 def _combos(k: int, r: int, limit: int) -> np.ndarray | None:
@@ -69,28 +85,40 @@ class _Sums:
         self.n = prob.n
         self.target = prob.n * prob.com
         self.dist = None
+        self.s = prob.min_spacing
+        self.conflict = None                      # k x k: the two candidates are closer than the spacing
         if prob.min_spacing > 0:
             d = self.p[:, None, :] - self.p[None, :, :]
             self.dist = np.hypot(d[..., 0], d[..., 1])
-        self.s = prob.min_spacing
+            self.conflict = self.dist < self.s - 1e-12
+            np.fill_diagonal(self.conflict, False)
 
     def cost(self, sets: np.ndarray) -> np.ndarray:
         sums = self.p[sets].sum(axis=1)
         return np.hypot(*(sums - self.target).T) / self.n
 
 
-def _local_search(prob: Problem, rng, restarts: int, deadline: float, sums: _Sums | None):
-    """Best-improvement single swaps from random starts. Returns (best set, its cost, number of evaluations)."""
-    best, best_key, evals = None, None, 0
-    for r in range(restarts):
-        if time.perf_counter() > deadline and best is not None:
+def _local_search(prob: Problem, rng, deadline: float, soft_deadline: float, sums: _Sums | None,
+                  min_restarts: int = MIN_RESTARTS):
+    """Best-improvement single swaps from random feasible starts: at least ``min_restarts`` restarts (unless the
+    hard ``deadline`` comes first), more until ``soft_deadline``. Returns (best set, restarts, evaluations)."""
+    best, best_key, evals, r = None, None, 0, 0
+    conflict = _conflicts(prob, sums)
+    while True:
+        now = time.perf_counter()
+        if best is not None and (now > deadline or (r >= min_restarts and now > soft_deadline)):
             break
-        cur = _random_feasible(prob, rng, sums)
+        if best is None and now > deadline and r > 0:
+            break
+        r += 1
+        cur = _random_feasible(prob, rng, conflict)
         if cur is None:
+            if r > 2 * min_restarts:
+                break
             continue
         while True:
             evals += 1
-            move = _best_swap(prob, cur, sums)
+            move = _best_swap(prob, cur, sums, conflict)
             if move is None:
                 break
             cur = move
@@ -101,41 +129,61 @@ def _local_search(prob: Problem, rng, restarts: int, deadline: float, sums: _Sum
             best, best_key = sorted(cur), key
         if best_key[0] <= ZERO and r >= 2:
             break
-    return best, evals
+    return best, r, evals
 
 
-def _random_feasible(prob, rng, sums):
+def _conflicts(prob: Problem, sums: _Sums | None):
+    if sums is not None:
+        return sums.conflict
+    if prob.min_spacing <= 0:
+        return None
+    d = np.hypot(*(prob.vertices[:, None, :] - prob.vertices[None, :, :]).transpose(2, 0, 1))
+    c = d < prob.min_spacing - 1e-12
+    np.fill_diagonal(c, False)
+    return c
+
+
+def _random_feasible(prob, rng, conflict):
+    """n distinct candidates pairwise at least the spacing apart: a random greedy pick, or (when the spacing is
+    tight) greedily along the ring from a random start."""
     k, n = len(prob.vertices), prob.n
-    for _ in range(50):
-        order = rng.permutation(k)
+    if conflict is None:
+        return [int(i) for i in rng.choice(k, n, replace=False)]
+    for attempt in range(20):
+        order = rng.permutation(k) if attempt < 10 else np.roll(np.arange(k), -int(rng.integers(k)))
+        free = np.ones(k, bool)
         chosen = []
         for i in order:
-            if sums is None or sums.dist is None or all(sums.dist[i, j] >= sums.s - 1e-12 for j in chosen):
-                if prob.min_spacing <= 0 or sums is not None or prob.spacing_ok(chosen + [int(i)]):
-                    chosen.append(int(i))
-            if len(chosen) == n:
-                return chosen
+            if free[i]:
+                chosen.append(int(i))
+                free &= ~conflict[i]
+                free[i] = False
+                if len(chosen) == n:
+                    return chosen
     return None
 
 
-def _best_swap(prob: Problem, cur: list, sums: _Sums | None):
+def _best_swap(prob: Problem, cur: list, sums: _Sums | None, conflict):
+    """The best single swap (one chosen candidate for one outside) that keeps the spacing, if it improves."""
     k = len(prob.vertices)
     inside = np.zeros(k, bool)
     inside[cur] = True
     outside = np.flatnonzero(~inside)
     if len(outside) == 0:
         return None
+    blocked = None
+    if conflict is not None:
+        # an outside candidate conflicting with any chosen one other than the one it replaces
+        cnt = conflict[np.ix_(outside, cur)]                      # |outside| x n
+        blocked = (cnt.sum(axis=1)[None, :] - cnt.T) > 0           # n x |outside|
     if sums is not None:
         s = sums.p[cur].sum(axis=0)
         base = np.hypot(*(s - sums.target)) / sums.n
-        # new sum for removing cur[a] and adding outside[b]
-        new = s[None, None, :] - sums.p[cur][:, None, :] + sums.p[outside][None, :, :]
+        # the new sum's distance to the target, for removing cur[a] and adding outside[b]
+        new = s[None, None, :] - sums.p[cur][:, None, :] + sums.p[outside][None, :, :] - sums.target
         c = np.hypot(new[..., 0], new[..., 1]) / sums.n
-        if sums.dist is not None:
-            for a in range(len(cur)):
-                rest = [x for j, x in enumerate(cur) if j != a]
-                if rest:
-                    c[a, (sums.dist[np.ix_(outside, rest)] < sums.s - 1e-12).any(axis=1)] = np.inf
+        if blocked is not None:
+            c[blocked] = np.inf
         a, b = np.unravel_index(np.argmin(c), c.shape)
         if c[a, b] < base - 1e-15:
             nxt = list(cur)
@@ -145,11 +193,11 @@ def _best_swap(prob: Problem, cur: list, sums: _Sums | None):
     base = prob.key(cur)
     best, best_key = None, base
     for a in range(len(cur)):
-        for b in outside:
+        for j, b in enumerate(outside):
+            if blocked is not None and blocked[a, j]:
+                continue
             nxt = list(cur)
             nxt[a] = int(b)
-            if prob.min_spacing > 0 and not prob.spacing_ok(nxt):
-                continue
             key = prob.key(nxt)
             if key < best_key:
                 best, best_key = nxt, key
@@ -206,26 +254,31 @@ def _exhaustive(prob: Problem, sets: np.ndarray, sums: _Sums | None) -> tuple[li
     return best, len(sets)
 
 
-def _mitm(prob: Problem, sums: _Sums, incumbent: float) -> tuple[list | None, int]:
+def _mitm(prob: Problem, sums: _Sums, incumbent: float, deadline: float) -> tuple[list | None, int, bool]:
+    """Meet in the middle over the two halves of every set. -> (best set if better than ``incumbent``, nodes,
+    completed: the search ran to its end, so the answer is proven)."""
     k, n = len(prob.vertices), prob.n
-    a = (n + 1) // 2
-    b = n - a
-    A = _combos(k, a, MITM_LIMIT)
-    B = _combos(k, b, MITM_LIMIT)
-    if A is None or B is None:
-        return None, 0
-    A = A[_spacing_mask(A, sums.dist, sums.s)]
-    B = B[_spacing_mask(B, sums.dist, sums.s)]
-    sA = sums.p[A].sum(axis=1)
-    sB = sums.p[B].sum(axis=1)
-    tree = cKDTree(sB)
-    q = sums.target[None, :] - sA
+    big_r, small_r = (n + 1) // 2, n // 2
+    if math.comb(k, big_r) > MITM_LIMIT:
+        return None, 0, False
+    if (math.comb(k, big_r) + math.comb(k, small_r)) * MITM_SECONDS_PER_SET > deadline - time.perf_counter():
+        return None, 0, False
+    big = _combos(k, big_r, MITM_LIMIT)
+    small = _combos(k, small_r, MITM_LIMIT)
+    big = big[_spacing_mask(big, sums.dist, sums.s)]
+    small = small[_spacing_mask(small, sums.dist, sums.s)]
+    if not len(big) or not len(small):
+        return None, 0, True
+    tree = cKDTree(sums.p[big].sum(axis=1))
+    q = sums.target[None, :] - sums.p[small].sum(axis=1)
     best_val, best_set = incumbent * n + 1e-12, None
-    Bpad = np.vstack([B, np.full((1, b), -1, B.dtype)])          # query() reports "no neighbour" as index len(B)
-    rows = np.arange(len(A))
-    kq = min(8, len(B))
+    pad = np.vstack([big, np.full((1, big_r), -1, big.dtype)])    # query() reports "no neighbour" as index len(big)
+    rows = np.arange(len(small))
+    kq = min(8, len(big))
     nodes = 0
     while len(rows):
+        if time.perf_counter() > deadline:
+            return best_set, nodes, False
         # only neighbours that could beat the best so far: the KD-tree prunes everything farther
         d, j = tree.query(q[rows], k=kq, distance_upper_bound=best_val)
         d = d.reshape(len(rows), -1)
@@ -235,11 +288,11 @@ def _mitm(prob: Problem, sums: _Sums, incumbent: float) -> tuple[list | None, in
         if not len(rows):
             break
         nodes += int(np.isfinite(d).sum())
-        cand = Bpad[j]                                            # rows x kq x b
-        aa = A[rows][:, None, :, None]
+        cand = pad[j]                                             # rows x kq x big_r
+        aa = small[rows][:, None, :, None]                        # rows x 1 x small_r x 1
         valid = np.isfinite(d) & ~(aa == cand[:, :, None, :]).any(axis=(2, 3))
-        if sums.dist is not None and b > 0:
-            cross = sums.dist[aa[..., 0][..., None], cand[:, :, None, :]]   # rows x kq x a x b
+        if sums.dist is not None and small_r > 0:
+            cross = sums.dist[aa[..., 0][..., None], cand[:, :, None, :]]   # rows x kq x small_r x big_r
             valid &= (cross >= sums.s - 1e-12).all(axis=(2, 3))
         dv = np.where(valid, d, np.inf)
         r_best = dv.min(axis=1)
@@ -247,12 +300,12 @@ def _mitm(prob: Problem, sums: _Sums, incumbent: float) -> tuple[list | None, in
         if r_best[i] < best_val:
             best_val = r_best[i]
             col = int(np.argmin(dv[i]))
-            best_set = sorted(map(int, np.r_[A[rows[i]], cand[i, col]]))
+            best_set = sorted(map(int, np.r_[small[rows[i]], cand[i, col]]))
         # rows whose kq nearest were all invalid but whose farther neighbours could still beat the best
-        again = ~valid.any(axis=1) & np.isfinite(d[:, -1]) & (d[:, -1] < best_val) & (kq < len(B))
+        again = ~valid.any(axis=1) & np.isfinite(d[:, -1]) & (d[:, -1] < best_val) & (kq < len(big))
         rows = rows[again]
-        kq = min(kq * 4, len(B))
-    return best_set, nodes
+        kq = min(kq * 4, len(big))
+    return best_set, nodes, True
 
 
 def _branch_and_bound(prob: Problem, sums: _Sums, incumbent: list, deadline: float):
@@ -316,37 +369,48 @@ def exact(prob: Problem, opts: Options) -> ExactResult:
     summable = prob.objective == "com" and (prob.centroid == "points" or _convex_position(prob.vertices))
     sums = _Sums(prob) if summable else None
     vectorised = summable or (n == 3 and prob.objective == "com")
+
+    def done(best, method, lower, nodes):
+        cost = prob.cost(best)
+        gap = max(0.0, cost - lower)
+        return ExactResult(sorted(best), cost, gap if gap > ZERO else 0.0, nodes, method, time.perf_counter() - t0,
+                           min(lower, cost))
+
     if prob.objective == "load" and prob.centroid == "points":
         # equal shares exactly when the support centroid is on the CoM: a zero com optimum is a zero load optimum
-        com = exact(Problem(prob.vertices, prob.com, n, "com", "points", prob.min_spacing, prob.com_inside), opts)
+        com = exact(Problem(prob.vertices, prob.com, n, "com", "points", prob.min_spacing, prob.com_inside,
+                            prob.grasp, prob.contacts, prob.fit), opts)
         if com.cost <= ZERO and com.gap <= ZERO:
-            return ExactResult(com.indices, prob.cost(com.indices), 0.0, com.nodes, f"{com.method}, zero com error",
-                               time.perf_counter() - t0)
+            return done(com.indices, f"{com.method}, zero com error", 0.0, com.nodes)
     small = _combos(k, n, EXHAUSTIVE_LIMIT if vectorised else EXHAUSTIVE_LIMIT_SLOW)
     if small is not None:
         best, nodes = _exhaustive(prob, small, sums)
         if best is None:
             raise Infeasible(f"no placement of {n} robots keeps the minimum spacing of {prob.min_spacing} m")
-        return ExactResult(best, prob.cost(best), 0.0, nodes, "exhaustive", time.perf_counter() - t0)
+        return done(best, "exhaustive", prob.cost(best), nodes)
     ls_sums = sums if sums is not None else (_Sums(prob) if prob.objective == "load" and prob.centroid == "points"
                                              else None)
-    best, evals = _local_search(prob, rng, restarts=20, deadline=t0 + min(opts.time_limit, 5.0) / 2, sums=ls_sums)
+    soft = t0 + min(SEARCH_SHARE * opts.time_limit, SEARCH_SECONDS)
+    best, restarts, evals = _local_search(prob, rng, deadline, soft, ls_sums)
     if best is None:
-        raise Infeasible(f"no placement of {n} robots keeps the minimum spacing of {prob.min_spacing} m")
+        raise Infeasible(f"no placement of {n} robots keeps the minimum spacing of {prob.min_spacing} m "
+                         f"was found in {restarts} random starts")
     cost = prob.cost(best)
+    searched = f"local search, {restarts} restarts"
     if cost <= ZERO:
-        return ExactResult(best, cost, 0.0, evals, "local search reached 0", time.perf_counter() - t0)
+        return done(best, f"{searched}, reached 0", 0.0, evals)
     if sums is None:
-        gap = cost   # no bound but 0 for these objectives
-        return ExactResult(best, cost, gap, evals, "local search (no bound)", time.perf_counter() - t0)
-    found, nodes = _mitm(prob, sums, cost)
-    if nodes:
-        if found is not None and prob.cost(found) < cost - 1e-15:
-            best, cost = found, prob.cost(found)
-        return ExactResult(best, cost, 0.0, evals + nodes, "meet in the middle", time.perf_counter() - t0)
-    best, lower, nodes = _branch_and_bound(prob, sums, best, deadline)
-    cost = prob.cost(best)
-    gap = cost - lower
-    return ExactResult(sorted(best), cost, gap if gap > ZERO else 0.0, evals + nodes,
-                       "branch and bound" + ("" if cost - lower <= ZERO else " (time limit)"),
-                       time.perf_counter() - t0)
+        # no bound but 0 is known for these objectives
+        return done(best, f"{searched}; no lower bound known but 0", 0.0, evals)
+    found, nodes, complete = _mitm(prob, sums, cost, deadline)
+    if found is not None and prob.cost(found) < cost - 1e-15:
+        best, cost = found, prob.cost(found)
+    if complete:
+        return done(best, f"{searched}, then meet in the middle", cost, evals + nodes)
+    best2, lower, bnodes = _branch_and_bound(prob, sums, best, deadline)
+    if prob.cost(best2) < cost:
+        best = best2
+    proven = prob.cost(best) - lower <= ZERO
+    return done(best, f"{searched}, then branch and bound" + ("" if proven else " (time limit: the bound is the "
+                                                                                 "open branches' smallest)"),
+                lower, evals + nodes + bnodes)

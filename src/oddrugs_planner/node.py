@@ -46,16 +46,21 @@ class PlannerNode(Node):
                  req.algorithm, req.objective, centroid=req.centroid, max_steps=int(req.max_steps),
                  stay_probability=float(req.stay_probability) if req.stay_probability != 0.0 else float("nan"),
                  seed=int(req.seed), initial_indices=list(req.initial_indices),
-                 min_spacing=float(req.min_spacing), time_limit=float(req.time_limit))
+                 min_spacing=float(req.min_spacing), time_limit=float(req.time_limit), grasp=req.grasp,
+                 robot_radius=float(req.robot_radius), clearance=float(req.clearance),
+                 candidate_spacing=float(req.candidate_spacing))
         res.success, res.message = r.success, r.message
         res.algorithm, res.objective = r.algorithm, r.objective
         res.indices = r.indices
         res.positions = [Point(x=float(x), y=float(y)) for x, y in r.positions]
+        res.contacts = [Point(x=float(x), y=float(y)) for x, y in r.contacts]
         res.cost, res.com_error = r.cost, r.com_error
         res.supported, res.stability_margin = r.supported, r.stability_margin
         res.cost_history = r.cost_history
         res.first_supported_step, res.steps = r.first_supported_step, r.steps
-        res.gap, res.load_shares, res.solve_time = r.gap, r.load_shares, r.solve_time_s
+        res.gap, res.lower_bound, res.proven = r.gap, r.lower_bound, r.proven
+        res.load_shares, res.solve_time = r.load_shares, r.solve_time_s
+        res.max_robots, res.min_spacing = r.max_robots, r.min_spacing
         summary = f"{len(req.vertices)} vertices, {req.num_robots} robots, {r.algorithm}/{r.objective}: {r.message}"
         if r.success:
             self.get_logger().info(summary)

@@ -1,8 +1,10 @@
 """OddRuGS, the paper's graph search, faithfully (and where the public reference code differs, the paper wins).
 
 * Robots start on consecutive vertices 0..n-1 (the paper's worst case) unless initial indices are given.
-* At every step each robot, in turn, stays with probability ``stay`` (paper: 0.2) or moves to the vertex on its
-  left or right (equal odds), only if that vertex is free.
+* At every step each robot, in turn, stays with probability ``stay`` (paper: 0.2); otherwise it moves to one of
+  its two neighbouring vertices that is free, chosen uniformly among the free ones, and stays only when neither is
+  free (the paper's rule, and the reference code's). With a minimum spacing, free also means no other robot is
+  closer than the spacing to that vertex.
 * A configuration (the set of occupied vertices) already visited is not revisited: the step is redrawn, at most
   ``redraws`` times; if every redraw lands on a visited configuration the robots are boxed in and the search ends
   (the reference code loops forever there).
@@ -36,19 +38,21 @@ class OddrugsResult:
 
 def _neighbours_step(pos: list, k: int, stay: float, rng: np.random.Generator, occupied: set,
                      near: list | None = None) -> list:
-    """One step: each robot in turn stays, or moves left/right if that vertex is free (and, with a minimum spacing,
-    no other robot is within it: ``near[v]`` lists the vertices too close to ``v``)."""
+    """One step: each robot in turn stays with probability ``stay``, or moves to a uniformly chosen free one of its
+    two ring neighbours (with a minimum spacing, ``near[v]`` lists the vertices too close to ``v``, and a vertex is
+    free only if none of them holds another robot); it stays when neither is free."""
     new = list(pos)
     occ = set(occupied)
     for r in range(len(new)):
         if rng.random() < stay:
             continue
-        target = (new[r] + (1 if rng.random() < 0.5 else -1)) % k
-        if target in occ:
+        here = new[r]
+        free = [t for t in ((here + 1) % k, (here - 1) % k)
+                if t not in occ and (near is None or not any(o in occ and o != here for o in near[t]))]
+        if not free:
             continue
-        if near is not None and any(o in occ and o != new[r] for o in near[target]):
-            continue
-        occ.discard(new[r])
+        target = free[0] if len(free) == 1 or free[0] == free[1] else free[int(rng.random() < 0.5)]
+        occ.discard(here)
         occ.add(target)
         new[r] = target
     return new

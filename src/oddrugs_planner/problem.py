@@ -9,8 +9,11 @@ import numpy as np
 from swarm_core import support
 from swarm_core.payload import PayloadError, make_payload
 
+from . import grasp as grasping
+
 ALGORITHMS = ("oddrugs", "exact")
 OBJECTIVES = ("com", "load")
+GRASPS = ("footbot", "vertices")   # robot centres round the outline (executable) | the listed vertices themselves
 # limits of one request (documented in the README): bigger requests are refused with this reason
 MAX_VERTICES = 2000
 MAX_ROBOTS = 200
@@ -26,7 +29,12 @@ class PlanError(ValueError):
 
 
 class Infeasible(PlanError):
-    """A valid request with no solution (e.g. no placement keeps the minimum spacing)."""
+    """A valid request with no solution (e.g. no placement keeps the minimum spacing); ``fit``: how many robots
+    could be placed, when known."""
+
+    def __init__(self, message: str, fit: int = 0):
+        super().__init__(message)
+        self.fit = fit
 
 
 @dataclass
@@ -38,6 +46,9 @@ class Problem:
     centroid: str = "points"
     min_spacing: float = 0.0
     com_inside: bool = True
+    grasp: str = "vertices"
+    contacts: np.ndarray | None = None    # footbot grasp: the payload point each candidate's robot touches
+    fit: int = 0                          # footbot grasp: robots placed greedily at the spacing (a feasible count)
 
     def evaluate(self, idx) -> support.SupportMetrics:
         return support.evaluate(self.vertices[list(idx)], self.com, self.centroid)
@@ -70,17 +81,25 @@ class Options:
 
 def make_problem(vertices, com, n, algorithm="oddrugs", objective="com", centroid="points", max_steps=0,
                  stay_probability=float("nan"), seed=0, initial_indices=(), min_spacing=0.0,
-                 time_limit=0.0) -> tuple[Problem, Options]:
-    """Check every field of a request; raise :class:`PlanError` naming the first problem found."""
+                 time_limit=0.0, grasp="footbot", robot_radius=grasping.DEFAULT_RADIUS,
+                 clearance=grasping.DEFAULT_CLEARANCE, candidate_spacing=0.0) -> tuple[Problem, Options]:
+    """Check every field of a request; raise :class:`PlanError` naming the first problem found.
+
+    ``grasp="footbot"``: ``vertices`` is the payload outline and the candidates are robot centres round it
+    (:mod:`oddrugs_planner.grasp`), at least 2 ``robot_radius`` + ``clearance`` apart; ``"vertices"``: the robots
+    stand on the given vertices (the paper's abstract setting)."""
     algorithm = algorithm or "oddrugs"
     objective = objective or "com"
     centroid = centroid or "points"
+    grasp = grasp or "footbot"
     if algorithm not in ALGORITHMS:
         raise PlanError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
     if objective not in OBJECTIVES:
         raise PlanError(f"unknown objective {objective!r}; choose one of {', '.join(OBJECTIVES)}")
     if centroid not in support.CENTROID_METHODS:
         raise PlanError(f"unknown centroid {centroid!r}; choose one of {', '.join(support.CENTROID_METHODS)}")
+    if grasp not in GRASPS:
+        raise PlanError(f"unknown grasp {grasp!r}; choose one of {', '.join(GRASPS)}")
     v = np.asarray(vertices, dtype=float).reshape(-1, 2) if len(vertices) else np.zeros((0, 2))
     if len(v) > MAX_VERTICES:
         raise PlanError(f"too many vertices: {len(v)} (the limit is {MAX_VERTICES})")
@@ -98,6 +117,27 @@ def make_problem(vertices, com, n, algorithm="oddrugs", objective="com", centroi
         raise PlanError(f"the number of robots must be at least 1, got {n}")
     if n > MAX_ROBOTS:
         raise PlanError(f"too many robots: {n} (the limit is {MAX_ROBOTS})")
+    if not math.isfinite(min_spacing) or min_spacing < 0:
+        raise PlanError(f"the minimum spacing must be a non-negative number of metres, got {min_spacing}")
+    contacts, fit = None, 0
+    if grasp == "footbot":
+        if not (math.isfinite(robot_radius) and robot_radius > 0):
+            raise PlanError(f"the robot radius must be a positive number of metres, got {robot_radius}")
+        if not (math.isfinite(clearance) and clearance >= 0):
+            raise PlanError(f"the clearance must be a non-negative number of metres, got {clearance}")
+        if not (math.isfinite(candidate_spacing) and candidate_spacing >= 0):
+            raise PlanError(f"the candidate spacing must be a non-negative number of metres, got {candidate_spacing}")
+        grown = payload.polygon.buffer(robot_radius + clearance).exterior.length
+        if candidate_spacing > 0 and grown / candidate_spacing > MAX_VERTICES:
+            raise PlanError(f"candidate spacing {candidate_spacing} m gives {grown / candidate_spacing:.0f} "
+                            f"candidates (the limit is {MAX_VERTICES})")
+        v, contacts = grasping.candidates(v, robot_radius, clearance, candidate_spacing)
+        min_spacing = max(float(min_spacing), grasping.spacing_for(robot_radius, clearance))
+        fit = len(grasping.greedy_fit(v, min_spacing))
+        if n > fit:
+            raise Infeasible(f"{n} robots of radius {robot_radius:g} m do not fit round this payload "
+                             f"{min_spacing:.3f} m apart: {fit} fit (placed along it; no more than "
+                             f"{grasping.perimeter_bound(v, min_spacing)} could)", fit)
     if n > len(v):
         raise PlanError(f"more robots ({n}) than vertices ({len(v)}): each robot needs its own vertex")
     if max_steps < 0:
@@ -107,8 +147,6 @@ def make_problem(vertices, com, n, algorithm="oddrugs", objective="com", centroi
     stay = DEFAULT_STAY if stay_probability is None or math.isnan(stay_probability) else float(stay_probability)
     if not 0.0 <= stay < 1.0:
         raise PlanError(f"the stay probability must be in [0, 1), got {stay}")
-    if not math.isfinite(min_spacing) or min_spacing < 0:
-        raise PlanError(f"the minimum spacing must be a non-negative number of metres, got {min_spacing}")
     if not math.isfinite(time_limit) or time_limit < 0:
         raise PlanError(f"the time limit must be a non-negative number of seconds, got {time_limit}")
     if time_limit > MAX_TIME_LIMIT:
@@ -122,7 +160,7 @@ def make_problem(vertices, com, n, algorithm="oddrugs", objective="com", centroi
         bad = [i for i in init if not 0 <= i < len(v)]
         if bad:
             raise PlanError(f"initial index {bad[0]} is out of range 0..{len(v) - 1}")
-    prob = Problem(v, c, int(n), objective, centroid, float(min_spacing), payload.com_inside())
+    prob = Problem(v, c, int(n), objective, centroid, float(min_spacing), payload.com_inside(), grasp, contacts, fit)
     if init and not prob.spacing_ok(init):
         raise PlanError(f"the initial indices violate the minimum spacing of {min_spacing} m")
     opts = Options(algorithm, int(max_steps) or DEFAULT_STEPS, stay, int(seed), init,

@@ -184,12 +184,12 @@ def planner_study(out: Path, seeds: int):
     for ax, shape in zip(axes, ("circle", "box")):
         v = reference.points(shape)
         for n, c in zip((3, 5, 10), ("tab:blue", "tab:orange", "tab:green")):
-            runs = [plan(v, (0, 0), n, "oddrugs", seed=s) for s in range(seeds)]
+            runs = [plan(v, (0, 0), n, "oddrugs", seed=s, grasp="vertices") for s in range(seeds)]
             h = np.array([r.cost_history + [r.cost_history[-1]] * (1001 - len(r.cost_history)) for r in runs])
             best_so_far = np.minimum.accumulate(h, axis=1)
             ax.plot(np.median(h, axis=0), color=c, lw=0.6, alpha=0.5)
             ax.plot(np.median(best_so_far, axis=0), color=c, lw=1.8, label=f"{n} robots: OddRuGS best so far")
-            ex = plan(v, (0, 0), n, "exact")
+            ex = plan(v, (0, 0), n, "exact", grasp="vertices")
             ax.axhline(max(ex.cost, 1e-4), color=c, ls="--", lw=1, label=f"{n} robots: exact optimum {ex.cost:.4f}")
             costs = [r.cost for r in runs]
             lines.append(f"| {shape} | {n} | {min(costs):.4f} / {statistics.median(costs):.4f} / {max(costs):.4f} "

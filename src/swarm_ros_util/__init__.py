@@ -161,20 +161,39 @@ def declare(node, name: str, default, description: str = ""):
     return value
 
 
-def call_service(client, request, executor, timeout: float, wait: float = 5.0, grace: float = 0.5):
+def call_service(client, request, executor, timeout: float | None = None, wait: float = 5.0, grace: float = 0.5,
+                 solve_time: float | None = None):
     """Call a service and wait for the answer; returns (response or None, reason).
 
     ``wait_for_service`` can report a server before that server has matched this client's response reader, and the
-    first answer is then lost: so after discovery it waits ``grace`` seconds, and if no answer came within half the
-    timeout it sends the request once more."""
+    first answer is then lost: so after discovery it waits ``grace`` seconds, and if no answer came when one is
+    overdue it sends the request once more, still taking the first answer should it come later. With the server's
+    expected work ``solve_time`` [s] (a planner's time limit), the answer is overdue after ``1.1 solve_time + 5 s``
+    and the call gives up after ``1.1 solve_time + 15 s`` (``timeout`` overrides that), so a long solve is never
+    sent twice while it runs; without it, the resend comes at half the timeout."""
+    import time
+
     from rclpy.task import Future
+    if timeout is None:
+        timeout = 1.1 * (solve_time or 0.0) + 15.0
+    overdue = min(timeout, 1.1 * solve_time + 5.0) if solve_time is not None else timeout / 2
     if not client.wait_for_service(timeout_sec=wait):
         return None, "unavailable"
     executor.spin_until_future_complete(Future(), timeout_sec=grace)
-    for _attempt, limit in enumerate((timeout / 2, timeout / 2)):
-        fut = client.call_async(request)
-        executor.spin_until_future_complete(fut, timeout_sec=limit)
-        if fut.done() and fut.result() is not None:
-            return fut.result(), ""
-        client.remove_pending_request(fut)
-    return None, f"no answer within {timeout:.0f} s"
+    start = time.monotonic()
+    futures = [client.call_async(request)]
+    try:
+        while True:
+            for fut in futures:
+                if fut.done() and fut.result() is not None:
+                    return fut.result(), ""
+            elapsed = time.monotonic() - start
+            if elapsed >= timeout:
+                return None, f"no answer within {timeout:.0f} s"
+            if len(futures) == 1 and elapsed >= overdue:
+                futures.append(client.call_async(request))
+            executor.spin_once(timeout_sec=min(0.1, max(0.0, timeout - elapsed)))
+    finally:
+        for fut in futures:
+            if not fut.done():
+                client.remove_pending_request(fut)
