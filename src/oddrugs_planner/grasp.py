@@ -20,6 +20,7 @@ from swarm_core.payload import resample_ring
 GROW_SEGMENTS = 16          # shapely quad_segs of the grown outline's arcs (chord error < 0.2 mm at R = 8.5 cm)
 DEFAULT_CANDIDATES = 128    # as the reference code's discretizations: enough positions, and a random walk of 1000
 #                             steps still spreads over them
+DENSE_CANDIDATES = 512      # when n robots do not fit on the default candidates (a tight packing), these many
 DEFAULT_RADIUS = footbot.RADIUS
 DEFAULT_CLEARANCE = 0.01
 

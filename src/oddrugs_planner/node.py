@@ -16,7 +16,7 @@ from rclpy.qos import qos_profile_system_default
 from rclpy.service_introspection import ServiceIntrospectionState
 from swarm_msgs.srv import PlanGrasp
 
-from swarm_ros_util import run_nodes
+from swarm_ros_util import ParameterError, declare_table, fail, parameter_help, publish_parameters, run_nodes
 
 from .plan import plan
 
@@ -24,13 +24,17 @@ from .plan import plan
 class PlannerNode(Node):
     def __init__(self, **kw):
         super().__init__("oddrugs_planner", **kw)
-        self.declare_parameter("threads", 4)          # requests solved at once
-        self.declare_parameter("introspection", True)  # publish requests/responses on /plan_grasp/_service_event
+        from swarm_bringup.parameters import PLANNER
+        p = declare_table(self, PLANNER)
+        if p["threads"] < 1:
+            raise ParameterError(f"parameter 'threads' must be at least 1, got {p['threads']}")
+        self.threads = p["threads"]
         self.srv = self.create_service(PlanGrasp, "/plan_grasp", self.on_request,
                                        callback_group=ReentrantCallbackGroup())
-        if self.get_parameter("introspection").value:
+        if p["introspection"]:
             self.srv.configure_introspection(self.get_clock(), qos_profile_system_default,
                                              ServiceIntrospectionState.CONTENTS)
+        self._params_pub = publish_parameters(self)
         self.get_logger().info("serving /plan_grasp")
 
     def on_request(self, req: PlanGrasp.Request, res: PlanGrasp.Response) -> PlanGrasp.Response:
@@ -70,9 +74,20 @@ class PlannerNode(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = PlannerNode()
-    executor = rclpy.executors.MultiThreadedExecutor(num_threads=max(2, node.get_parameter("threads").value))
+    import argparse
+
+    from swarm_bringup.parameters import PLANNER
+    argv = sys.argv if args is None else args
+    ap = argparse.ArgumentParser(prog="swarm-planner", description=__doc__.split("\n\n")[0],
+                                 epilog=parameter_help(PLANNER), formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
+    rclpy.init(args=argv)
+    try:
+        node = PlannerNode()
+    except ParameterError as exc:
+        rclpy.try_shutdown()
+        fail(f"swarm-planner: {exc}")
+    executor = rclpy.executors.MultiThreadedExecutor(num_threads=max(2, node.threads))
     sys.exit(run_nodes([node], executor))
 
 

@@ -59,16 +59,20 @@ def _neighbours_step(pos: list, k: int, stay: float, rng: np.random.Generator, o
 
 
 def start_indices(prob: Problem) -> list:
-    """The paper's worst case: consecutive vertices from 0 (with a minimum spacing: the next vertex far enough)."""
+    """The paper's worst case: consecutive vertices from 0 (with a minimum spacing: the next vertex far enough);
+    when that cannot place every robot (a tight packing), the greedy placement along the ring from its best start."""
     out = [0]
     for i in range(1, len(prob.vertices)):
         if len(out) == prob.n:
             break
         if prob.spacing_ok(out + [i]):
             out.append(i)
+    if len(out) < prob.n and prob.min_spacing > 0:
+        from .grasp import greedy_fit
+        out = greedy_fit(prob.vertices, prob.min_spacing)[:prob.n]
     if len(out) < prob.n:
         raise Infeasible(f"cannot place {prob.n} robots {prob.min_spacing} m apart on consecutive vertices")
-    return out
+    return sorted(out)
 
 
 def oddrugs(prob: Problem, opts: Options, redraws: int = 100, deadline: float | None = None) -> OddrugsResult:

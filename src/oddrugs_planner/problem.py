@@ -131,9 +131,14 @@ def make_problem(vertices, com, n, algorithm="oddrugs", objective="com", centroi
         if candidate_spacing > 0 and grown / candidate_spacing > MAX_VERTICES:
             raise PlanError(f"candidate spacing {candidate_spacing} m gives {grown / candidate_spacing:.0f} "
                             f"candidates (the limit is {MAX_VERTICES})")
-        v, contacts = grasping.candidates(v, robot_radius, clearance, candidate_spacing)
+        outline = v
         min_spacing = max(float(min_spacing), grasping.spacing_for(robot_radius, clearance))
-        fit = len(grasping.greedy_fit(v, min_spacing))
+        # the default 128 candidates, or (for a swarm that packs the outline tightly) finer ones
+        for count in (grasping.DEFAULT_CANDIDATES, grasping.DENSE_CANDIDATES):
+            v, contacts = grasping.candidates(outline, robot_radius, clearance, candidate_spacing, count)
+            fit = len(grasping.greedy_fit(v, min_spacing))
+            if fit >= n or candidate_spacing > 0:
+                break
         if n > fit:
             raise Infeasible(f"{n} robots of radius {robot_radius:g} m do not fit round this payload "
                              f"{min_spacing:.3f} m apart: {fit} fit (placed along it; no more than "

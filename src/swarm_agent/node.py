@@ -15,7 +15,6 @@ import argparse
 import math
 import sys
 import traceback
-from dataclasses import fields
 
 import rclpy
 from rclpy.node import Node
@@ -23,9 +22,21 @@ from swarm_msgs.msg import AgentStatus
 
 from swarm_core import actuators, footbot, sensors
 from swarm_core.units import stamp_to_s
-from swarm_ros_util import RELIABLE, Outlet, ParameterError, declare, fail, make_executor, run_nodes, subscribe, tick_of
+from swarm_ros_util import (
+    RELIABLE,
+    Outlet,
+    ParameterError,
+    declare_table,
+    fail,
+    make_executor,
+    parameter_help,
+    publish_parameters,
+    run_nodes,
+    subscribe,
+    tick_of,
+)
 
-from . import methods
+from . import methods, parameters
 from .controller import Params, Sensors
 
 
@@ -33,22 +44,22 @@ class AgentNode(Node):
     def __init__(self, robot: str | None = None, **kw):
         super().__init__("agent", namespace=f"/{robot}" if robot else None, **kw)
         self.robot = robot or self.get_namespace().strip("/") or "fb0"
-        name = declare(self, "method", "potential", f"the method this agent runs: {', '.join(methods.NAMES)} (it "
-                                                     "sets the defaults of the parameters below; each overrides it)")
+        table = parameters.table()
+        name = table["method"][0]
+        overrides = self._parameter_overrides
+        if "method" in overrides:
+            name = overrides["method"].value
         if name not in methods.METHODS:
             raise ParameterError(f"parameter 'method': unknown method {name!r}; choose one of "
                                  f"{', '.join(methods.NAMES)}")
         method = methods.METHODS[name]
-        defaults = method.params_with()
-        docs = Params.descriptions()
-        values = {}
-        for f in fields(Params):
-            default = [float("nan"), float("nan")] if f.name == "goal" else getattr(defaults, f.name)
-            values[f.name] = declare(self, f.name, default, docs[f.name])
-        self.status_period = declare(self, "status_period", 1.0, "sim seconds between heartbeats on /swarm/status")
-        tick_rate = declare(self, "tick_rate", 10.0, "must match the simulator's")
-        raw = declare(self, "raw_io", True, "sensor and actuator topics as serialized CDR (swarm_core.cdr), "
-                                            "skipping rclpy's message conversion")
+        # the method sets the controller's defaults; each parameter given explicitly overrides them
+        table.update(parameters.controller_defaults(method.params_with()))
+        values = declare_table(self, table)
+        self.status_period = values.pop("status_period")
+        tick_rate = values.pop("tick_rate")
+        raw = values.pop("raw_io")
+        values.pop("method")
         goal = values.pop("goal")
         values["goal"] = tuple(goal[:2]) if len(goal) >= 2 and not any(math.isnan(g) for g in goal[:2]) else ()
         if method.needs_plan and not values["goal"]:
@@ -71,6 +82,7 @@ class AgentNode(Node):
         for u in self.inputs:
             subscribe(self, u, u.NAME, lambda stamp, value, f=u.FIELD: self._on(f, stamp, value), raw)
         self.need = {u.FIELD for u in self.inputs}
+        self._params_pub = publish_parameters(self)
 
     # ---- one tick ---------------------------------------------------------------------------------------------
     def _on(self, field: str, stamp, value):
@@ -131,7 +143,9 @@ class AgentNode(Node):
 def main(args=None):
     argv = sys.argv if args is None else args
     ros_args = rclpy.utilities.remove_ros_args(argv)
-    ap = argparse.ArgumentParser(prog="swarm-agent", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="swarm-agent", description=__doc__.split("\n")[0],
+                                 epilog=parameter_help(parameters.table()),
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--robots", default="", help="comma-separated robot names to run in this process "
                                                  "(default: one robot, named by the node namespace)")
     ap.add_argument("--executor", default="events", choices=("single", "events"),

@@ -6,6 +6,7 @@ simulator with :mod:`swarm_core.support` and are read back, not recomputed.
 """
 from __future__ import annotations
 
+import json
 import math
 import struct
 from dataclasses import dataclass, field
@@ -88,6 +89,7 @@ class RunData:
     polygon: np.ndarray | None = None            # payload outline, payload frame
     disperse_t: float = float("nan")
     counts: dict = field(default_factory=dict)
+    ticks: list = field(default_factory=list)    # /swarm/state ticks in the order they were recorded
 
 
 def load_run(path, keep_states=False) -> RunData:
@@ -101,6 +103,7 @@ def load_run(path, keep_states=False) -> RunData:
             err.append(m.com_error)
             via.append(bool(m.viable))
             wall.append(pub_t * 1e-9)
+            d.ticks.append(int(m.tick))
             if d.first is None:
                 d.first = m
             d.final = m
@@ -130,8 +133,23 @@ def _settled(t, mask):
     return float(t[bad[-1] + 1]) if len(bad) else float(t[0])
 
 
+def tick_continuity(ticks) -> tuple[int, int]:
+    """(gaps: ticks skipped, repeats: ticks at or before the one before them) in a recorded tick sequence."""
+    gaps = sum(max(0, b - a - 1) for a, b in zip(ticks, ticks[1:]))
+    repeats = sum(1 for a, b in zip(ticks, ticks[1:]) if b <= a)
+    return gaps, repeats
+
+
+def _run_info(meta: dict) -> dict:
+    try:
+        run = json.loads(meta.get("run") or "{}")
+    except ValueError:
+        run = {}
+    return run if isinstance(run, dict) else {}
+
+
 def summary(path) -> dict:
-    """The run's metrics from the bag alone."""
+    """The run's metrics from the bag alone: one flat JSON-ready object (provenance at the top level)."""
     d = load_run(path)
     if d.final is None:
         raise BagError(f"{path}: no /swarm/state messages (was the simulator running while recording?)")
@@ -144,7 +162,10 @@ def summary(path) -> dict:
     span_wall = float(d.wall[-1] - d.wall[0]) if len(d.wall) > 1 else float("nan")
     span_sim = float(d.t[-1] - d.t[0]) if len(d.t) > 1 else 0.0
     meta = metadata(path).get("swarm_run", {})
+    run = _run_info(meta)
     failed = [r for r, x in zip(f.robots, f.failed) if x]
+    gaps, repeats = tick_continuity(d.ticks)
+    end_reason = meta.get("end_reason", "unknown (no end recorded: the recorder was killed, or an older bag)")
     return {
         "bag": str(path),
         "robots": len(f.robots),
@@ -166,7 +187,17 @@ def summary(path) -> dict:
         "failed_robots": failed,
         "real_time_factor": span_sim / span_wall if span_wall and span_wall > 0 else None,
         "message_counts": dict(sorted(d.counts.items())),
-        "run": meta.get("run", ""),
+        "end_reason": end_reason,
+        "tick_gaps": gaps,
+        "tick_repeats": repeats,
+        "complete": end_reason == "completed" and gaps == 0 and repeats == 0 and d.ticks[:1] == [0],
+        "method": run.get("method"),
+        "payload": run.get("payload") or run.get("shape"),
+        "seed": run.get("seed"),
+        "domain_id": run.get("domain_id"),
+        "command": run.get("command"),
+        "version": run.get("version"),
+        "nodes_with_parameters": len(json.loads(meta.get("parameters") or "{}")),
     }
 
 
@@ -185,6 +216,8 @@ def format_summary(s: dict) -> str:
     ]
     if s["failed_robots"]:
         lines.append(f"  failed robots    {', '.join(s['failed_robots'])}")
+    lines.append(f"  ended            {s['end_reason']}" + ("" if s["complete"] else
+                 f" (INCOMPLETE run: {s['tick_gaps']} ticks missing, {s['tick_repeats']} repeated)"))
     lines += [f"  real-time factor {'-' if rtf is None else f'{rtf:.1f}x'}; payload drift "
               f"{s['payload_drift_m'] * 1000:.1f} mm",
               f"  bag              {s['bag']}"]

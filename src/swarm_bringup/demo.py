@@ -14,7 +14,7 @@ from .launch import main as launch_main
 def main(argv=None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     defaults = ["--shape", "cross", "--robots", "10", "--method", "potential", "--duration", "60", "--plot"]
-    code = launch_main(defaults + args)
+    code = launch_main(defaults + args, prog="swarm-demo")
     print("demo files: run.mcap (open it in Foxglove, or 'swarm-replay <bag>'), run.summary.json, run.png "
           "in the run folder above")
     return code

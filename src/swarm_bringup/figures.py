@@ -80,7 +80,7 @@ def plot_error(ax, d, label=None, color=None):
 
 def animate_run(d, path, every=0.5, fps=10):
     plt = _plt()
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    from matplotlib.animation import FuncAnimation
     states = d.states
     if not states:
         raise ValueError("no states to animate")
@@ -97,5 +97,25 @@ def animate_run(d, path, every=0.5, fps=10):
         ax.set_ylim(lo[1], hi[1])
 
     anim = FuncAnimation(fig, frame, frames=len(picks))
-    anim.save(path, writer=PillowWriter(fps=fps))
+    anim.save(path, writer=animation_writer(path, fps))
     plt.close(fig)
+
+
+class AnimationError(ValueError):
+    pass
+
+
+def animation_writer(path, fps: int = 10):
+    """The matplotlib writer for ``path``: .gif (Pillow) or .mp4 (ffmpeg, when installed); a clear error otherwise."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib import animation
+    suffix = str(path).lower().rsplit(".", 1)[-1] if "." in str(path) else ""
+    if suffix == "gif":
+        return animation.PillowWriter(fps=fps)
+    if suffix == "mp4":
+        if not animation.writers.is_available("ffmpeg"):
+            raise AnimationError(f"{path}: an .mp4 needs ffmpeg, which is not installed (apt install ffmpeg), or "
+                                 "write a .gif")
+        return animation.FFMpegWriter(fps=fps)
+    raise AnimationError(f"{path}: animations are .gif or .mp4")

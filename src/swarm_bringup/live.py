@@ -21,6 +21,8 @@ class Live:
     status: dict = field(default_factory=dict)
     ticks: int = 0
     last_state: object = None
+    end_reason: str = ""
+    printed_at: float = -math.inf  # sim time of the last non-TTY progress line
 
 
 def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
@@ -49,6 +51,9 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
     last_print = 0.0
     reported = set()
     code = 0
+    started = time.monotonic()
+    # the simulator waits startup_timeout for its agents, then starts with the ones it has: allow that and a margin
+    first_state_by = started + opts.startup_timeout + 30.0
     while True:
         sig = None
         try:
@@ -58,8 +63,14 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
         sig = stop_requested() or sig
         if sig:
             code = 130 if sig == signal.SIGINT else 143
+            live.end_reason = f"interrupted ({signal.Signals(sig).name})"
             print(f"\n{signal.Signals(sig).name}: stopping the run")
             break
+        for c in supervisor.config_errors():
+            # a node that stops on a bad parameter or payload fails the run at once
+            live.end_reason = f"configuration error in {c.name}"
+            print(f"\nerror: {c.name}: {supervisor.error_line(c).removeprefix('error: ')}", file=sys.stderr)
+            return 2, live
         for c in supervisor.dead():
             if c.name in reported or c is sim:
                 continue
@@ -68,17 +79,31 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
             print(f"\n{what}: {c.name} died (exit {c.proc.returncode}); its last lines:\n{c.tail()}")
             if c.essential:
                 code = 3
+                live.end_reason = f"node failure: {c.name} (exit {c.proc.returncode})"
         if code:
             break
         if sim.proc.poll() is not None:
             if sim.proc.returncode != 0:
                 print(f"\nerror: the simulator exited with {sim.proc.returncode}; last lines:\n{sim.tail(12)}")
                 code = 3
+                live.end_reason = f"node failure: sim (exit {sim.proc.returncode})"
+            else:
+                live.end_reason = "completed"
             break
         now = time.monotonic()
-        if (tty and now - last_print > 0.25) or (not tty and not opts.quiet and now - last_print > 5.0):
+        if live.t0 is None and now > first_state_by:
+            print(f"\nerror: no /swarm/state within {first_state_by - started:.0f} s: the graph did not come up "
+                  f"(logs: {supervisor.logs})", file=sys.stderr)
+            live.end_reason = "startup timeout"
+            code = 3
+            break
+        if tty and now - last_print > 0.25:
             last_print = now
-            print(progress_line(live, opts, now), end="" if tty else "\n", flush=True)
+            print(progress_line(live, opts, now), end="", flush=True)
+        elif not tty and not opts.quiet and live.t0 is not None and \
+                live.t >= live.printed_at + opts.progress_every - 1e-9:
+            live.printed_at = live.t
+            print(progress_line(live, opts, now), flush=True)
     if tty:
         print()
     ex.remove_node(node)

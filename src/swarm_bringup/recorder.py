@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import re
 import sys
 import time
@@ -20,8 +21,12 @@ import yaml
 from mcap.writer import CompressionType, Writer
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+
+from swarm_ros_util import PARAMETERS_TOPIC, ParameterError, declare_table, fail, parameter_help
 
 from .msgdefs import SchemaError, message_definition
+from .parameters import RECORDER
 
 
 def import_type(type_name: str):
@@ -55,19 +60,26 @@ def qos_yaml(profiles) -> str:
     return yaml.safe_dump(items, sort_keys=False, default_flow_style=None).rstrip("\n")
 
 
+STATE_TOPIC = "/swarm/state"
+RUN_END_TOPIC = "/swarm/run_end"       # the launcher's end of the run (std_msgs/String JSON, latched)
+SIM_GONE_GRACE = 2.0                   # [s] after the simulator left: wait this long for the run's end, then finish
+
+
 class Recorder(Node):
     def __init__(self, path: str, **kw):
         super().__init__("recorder", **kw)
-        self.declare_parameter("exclude", "^/parameter_events$")   # regex of topics not to record
-        self.declare_parameter("discovery_period", 0.1)            # wall seconds between graph scans
-        self.declare_parameter("chunk_size", 262144)               # bytes per MCAP chunk
-        self.declare_parameter("metadata", "")                     # JSON stored in the bag's 'swarm_run' metadata
-        self.exclude = re.compile(self.get_parameter("exclude").value or "(?!)")
+        p = declare_table(self, RECORDER)
+        try:
+            self.exclude = re.compile(p["exclude"] or "(?!)")
+        except re.error as exc:
+            raise ParameterError(f"parameter 'exclude' is not a regular expression: {exc}") from None
+        if p["chunk_size"] <= 0 or p["discovery_period"] <= 0:
+            raise ParameterError("parameters 'chunk_size' and 'discovery_period' must be positive")
+        self.stop_with_simulator = p["stop_with_simulator"]
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = open(self.path, "wb")
-        self.writer = Writer(self._file, chunk_size=self.get_parameter("chunk_size").value,
-                             compression=CompressionType.ZSTD)
+        self.writer = Writer(self._file, chunk_size=p["chunk_size"], compression=CompressionType.ZSTD)
         self.writer.start(profile="ros2", library="swarm_bringup.recorder (mcap python)")
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
@@ -75,16 +87,37 @@ class Recorder(Node):
         self.counts: dict[str, int] = {}
         self._skipped: set = set()
         self.wall_start = time.time()
-        self.meta = self.get_parameter("metadata").value
+        self.meta = p["metadata"]
         self._closed = False
+        self.parameters: dict = {}        # node -> its effective parameters (from /swarm/parameters)
+        self.run_end: dict | None = None  # the launcher's announcement (from /swarm/run_end)
+        self.stop_reason = ""             # why the recorder stopped by itself
+        self.stop_requested = False
+        self._last_tick = None
+        self._sim_seen = False
+        self._sim_gone = None
         self._scan()
         # graph scans run on the wall clock: with use_sim_time there is no /clock before the simulator starts
         from rclpy.clock import Clock, ClockType
-        self.create_timer(self.get_parameter("discovery_period").value, self._scan,
-                          clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.create_timer(p["discovery_period"], self._scan, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"recording to {self.path}")
 
+    def _watch_simulator(self):
+        """A recorder records only its own run: once the simulator it recorded has left the graph, wait a moment
+        for the last messages and the launcher's end of the run, then finish."""
+        if not self.stop_with_simulator or self.stop_requested:
+            return
+        if self.count_publishers(STATE_TOPIC):
+            self._sim_seen, self._sim_gone = True, None
+        elif self._sim_seen:
+            now = time.monotonic()
+            self._sim_gone = self._sim_gone or now
+            if now - self._sim_gone >= SIM_GONE_GRACE or (self.run_end is not None and now - self._sim_gone >= 0.3):
+                self.stop_reason = self.stop_reason or "the simulator left the graph"
+                self.stop_requested = True
+
     def _scan(self):
+        self._watch_simulator()
         for topic, types in self.get_topic_names_and_types():
             if topic in self._channels or topic in self._skipped or self.exclude.search(topic):
                 continue
@@ -118,18 +151,49 @@ class Recorder(Node):
                 msg_type, topic, lambda data, info, c=cid, t=topic: self._on(c, t, data, info), qos, raw=True))
 
     def _on(self, cid, topic, data: bytes, info):
-        if self._closed:
+        if self._closed or self.stop_requested:
             return
+        if topic == STATE_TOPIC and self.stop_with_simulator:
+            from swarm_msgs.msg import SwarmState
+            tick = deserialize_message(data, SwarmState).tick
+            if tick == 0 and self._last_tick is not None:
+                # another run's first tick on this domain: not ours
+                self.stop_reason = "a second tick 0 arrived (another run on this domain); stopped recording"
+                self.stop_requested = True
+                self.get_logger().warning(self.stop_reason)
+                return
+            self._last_tick = tick
+        elif topic == PARAMETERS_TOPIC or topic == RUN_END_TOPIC:
+            from std_msgs.msg import String
+            try:
+                d = json.loads(deserialize_message(data, String).data)
+            except ValueError:
+                d = None
+            if isinstance(d, dict) and topic == PARAMETERS_TOPIC and "node" in d:
+                self.parameters[str(d["node"])] = d.get("parameters", {})
+            elif isinstance(d, dict) and topic == RUN_END_TOPIC:
+                self.run_end = d
         now = self.get_clock().now().nanoseconds
         sent = info.get("source_timestamp", now) if isinstance(info, dict) else now
         self.writer.add_message(cid, log_time=now, data=data, publish_time=sent, sequence=self.counts[topic])
         self.counts[topic] += 1
 
+    def end_reason(self) -> str:
+        """How the run ended: the launcher's word when it announced the end, else what the recorder saw."""
+        if self.run_end is not None:
+            return str(self.run_end.get("end_reason", "unknown"))
+        if self.stop_reason:
+            return self.stop_reason + " (no end announced by a launcher)"
+        return "the recorder was stopped before the end of the run was announced"
+
     def finish(self):
         if self._closed:
             return
         self._closed = True
-        meta = {"wall_start": repr(self.wall_start), "wall_end": repr(time.time())}
+        self.parameters.setdefault(self.get_fully_qualified_name(),
+                                   {n: p.value for n, p in sorted(self._parameters.items())})
+        meta = {"wall_start": repr(self.wall_start), "wall_end": repr(time.time()), "end_reason": self.end_reason(),
+                "parameters": json.dumps(self.parameters, sort_keys=True)}
         if self.meta:
             meta["run"] = self.meta
         self.writer.add_metadata("swarm_run", meta)
@@ -142,7 +206,8 @@ class Recorder(Node):
 def main(args=None):
     argv = sys.argv if args is None else args
     rest = rclpy.utilities.remove_ros_args(argv)
-    ap = argparse.ArgumentParser(prog="swarm-record", description="Record every topic to one MCAP file.")
+    ap = argparse.ArgumentParser(prog="swarm-record", description="Record every topic to one MCAP file.",
+                                 epilog=parameter_help(RECORDER), formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("output", help="the .mcap file to write")
     opts = ap.parse_args(rest[1:])
     rclpy.init(args=argv)
@@ -150,15 +215,18 @@ def main(args=None):
         node = Recorder(opts.output)
     except OSError as exc:
         rclpy.try_shutdown()
-        print(f"error: cannot write {opts.output}: {exc.strerror}", file=sys.stderr)
-        sys.exit(2)
+        fail(f"swarm-record: cannot write {opts.output}: {exc.strerror}")
+    except ParameterError as exc:
+        rclpy.try_shutdown()
+        fail(f"swarm-record: {exc}")
     _spin(node, rclpy.executors.SingleThreadedExecutor())
 
 
 def _spin(node, executor):
     executor.add_node(node)
     try:
-        executor.spin()
+        while rclpy.ok() and not node.stop_requested:
+            executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
     finally:
@@ -166,7 +234,7 @@ def _spin(node, executor):
         try:
             executor.shutdown(timeout_sec=1.0)
             node.destroy_node()
-        except Exception:  # noqa: BLE001
+        except Exception:  # noqa: BLE001 - tearing down after shutdown
             pass
         rclpy.try_shutdown()
 

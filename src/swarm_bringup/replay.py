@@ -25,8 +25,40 @@ def build_parser():
     ap.add_argument("--summary", action="store_true", help="print the run's metrics from the bag")
     ap.add_argument("--json", action="store_true", help="with --summary: one JSON object")
     ap.add_argument("--plot", metavar="PNG", help="final configuration and CoM error over time")
-    ap.add_argument("--animate", metavar="GIF", help="an animation of the run")
+    ap.add_argument("--animate", metavar="OUT.gif|OUT.mp4", help="an animation of the run (.mp4 needs ffmpeg)")
     return ap
+
+
+class UsageError(ValueError):
+    pass
+
+
+def _writable(path: str, what: str):
+    from pathlib import Path
+    p = Path(path)
+    try:
+        existed = p.exists()
+        with open(p, "ab"):
+            pass
+        if not existed:
+            p.unlink()
+    except OSError as exc:
+        raise UsageError(f"{what} {path}: cannot write there ({exc.strerror})") from None
+
+
+def validate(opts):
+    if opts.json and not opts.summary:
+        raise UsageError("--json goes with --summary (replaying a bag prints no JSON)")
+    if opts.rate <= 0:
+        raise UsageError(f"--rate must be positive, got {opts.rate}")
+    if opts.plot:
+        if not opts.plot.lower().endswith((".png", ".pdf", ".svg")):
+            raise UsageError(f"--plot {opts.plot}: give a .png, .pdf or .svg file")
+        _writable(opts.plot, "--plot")
+    if opts.animate:
+        from .figures import animation_writer
+        animation_writer(opts.animate)          # a clear error for an unknown format or a missing encoder
+        _writable(opts.animate, "--animate")
 
 
 def _qos(meta: str):
@@ -104,6 +136,11 @@ def play(path, rate: float, topics, loop: bool, delay: float) -> int:
 
 def main(argv=None) -> int:
     opts = build_parser().parse_args(argv)
+    try:
+        validate(opts)
+    except (UsageError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     try:
         if opts.summary or opts.plot or opts.animate:
             if opts.summary:

@@ -1,7 +1,12 @@
 """Starting and stopping the run's OS processes (the launcher's supervision; no rclpy).
 
 Every child runs ``python -m MODULE ARGS --ros-args --params-file ...`` in a session of its own, with its output in
-a log file; :meth:`Supervisor.stop` sends SIGINT, waits, and kills the process group of whatever is left.
+a log file. Like systemd's and ROS 2 launch's supervision, a child never outlives the launcher: it asks the kernel
+for SIGTERM when its parent dies (Linux ``PR_SET_PDEATHSIG``, set between fork and exec), whatever kills the
+launcher, ``kill -9`` included; the nodes finish cleanly on SIGTERM (the recorder finalizes its bag). The request
+is made by a two-line stub that then ``exec``s the node (the setting survives exec), not in a ``preexec_fn``, which
+is unsafe in a process with threads (the launcher runs DDS).
+:meth:`Supervisor.stop` sends SIGINT, waits, and kills the process group of whatever is left.
 """
 from __future__ import annotations
 
@@ -12,6 +17,21 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+
+PR_SET_PDEATHSIG = 1
+CONFIG_ERROR = 2          # a node's exit status for a bad parameter or payload (swarm_ros_util.fail)
+
+
+# run in the child: ask for SIGTERM on the parent's death, stop if the parent is already gone, become the node
+_STUB = (f"import ctypes, os, sys; ctypes.CDLL(None).prctl({PR_SET_PDEATHSIG}, {int(signal.SIGTERM)}, 0, 0, 0); "
+         "os.getppid() == int(sys.argv[1]) or os._exit(1); os.execv(sys.executable, [sys.executable] + sys.argv[2:])")
+
+
+def command(module: str, args) -> list:
+    """The child's command line: the node under the parent-death stub (on Linux)."""
+    if sys.platform != "linux":
+        return [sys.executable, "-m", module, *args]
+    return [sys.executable, "-c", _STUB, str(os.getpid()), "-m", module, *args]
 
 
 @dataclass
@@ -44,8 +64,8 @@ class Supervisor:
         for p in self.params_files:
             ros += ["--params-file", p]
         with open(log, "w") as f:
-            proc = subprocess.Popen([sys.executable, "-m", module, *args, *ros], stdout=f, stderr=subprocess.STDOUT,
-                                    env=self.env, start_new_session=True)
+            proc = subprocess.Popen(command(module, [*args, *ros]), stdout=f, stderr=subprocess.STDOUT, env=self.env,
+                                    start_new_session=True)
         c = Child(name, proc, log, essential)
         self.children.append(c)
         return c
@@ -66,6 +86,15 @@ class Supervisor:
             except subprocess.TimeoutExpired:
                 os.killpg(c.proc.pid, signal.SIGKILL)
                 c.proc.wait()
+
+    def config_errors(self) -> list[Child]:
+        """Children that exited because of a bad parameter or payload (exit status 2)."""
+        return [c for c in self.dead() if c.proc.returncode == CONFIG_ERROR]
+
+    def error_line(self, c: Child) -> str:
+        """The child's one-line error (its last line starting with 'error:'), or its last line."""
+        lines = c.tail(20).splitlines()
+        return next((ln for ln in reversed(lines) if ln.startswith("error:")), lines[-1] if lines else "(no output)")
 
     def dead(self) -> list[Child]:
         """Children that exited without being asked to."""

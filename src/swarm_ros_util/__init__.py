@@ -133,14 +133,16 @@ class ParameterError(ValueError):
     pass
 
 
-def declare(node, name: str, default, description: str = ""):
-    """Declare a parameter and return its value. Integers are accepted where a float is expected (``duration:=30``);
-    any other type mismatch raises :class:`ParameterError` naming the parameter, the expected and the given type."""
+def declare(node, name: str, default, description: str = "", read_only: bool = True):
+    """Declare a parameter (with its description; read-only, since the nodes read their parameters once) and return
+    its value. Integers are accepted where a float is expected (``duration:=30``); any other type mismatch raises
+    :class:`ParameterError` naming the parameter, the expected and the given type."""
     from rcl_interfaces.msg import ParameterDescriptor
     from rclpy.exceptions import InvalidParameterTypeException
     is_float = isinstance(default, float)
     is_float_list = isinstance(default, list) and default and isinstance(default[0], float)
-    desc = ParameterDescriptor(description=description, dynamic_typing=bool(is_float or is_float_list))
+    desc = ParameterDescriptor(description=description, dynamic_typing=bool(is_float or is_float_list),
+                               read_only=read_only)
     try:
         value = node.declare_parameter(name, default, desc).value
     except InvalidParameterTypeException as exc:
@@ -159,6 +161,51 @@ def declare(node, name: str, default, description: str = ""):
     if isinstance(default, int) and not isinstance(default, bool) and (isinstance(value, bool) or not isinstance(value, int)):
         raise ParameterError(f"parameter '{name}' must be an integer, got {value!r}")
     return value
+
+
+def declare_table(node, table: dict, node_label: str | None = None) -> dict:
+    """Declare every parameter of ``table`` ({name: (default, description)}) and return {name: value}; first check
+    that every override given to the node (``-p``, parameter files) is a known name (one line naming the closest
+    valid one otherwise)."""
+    from swarm_bringup.parameters import ParameterNameError, check_overrides
+    try:
+        check_overrides(node_label or node.get_fully_qualified_name(), table, node._parameter_overrides)
+    except ParameterNameError as exc:
+        raise ParameterError(str(exc)) from None
+    return {name: declare(node, name, default, doc) for name, (default, doc) in table.items()}
+
+
+PARAMETERS_TOPIC = "/swarm/parameters"
+
+
+def parameter_help(table: dict) -> str:
+    """The parameters of a node for its --help: name, default, description."""
+    lines = ["ROS parameters (--ros-args -p NAME:=VALUE, or --params-file FILE):"]
+    for name, (default, doc) in table.items():
+        lines.append(f"  {name} (default {default!r}): {doc}")
+    return "\n".join(lines)
+
+
+def publish_parameters(node):
+    """Publish the node's effective parameters once, latched, on ``/swarm/parameters`` (std_msgs/String, JSON
+    ``{"node": name, "parameters": {...}}``): the recorder keeps them in the bag's metadata. Returns the publisher
+    (keep it: a latched message lives as long as its publisher)."""
+    import json
+    import math
+
+    from std_msgs.msg import String
+
+    def plain(v):
+        if isinstance(v, float):
+            return v if math.isfinite(v) else None
+        if isinstance(v, (list, tuple)) or type(v).__name__ == "array":
+            return [plain(x) for x in v]
+        return v
+    values = {name: plain(p.value) for name, p in sorted(node._parameters.items())}
+    pub = node.create_publisher(String, PARAMETERS_TOPIC, LATCHED)
+    pub.publish(String(data=json.dumps({"node": node.get_fully_qualified_name(), "parameters": values},
+                                       default=str)))
+    return pub
 
 
 def call_service(client, request, executor, timeout: float | None = None, wait: float = 5.0, grace: float = 0.5,

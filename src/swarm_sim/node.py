@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import fields
 
 import numpy as np
 import rclpy
@@ -29,58 +28,29 @@ from swarm_ros_util import (
     RELIABLE,
     Outlet,
     ParameterError,
-    declare,
+    declare_table,
     fail,
     make_executor,
+    parameter_help,
+    publish_parameters,
     run_nodes,
     subscribe,
     tick_of,
     to_time_msg,
 )
 
+from . import parameters
 from .lockstep import Barrier
 from .placement import PlacementError, initial_poses
 from .world import ConfigError, World, WorldConfig
 
-WORLD_FIELDS = {f.name: (f.default, f.metadata.get("description", "")) for f in fields(WorldConfig)
-                if f.name not in ("tick", "seed")}
+WORLD_FIELDS = parameters.WORLD
 
 
 class SimNode(Node):
     def __init__(self, **kw):
         super().__init__("swarm_sim", **kw)
-        self.params = {}
-
-        def p(name, default, doc=""):
-            self.params[name] = declare(self, name, default, doc)
-        p("robots", [""], "robot names; [''] = num_robots names '<robot_prefix><i>'")
-        p("num_robots", 3, "number of robots when 'robots' is empty")
-        p("robot_prefix", "fb", "prefix of the generated robot names")
-        p("payload_shape", "cross", "payload preset: circle | square | cross | peanut")
-        p("payload_file", "", "JSON/YAML outline; overrides payload_shape")
-        p("com", [float("nan")], "[x, y] CoM in the payload frame; NaN = area centroid / the file's value")
-        p("placement", "cluster", "initial placement: cluster | ring")
-        p("initial_poses", [float("nan")], "explicit [x0, y0, yaw0, x1, ...] (overrides placement)")
-        p("seed", 0, "random seed of placement and sensor noise")
-        p("tick_rate", 10.0, "ticks per simulated second [Hz]")
-        p("mode", "lockstep", "lockstep | realtime")
-        p("rate_factor", 1.0, "realtime: simulated seconds per wall second")
-        p("duration", 0.0, "simulated seconds to run; 0 = until stopped")
-        p("agent_timeout", 5.0, "lockstep: wall seconds an agent may stay silent before it is failed")
-        p("startup_timeout", 60.0, "lockstep: wall seconds to wait for agents to appear and first answer")
-        p("resend_period", 0.5, "lockstep: wall seconds before sensors are resent to silent agents")
-        p("executor", "events", "events (rclpy EventsExecutor, 1.5x faster here) | single")
-        p("raw_io", True, "per-robot topics as serialized CDR (swarm_core.cdr), skipping rclpy's message "
-                          "conversion; the bytes on the wire are the same either way")
-        p("min_subscribers", 1, "before tick 0, wait for this many readers of each robot's topics (2 = its agent "
-                                "and a recorder, so that a bag misses nothing)")
-        p("state_subscribers", 0, "before tick 0, wait for this many readers of /swarm/state and /clock")
-        p("wait_for_readers", [""], "before tick 0, wait until these nodes (e.g. recorder) read every sim topic")
-        p("report_file", "", "write a JSON report of the run's speed here at the end")
-        p("startup_grace", 1.0, "wall seconds between 'all readers matched' and tick 0: a match is reported before "
-                                "the reader side is ready, and early messages get lost")
-        for k, (default, doc) in WORLD_FIELDS.items():
-            p(k, default, doc)
+        self.params = declare_table(self, parameters.table())
         g = self.params.__getitem__
         names = [n for n in g("robots") if n]
         if not names:
@@ -137,6 +107,7 @@ class SimNode(Node):
             subscribe(self, actuators.rab_emitter, f"/{name}/{actuators.rab_emitter.NAME}",
                       lambda stamp, value, n=name: self._on_data(n, stamp, value), raw)
         self._publish_payload()
+        self._params_pub = publish_parameters(self)
         self.get_logger().info(
             f"{len(names)} robots around '{payload.name}' ({self.mode}, {1 / cfg.tick:g} Hz, seed {cfg.seed})")
 
@@ -344,7 +315,13 @@ class SimNode(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
+    import argparse
+    argv = sys.argv if args is None else args
+    ap = argparse.ArgumentParser(prog="swarm-sim", description=__doc__.split("\n\n")[0],
+                                 epilog=parameter_help(parameters.table()),
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
+    rclpy.init(args=argv)
     try:
         node = SimNode()
     except (PayloadError, ParameterError, PlacementError, ConfigError) as exc:

@@ -20,6 +20,11 @@ from swarm_core import sensors as sensor_units
 from swarm_core.payload import Payload
 
 
+def P(default, description: str):
+    """A configuration field with its description (the simulator's ROS parameter descriptor)."""
+    return field(default=default, metadata={"description": description})
+
+
 class ConfigError(ValueError):
     """A world configuration that cannot be simulated."""
 
@@ -28,17 +33,17 @@ class ConfigError(ValueError):
 class PhysicsConfig:
     """The physical settings; :class:`WorldConfig` adds every sensor unit's settings (:mod:`swarm_core.sensors`)."""
     tick: float = 0.1                    # control period [s] (10 Hz, like the ARGoS examples)
-    substeps: int = 10                   # physics steps per tick
-    payload_mass: float = 20.0           # [kg]
-    payload_friction_force: float = 200.0   # ground friction bound on the payload [N] (> 10 foot-bots x 15 N)
-    payload_friction_torque: float = 100.0  # ground friction torque bound on the payload [N m]
-    robot_surface_friction: float = 0.2  # pymunk friction coefficient of robot shapes (pairs multiply)
-    payload_surface_friction: float = 0.2
-    max_force: float = footbot.MAX_FORCE
-    max_torque: float = footbot.MAX_TORQUE
-    max_wheel_speed: float = footbot.MAX_WHEEL_SPEED   # [m/s]
-    contact_tolerance: float = 0.02      # rim-to-payload distance that still counts as carrying (gripper reach) [m]
-    collision_slop: float = 0.001        # pymunk's default 0.1 is 10 cm in metre units
+    substeps: int = P(10, "physics steps per tick")
+    payload_mass: float = P(20.0, "payload mass [kg]")
+    payload_friction_force: float = P(200.0, "ground friction bound on the payload [N] (> 10 foot-bots x 15 N)")
+    payload_friction_torque: float = P(100.0, "ground friction torque bound on the payload [N m]")
+    robot_surface_friction: float = P(0.2, "pymunk friction coefficient of robot shapes (pairs multiply)")
+    payload_surface_friction: float = P(0.2, "pymunk friction coefficient of the payload's shapes")
+    max_force: float = P(footbot.MAX_FORCE, "largest force a foot-bot's drive exerts [N]")
+    max_torque: float = P(footbot.MAX_TORQUE, "largest torque a foot-bot's drive exerts [N m]")
+    max_wheel_speed: float = P(footbot.MAX_WHEEL_SPEED, "wheel speed limit [m/s]")
+    contact_tolerance: float = P(0.02, "rim-to-payload distance that still counts as carrying (gripper reach) [m]")
+    collision_slop: float = P(0.001, "pymunk collision slop [m] (its default 0.1 is 10 cm in metre units)")
     seed: int = 0
 
 

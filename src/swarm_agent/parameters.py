@@ -1,0 +1,28 @@
+"""Every ROS parameter of an agent node: {name: (default, description)} (pure: no rclpy): the node's own and one per
+field of :class:`~swarm_agent.controller.Params` (the defaults of method ``potential``; a ``method`` sets others)."""
+from __future__ import annotations
+
+from dataclasses import fields
+
+from . import methods
+from .controller import Params
+
+NODE = {
+    "method": ("potential", f"the method this agent runs: {', '.join(methods.NAMES)} (it sets the defaults of the "
+                            "controller parameters; each one set explicitly overrides it)"),
+    "status_period": (1.0, "sim seconds between heartbeats on /swarm/status"),
+    "tick_rate": (10.0, "ticks per simulated second; must match the simulator's"),
+    "raw_io": (True, "sensor and actuator topics as serialized CDR (swarm_core.cdr), skipping rclpy's message "
+                     "conversion"),
+}
+
+
+def controller_defaults(values: Params) -> dict:
+    """{name: (default as a ROS parameter value, description)} of the controller's parameters."""
+    docs = Params.descriptions()
+    return {f.name: ([float("nan"), float("nan")] if f.name == "goal" else getattr(values, f.name), docs[f.name])
+            for f in fields(Params)}
+
+
+def table() -> dict:
+    return {**NODE, **controller_defaults(Params())}

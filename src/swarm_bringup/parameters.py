@@ -1,0 +1,104 @@
+"""The parameters of every node of the graph, in one place (pure: no rclpy): what the launcher checks a parameter
+file against before it starts anything, and what each node checks its own overrides against.
+
+An unknown name is an error that names the node and the closest valid name. A name that belongs to another node of
+the graph is accepted everywhere, so a shared ``/**`` section works as it does in ROS 2 launch files.
+"""
+from __future__ import annotations
+
+import difflib
+from pathlib import Path
+
+import yaml
+
+# parameters every rclpy node has, and the prefixes of standard ones
+BUILTIN = {"use_sim_time", "start_type_description_service"}
+BUILTIN_PREFIXES = ("qos_overrides.",)
+
+RECORDER = {
+    "exclude": ("^/parameter_events$", "regular expression of topics not to record"),
+    "discovery_period": (0.1, "wall seconds between graph scans for new topics"),
+    "chunk_size": (262144, "bytes per MCAP chunk"),
+    "metadata": ("", "JSON stored in the bag's 'swarm_run' metadata (the launcher's run description)"),
+    "stop_with_simulator": (True, "finish the bag when the simulator that was recorded leaves the graph, and when a "
+                                  "new run's tick 0 appears: a recorder records only its own run"),
+}
+PLANNER = {
+    "threads": (4, "requests solved at once"),
+    "introspection": (True, "publish requests and responses on /plan_grasp/_service_event (service introspection)"),
+}
+
+
+class ParameterNameError(ValueError):
+    pass
+
+
+def tables() -> dict:
+    """{node name: {parameter: (default, description)}} of every node of the graph."""
+    from swarm_agent import parameters as agent
+    from swarm_sim import parameters as sim
+    return {"swarm_sim": sim.table(), "agent": agent.table(), "recorder": RECORDER, "oddrugs_planner": PLANNER}
+
+
+def known(name: str, names) -> bool:
+    return name in names or name in BUILTIN or name.startswith(BUILTIN_PREFIXES)
+
+
+def unknown_error(node: str, name: str, names) -> str:
+    close = difflib.get_close_matches(name, sorted(names), n=1, cutoff=0.5)
+    hint = f"; did you mean '{close[0]}'?" if close else ""
+    return f"unknown parameter '{name}' for node {node}{hint}"
+
+
+def check_overrides(node: str, own, overrides) -> None:
+    """A node's check of its parameter overrides: each must be its own, a builtin, or another node's of the graph
+    (from a shared section). Raises :class:`ParameterNameError` for the first that is none."""
+    everyone = set().union(*(t.keys() for t in tables().values()))
+    for name in overrides:
+        if not (known(name, own) or name in everyone):
+            raise ParameterNameError(unknown_error(node, name, own))
+
+
+def _flatten(d: dict, prefix="") -> list:
+    out = []
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out += _flatten(v, f"{prefix}{k}.")
+        else:
+            out.append(f"{prefix}{k}")
+    return out
+
+
+def _nodes_of(key: str, ours: dict) -> list:
+    """The nodes of ours that a parameter-file section key (``swarm_sim``, ``/**``, ``/fb0/agent``...) applies to."""
+    last = key.strip("/").split("/")[-1] if key.strip("/") else "**"
+    if last in ("*", "**"):
+        return list(ours)
+    return [last] if last in ours else []
+
+
+def validate_file(path) -> None:
+    """Check a ``ros__parameters`` file: YAML, sections of node names, parameter names known to the nodes they
+    apply to. Raises :class:`ParameterNameError` with one line naming the problem."""
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except OSError as exc:
+        raise ParameterNameError(f"{path}: cannot read it ({exc.strerror})") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" (line {mark.line + 1})" if mark else ""
+        raise ParameterNameError(f"{path}: not valid YAML{where}: {getattr(exc, 'problem', exc)}") from None
+    if not isinstance(data, dict):
+        raise ParameterNameError(f"{path}: expected node names with 'ros__parameters' sections")
+    ours = tables()
+    for key, section in data.items():
+        if not isinstance(section, dict) or not isinstance(section.get("ros__parameters"), dict):
+            raise ParameterNameError(f"{path}: section '{key}' has no 'ros__parameters' mapping")
+        nodes = _nodes_of(str(key), ours)
+        if not nodes:
+            continue                                   # a node of someone else's: not ours to judge
+        names = set().union(*(ours[n].keys() for n in nodes))
+        for name in _flatten(section["ros__parameters"]):
+            if not known(name, names):
+                raise ParameterNameError(f"{path}: " + unknown_error(
+                    nodes[0] if len(nodes) == 1 else f"{key} (any of {', '.join(nodes)})", name, names))

@@ -1,0 +1,43 @@
+"""Every ROS parameter of the simulator node: {name: (default, description)} (pure: no rclpy). The node declares
+exactly these; the launcher checks parameter files against them; ``config/sim.yaml`` lists them (a test keeps it in
+sync)."""
+from __future__ import annotations
+
+from dataclasses import fields
+
+from .world import WorldConfig
+
+NODE = {
+    "robots": ([""], "robot names; [''] = num_robots names '<robot_prefix><i>'"),
+    "num_robots": (3, "number of robots when 'robots' is empty"),
+    "robot_prefix": ("fb", "prefix of the generated robot names"),
+    "payload_shape": ("cross", "payload preset: circle | square | cross | peanut"),
+    "payload_file": ("", "JSON/YAML outline; overrides payload_shape"),
+    "com": ([float("nan")], "[x, y] CoM in the payload frame; NaN = area centroid / the file's value"),
+    "placement": ("cluster", "initial placement: cluster | ring"),
+    "initial_poses": ([float("nan")], "explicit [x0, y0, yaw0, x1, ...] (overrides placement)"),
+    "seed": (0, "random seed of placement and sensor noise"),
+    "tick_rate": (10.0, "ticks per simulated second [Hz]"),
+    "mode": ("lockstep", "lockstep | realtime"),
+    "rate_factor": (1.0, "realtime: simulated seconds per wall second"),
+    "duration": (0.0, "simulated seconds to run; 0 = until stopped"),
+    "agent_timeout": (5.0, "lockstep: wall seconds an agent may stay silent before it is failed"),
+    "startup_timeout": (60.0, "lockstep: wall seconds to wait for agents to appear and first answer"),
+    "resend_period": (0.5, "lockstep: wall seconds before sensors are resent to silent agents"),
+    "executor": ("events", "events (rclpy EventsExecutor, 1.5x faster here) | single"),
+    "raw_io": (True, "per-robot topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion; "
+                     "the bytes on the wire are the same either way"),
+    "min_subscribers": (1, "before tick 0, wait for this many readers of each robot's topics (2 = its agent and a "
+                           "recorder, so that a bag misses nothing)"),
+    "state_subscribers": (0, "before tick 0, wait for this many readers of /swarm/state and /clock"),
+    "wait_for_readers": ([""], "before tick 0, wait until these nodes (e.g. recorder) read every sim topic"),
+    "report_file": ("", "write a JSON report of the run's speed here at the end"),
+    "startup_grace": (1.0, "wall seconds between 'all readers matched' and tick 0: a match is reported before the "
+                           "reader side is ready, and early messages get lost"),
+}
+WORLD = {f.name: (f.default, f.metadata.get("description", "")) for f in fields(WorldConfig)
+         if f.name not in ("tick", "seed")}
+
+
+def table() -> dict:
+    return {**NODE, **WORLD}
