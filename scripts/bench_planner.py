@@ -96,12 +96,15 @@ def main():
     ap.add_argument("--sizes", type=int, nargs="+", default=[3, 5, 10, 20])
     ap.add_argument("--time-limit", type=float, default=10.0, help="exact planner limit per case [s]")
     ap.add_argument("--quick", action="store_true", help="20 seeds, 2 s limit")
+    ap.add_argument("--only", choices=("reference", "footbot"), help="one of the two tables")
     o = ap.parse_args()
     if o.quick:
         o.seeds, o.time_limit = 20, 2.0
     t0 = time.perf_counter()
-    reference_table(o)
-    footbot_table(o)
+    if o.only != "footbot":
+        reference_table(o)
+    if o.only != "reference":
+        footbot_table(o)
     print(f"\n({time.perf_counter() - t0:.0f} s in all)")
 
 

@@ -67,6 +67,17 @@ class StateListener:
             time.sleep(0.05)
         return condition(self.msgs)
 
+    def explain(self, proc) -> str:
+        """Why a run did not get going: what the launcher printed (it is stopped first)."""
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+        try:
+            out, _ = proc.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            out, _ = proc.communicate()
+        return f"{len(self.msgs)} states heard; the launcher (exit {proc.returncode}) said:\n{out}"
+
     def close(self):
         self.alive = False
         self.th.join(5)
@@ -140,6 +151,20 @@ def test_bag_opens_with_mcap_ros2_and_has_rosbag2_metadata(recorded):
     assert summ.chunk_indexes, "the bag is not chunked"
 
 
+def test_bag_says_how_it_was_made_and_that_it_is_whole(recorded):
+    from swarm_bringup.bag import metadata, summary
+    meta = metadata(recorded["bag"])["swarm_run"]
+    run = json.loads(meta["run"])
+    assert run["robots"] == 3 and run["seed"] == 0 and run["domain_id"] == int(recorded["domain"])
+    assert run["command"].startswith("swarm_bringup") or "launch" in run["command"]
+    assert run["version"] and run["version"] != "unknown"
+    params = json.loads(meta["parameters"])
+    assert {"/swarm_sim", "/fb0/agent", "/fb1/agent", "/fb2/agent", "/recorder", "/oddrugs_planner"} <= set(params)
+    assert params["/swarm_sim"]["duration"] == 25.0 and params["/fb0/agent"]["swarm_size"] == 3
+    s = summary(recorded["bag"])
+    assert s["end_reason"] == "completed" and s["complete"] and s["domain_id"] == int(recorded["domain"])
+
+
 def test_summary_matches_what_the_simulator_published(recorded):
     live = recorded["live"]
     assert live and live[0].tick == 0, "the listener missed the start of the run"
@@ -188,7 +213,7 @@ def test_sigint_mid_run_leaves_a_finalized_bag(tmp_path):
     try:
         proc = launch(domain, "--shape", "square", "-n", "3", "--duration", "600", "--record", str(bag))
         # wait until the run is under way (5 simulated seconds), then Ctrl-C
-        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 50, timeout=120), "the run never got going"
+        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 50, timeout=120), listener.explain(proc)
     finally:
         listener.close()
     proc.send_signal(signal.SIGINT)
@@ -198,6 +223,9 @@ def test_sigint_mid_run_leaves_a_finalized_bag(tmp_path):
     with AnyReader([bag]) as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
     assert counts["/swarm/state"] > 10
+    from swarm_bringup.bag import summary
+    s = summary(bag)
+    assert s["end_reason"] == "interrupted (SIGINT)" and not s["complete"]
     from mcap.reader import make_reader
     with open(bag, "rb") as f:
         assert make_reader(f).get_summary() is not None        # finished: summary and statistics written
@@ -240,7 +268,7 @@ def test_a_crashed_agent_does_not_stop_the_run(tmp_path):
     listener = StateListener(domain)
     try:
         proc = launch(domain, "--shape", "circle", "-n", "3", "--duration", "120", "--record", str(bag), "--quiet")
-        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 20, timeout=120), "the run never got going"
+        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 20, timeout=120), listener.explain(proc)
     finally:
         listener.close()
     victim = None

@@ -98,19 +98,15 @@ def test_composition_writes_every_node_parameter_once(tmp_path):
 
 
 def test_installed_parameter_files_are_found_by_name_and_name_real_parameters():
-    import yaml
 
     from swarm_bringup.config import ConfigFileError, installed, resolve_params
     assert set(installed()) == {"agent", "sim", "noisy"}
     assert resolve_params("noisy") == resolve_params("noisy.yaml") == installed()["noisy"]
     with pytest.raises(ConfigFileError, match="no such file"):
         resolve_params("noisey")
-    agent = yaml.safe_load(installed()["agent"].read_text())["/**"]["ros__parameters"]
-    assert set(agent) <= set(Params.__dataclass_fields__) | {"status_period", "raw_io", "tick_rate", "method"}
-    sim = yaml.safe_load(installed()["sim"].read_text())
-    sim_params = next(iter(sim.values()))["ros__parameters"]
-    from swarm_sim.node import WORLD_FIELDS
-    assert set(WORLD_FIELDS) & set(sim_params), "sim.yaml names no world parameter"
+    for name in ("agent", "sim", "noisy"):          # each is a valid parameter file of this graph
+        from swarm_bringup.parameters import validate_file
+        validate_file(installed()[name])
 
 
 def test_agent_topics_are_relative_so_remapping_works(ros_context):

@@ -29,15 +29,12 @@ from swarm_sim.placement import PLACEMENTS, PlacementError, initial_poses
 from . import composition, live, provenance
 from .config import ConfigFileError, resolve_params
 from .parameters import ParameterNameError, validate_file
+from .provenance import UsageError
 from .supervisor import Supervisor
 
 MAX_ROBOTS = 200             # hard limit of one run on one machine
 GROUP_ABOVE = 20             # above this many robots, agents share processes unless --agents-per-process says
 DOMAIN_CHECK = 1.5           # [s] of discovery before deciding that a domain is free
-
-
-class UsageError(ValueError):
-    pass
 
 
 def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:

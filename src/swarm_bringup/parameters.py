@@ -102,3 +102,45 @@ def validate_file(path) -> None:
             if not known(name, names):
                 raise ParameterNameError(f"{path}: " + unknown_error(
                     nodes[0] if len(nodes) == 1 else f"{key} (any of {', '.join(nodes)})", name, names))
+
+
+# set by swarm-launch for every run (from its options, the method and the plan): listed, but commented out in the
+# installed files, so that `--params agent|sim` never overrides them
+LAUNCHER_SETS = {
+    "swarm_sim": {"num_robots", "seed", "duration", "mode", "rate_factor", "executor", "startup_timeout",
+                  "initial_poses", "publish_odom", "min_subscribers", "state_subscribers", "wait_for_readers",
+                  "payload_file", "payload_shape"},
+    "agent": {"method", "swarm_size", "lane_radius", "goal", "refine", "loops", "hold_then_refine"},
+}
+
+
+def config_text(node_key: str, table: dict, header: str, managed=()) -> str:
+    """A parameter file listing every parameter of a node with its default and description (how the installed
+    ``config/agent.yaml`` and ``config/sim.yaml`` are written; a test checks they match the code). The ``managed``
+    ones are listed as comments."""
+    import math as _math
+    lines = [f"# {line}" for line in header.splitlines()] + [f"{node_key}:", "  ros__parameters:"]
+    for name, (default, doc) in table.items():
+        if isinstance(default, float) and not _math.isfinite(default):
+            value = ".nan"
+        elif isinstance(default, (list, tuple)):
+            value = "[" + ", ".join(".nan" if isinstance(x, float) and not _math.isfinite(x) else
+                                    (f'"{x}"' if isinstance(x, str) else repr(x)) for x in default) + "]"
+        else:
+            value = yaml.safe_dump(default, default_flow_style=True).strip().removesuffix("...").strip()
+        if name in managed:
+            lines.append(f"    # {name}: {value}    # set by swarm-launch (its options, the method); {doc}")
+        else:
+            lines.append(f"    {name}: {value}    # {doc}")
+    return "\n".join(lines) + "\n"
+
+
+CONFIG_HEADERS = {
+    "agent": ("agent.yaml", "/**/agent", "Every parameter of the agent nodes (swarm_agent), for all robots at once, with its "
+              "default.\nUse: swarm-launch --params agent (this installed file, edited) or --params PATH; see\n"
+              "docs/controller.md for why each value. Written by swarm_bringup.parameters.config_text; tests keep it in "
+              "sync."),
+    "swarm_sim": ("sim.yaml", "swarm_sim", "Every parameter of the simulator node (swarm_sim), with its default; SI units (m, "
+                  "rad, s).\nUse: swarm-launch --params sim, or swarm-sim --ros-args --params-file PATH. Written by\n"
+                  "swarm_bringup.parameters.config_text; tests keep it in sync."),
+}

@@ -15,6 +15,10 @@ SWARM_NODES = {"swarm_sim", "agent", "recorder", "oddrugs_planner", "swarm_launc
 RUN_END_TOPIC = "/swarm/run_end"
 
 
+class UsageError(ValueError):
+    """A bad argument or a refusal: one line, exit 2."""
+
+
 def version() -> str:
     """``git describe`` of the source tree when it is a checkout, else the installed package's version."""
     src = Path(__file__).resolve().parents[2]
@@ -83,7 +87,6 @@ def footbots_that_fit(payload) -> int:
 
 def check_writable(bag: Path) -> None:
     """The bag's folder can be made and written to (a clear error before anything starts, not a traceback)."""
-    from .launch import UsageError
     try:
         bag.parent.mkdir(parents=True, exist_ok=True)
         existed = bag.exists()

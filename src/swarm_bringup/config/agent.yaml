@@ -1,28 +1,79 @@
-# Parameters of every agent node (swarm_agent), for all robots at once ("/**").
-# Use: swarm-launch --params agent (this installed file) or --params PATH. Defaults shown; see docs/controller.md for why.
-/**:
+# Every parameter of the agent nodes (swarm_agent), for all robots at once, with its default.
+# Use: swarm-launch --params agent (this installed file, edited) or --params PATH; see
+# docs/controller.md for why each value. Written by swarm_bringup.parameters.config_text; tests keep it in sync.
+/**/agent:
   ros__parameters:
-    loops: 2                  # N wall-follow excursions before DONE
-    refine: false             # beyond the paper: refine the support centroid after the loops
-    a: 1.0                    # Eq. 1 robot-robot repulsion
-    b: 0.0                    # Eq. 1 payload-beacon repulsion (0 by default: docs/controller.md)
-    disperse_time: 10.0       # t_d [s]
-    wall_follow_time: 3.0     # t_f [s]
-    step_time: 2.0            # [s]
-    outer_speed_cm_s: 3.0     # Eq. 2 v_o (ARGoS cm/s)
-    turning_coefficient: 15.0 # Eq. 2 c_t
-    offset: 0.7               # Eq. 2 o
-    approach_speed: 0.1       # [m/s]
-    disperse_max_speed: 0.1   # [m/s]
-    peer_timeout: 2.0         # [s] a robot not heard for this long is no longer waited for
-    ready_timeout: 30.0       # [s] longest wait in READY
-    status_period: 1.0        # [s] heartbeat period on /swarm/status
-    contact_threshold: 0.5    # proximity reading that counts as touching the payload (2 cm)
-    contact_release: 0.25     # touching ends below this reading (about 4 cm)
-    # refinement (beyond the paper; on for potential-refine and hybrid)
-    refine_max_speed: 0.03    # [m/s]
-    refine_deadband: 0.0015   # [m]
-    explore_error: 0.005      # [m] a stuck swarm above this estimated error explores out of its local minimum
-    explore_after: 5.0        # [s] without 1 mm of progress before exploring
-    explore_time: 12.0        # [s] longest exploration along the payload
-    raw_io: true              # proximity, rab, cmd_vel, rab_data as serialized CDR (swarm_core/cdr.py)
+    # method: potential    # set by swarm-launch (its options, the method); the method this agent runs: potential, potential-refine, oddrugs, hybrid (it sets the defaults of the controller parameters; each one set explicitly overrides it)
+    status_period: 1.0    # sim seconds between heartbeats on /swarm/status
+    tick_rate: 10.0    # ticks per simulated second; must match the simulator's
+    raw_io: true    # sensor and actuator topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion
+    # swarm_size: 0    # set by swarm-launch (its options, the method); robots to wait for in READY (0 = every robot heard)
+    # loops: 2    # set by swarm-launch (its options, the method); N: wall-follow excursions; the (N+1)-th dispersion ends in DONE (or REFINE)
+    # refine: false    # set by swarm-launch (its options, the method); beyond the paper: decentralized refinement of the support centroid after the loops
+    approach_speed: 0.1    # [m/s] approach speed
+    turn_gain: 2.0    # [rad/s per rad] heading controller gain
+    turn_max_rate: 1.5    # [rad/s] top turn rate when turning in place
+    drive_max_rate: 2.0    # [rad/s] top turn rate while driving
+    search_turn: 1.0    # [rad] heading error used to turn in place while no beacon is heard
+    align_tolerance: 0.2    # [rad] ALIGN ends when the beacon is this close to the front
+    contact_threshold: 0.5    # proximity reading that counts as touching (0.5 = 2 cm from the rim)
+    contact_release: 0.25    # touching ends below this reading (about 4 cm): hysteresis, so that a robot rounding a corner does not flicker in and out of the others' estimate
+    robot_ray_margin: 0.15    # [rad] a proximity ray this close to a heard robot's disc sees that robot, not the payload
+    robot_ray_reach: 0.03    # [m] beyond 2R + the proximity range, a heard robot masks no ray
+    avoid_range: 0.25    # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
+    avoid_weight: 2.0    # weight of the push aside at contact (falls off quadratically to avoid_range)
+    avoid_push: 0.5    # share of the push that points away from the robot ahead (the rest goes round it)
+    a: 1.0    # Eq. 1 robot-robot repulsion gain
+    b: 0.0    # Eq. 1 payload-beacon repulsion gain (0 by default: see docs/controller.md)
+    disperse_time: 10.0    # t_d [s] (paper: 10 s)
+    disperse_max_speed: 0.1    # [m/s] speed = max * tanh(|F_t| / force_scale)
+    force_scale: 1.0    # tangential force that gives 76 % of the top speed
+    force_deadband: 0.05    # tangential force below which the robot stays put
+    force_release: 0.5    # a moving robot stops below force_release * force_deadband (hysteresis)
+    outer_speed_cm_s: 3.0    # Eq. 2 v_o [cm/s] (paper: 3 cm/s)
+    inner_base_cm_s: 1.0    # the '+1' of Eq. 2 [cm/s]
+    turning_coefficient: 15.0    # Eq. 2 c_t [cm/s per unit of reading]
+    offset: 0.7    # Eq. 2 o, desired highest reading (0.7 = 1.4 cm from the payload)
+    wall_follow_time: 3.0    # t_f [s]
+    slide_gap: 0.005    # [m] rim-to-payload gap kept while sliding (DISPERSE, STEP, REFINE, READY)
+    slide_gap_gain: 20.0    # [rad/m] heading bend per metre of gap error
+    slide_max_bend: 0.5    # [rad] largest heading bend towards or away from the payload
+    slide_turn_first: 0.7    # [rad] sliding: a larger heading error turns in place first
+    step_time: 2.0    # the 'another step along the repulsion force' [s]
+    blocked_gap: 0.02    # [m] a robot closer than this (rim to rim) right ahead blocks the way
+    blocked_angle: 1.0471975511965976    # [rad] half-width of 'right ahead' for blocked_gap
+    peer_timeout: 2.0    # [s] a robot not heard for this long is no longer waited for
+    ready_timeout: 30.0    # [s] longest wait in READY (a robot that cannot reach the payload must not block)
+    make_room_speed: 0.05    # [m/s] top speed of READY robots making room for peers not yet ready
+    refine_gain: 1.0    # tangential speed per metre of centroid error along the tangent [1/s]
+    refine_max_speed: 0.03    # [m/s] top refinement speed
+    refine_min_speed: 0.004    # [m/s] slowest refinement speed outside the dead band
+    refine_deadband: 0.0015    # [m] centroid error (along the tangent) below which the robot stays put
+    explore_error: 0.005    # [m] estimated error above which a robot with no gradient to follow (a local minimum: the error is normal to its side) explores along the payload
+    explore_after: 5.0    # [s] without the estimated error falling by explore_progress, before exploring
+    explore_progress: 0.001    # [m] fall of the estimated error that counts as progress
+    explore_time: 12.0    # [s] longest exploration along the payload (far enough to round a corner)
+    explore_min_time: 1.0    # [s] shortest exploration before a descent can end it
+    explore_downhill: 2.0    # an exploration ends when going on reduces the error by this many dead bands
+    explore_give_up: 2.0    # an exploration gives up when the error exceeds this factor of its start ...
+    explore_give_up_margin: 0.005    # [m] ... plus this margin
+    # goal: [.nan, .nan]    # set by swarm-launch (its options, the method); (x, y) world-frame slot for GOTO_SLOT; empty = potential methods
+    goal_tolerance: 0.004    # [m] a slot is reached within this distance
+    goal_speed_gain: 0.6    # [1/s] final approach to the slot: speed = gain * distance + goal_min_speed
+    goal_min_speed: 0.004    # [m/s] see goal_speed_gain
+    goal_turn_first: 0.6    # [rad] on the way to a slot, a larger heading error turns in place first
+    # lane_radius: 0.0    # set by swarm-launch (its options, the method); [m] radius round the CoM of the travel lane (0 = slot distance + lane_margin)
+    lane_margin: 0.25    # [m] default lane radius beyond the slot's distance from the CoM
+    lane_join_angle: 0.12    # [rad] farther round the CoM than this from the slot, travel along the lane
+    lane_carrot: 0.35    # [rad] how far ahead round the lane the steering target is
+    lane_band: 0.05    # [m] within this of the lane radius, the robot is on the lane
+    lane_spiral: 0.15    # [m] inside the lane, the target is this much farther out
+    goto_avoid_range: 0.15    # [m] on the way to a slot, a robot ahead closer than this (rim to rim) is avoided
+    goto_avoid_weight: 1.5    # weight of that avoidance at contact
+    goto_avoid_until: 0.05    # [m] no avoidance this close to the slot
+    hold_band: 2.0    # HOLD corrects once the slot is farther than hold_band * goal_tolerance
+    hold_turn_min: 0.01    # [m] HOLD turns in place only when farther than this
+    hold_gain: 0.5    # [1/s] HOLD creep speed per metre of error
+    hold_max_speed: 0.01    # [m/s] HOLD creep speed cap
+    hold_turn_scale: 0.3    # HOLD heading gain as a share of turn_gain
+    # hold_then_refine: false    # set by swarm-launch (its options, the method); hybrid: after every robot holds its slot, refine

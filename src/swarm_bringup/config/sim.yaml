@@ -1,31 +1,46 @@
-# Parameters of the simulator node (swarm_sim). Use: swarm-sim --ros-args --params-file src/swarm_bringup/config/sim.yaml
-# or swarm-launch --params sim. Values shown are the defaults; SI units (m, rad, s).
+# Every parameter of the simulator node (swarm_sim), with its default; SI units (m, rad, s).
+# Use: swarm-launch --params sim, or swarm-sim --ros-args --params-file PATH. Written by
+# swarm_bringup.parameters.config_text; tests keep it in sync.
 swarm_sim:
   ros__parameters:
-    num_robots: 3
-    robot_prefix: fb            # robots fb0, fb1, ...; or set robots: [a, b, c]
-    payload_shape: cross        # circle | square | cross | peanut
-    payload_file: ""            # JSON/YAML outline (vertices [m], optional com); overrides payload_shape
-    placement: cluster          # cluster | ring
-    seed: 0
-    tick_rate: 10.0             # ticks per simulated second [Hz]
-    substeps: 10                # physics steps per tick
-    mode: lockstep              # lockstep | realtime
-    rate_factor: 1.0            # realtime: simulated seconds per wall second
-    duration: 0.0               # simulated seconds; 0 = until stopped
-    agent_timeout: 5.0          # wall seconds an agent may stay silent before it is marked failed
-    startup_timeout: 60.0       # wall seconds for agents to appear
-    startup_grace: 1.0          # wall seconds after every reader is matched, before tick 0
-    executor: events            # events | single
-    raw_io: true                # per-robot topics as serialized CDR (swarm_core/cdr.py): same bytes, no rclpy conversion
-    max_wheel_speed: 0.3        # [m/s]
-    proximity_noise: 0.0        # uniform noise amplitude on proximity readings
-    rab_range: 3.0              # [m]
-    rab_range_noise: 0.0        # std [m]
-    rab_bearing_noise: 0.0      # std [rad]
-    rab_drop: 0.0               # packet-drop probability
-    rab_occlusion: false        # the payload blocks robot-to-robot range-and-bearing
-    payload_mass: 20.0          # [kg]
-    payload_friction_force: 200.0   # ground friction bound [N]
-    payload_friction_torque: 100.0  # [N m]
-    contact_tolerance: 0.02     # rim-to-payload distance that counts as carrying [m]
+    robots: [""]    # robot names; [''] = num_robots names '<robot_prefix><i>'
+    # num_robots: 3    # set by swarm-launch (its options, the method); number of robots when 'robots' is empty
+    robot_prefix: fb    # prefix of the generated robot names
+    # payload_shape: cross    # set by swarm-launch (its options, the method); payload preset: circle | square | cross | peanut
+    # payload_file: ''    # set by swarm-launch (its options, the method); JSON/YAML outline; overrides payload_shape
+    com: [.nan]    # [x, y] CoM in the payload frame; NaN = area centroid / the file's value
+    placement: cluster    # initial placement: cluster | ring
+    # initial_poses: [.nan]    # set by swarm-launch (its options, the method); explicit [x0, y0, yaw0, x1, ...] (overrides placement)
+    # seed: 0    # set by swarm-launch (its options, the method); random seed of placement and sensor noise
+    tick_rate: 10.0    # ticks per simulated second [Hz]
+    # mode: lockstep    # set by swarm-launch (its options, the method); lockstep | realtime
+    # rate_factor: 1.0    # set by swarm-launch (its options, the method); realtime: simulated seconds per wall second
+    # duration: 0.0    # set by swarm-launch (its options, the method); simulated seconds to run; 0 = until stopped
+    agent_timeout: 5.0    # lockstep: wall seconds an agent may stay silent before it is failed
+    # startup_timeout: 60.0    # set by swarm-launch (its options, the method); lockstep: wall seconds to wait for agents to appear and first answer
+    resend_period: 0.5    # lockstep: wall seconds before sensors are resent to silent agents
+    # executor: events    # set by swarm-launch (its options, the method); events (rclpy EventsExecutor, 1.5x faster here) | single
+    raw_io: true    # per-robot topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion; the bytes on the wire are the same either way
+    # min_subscribers: 1    # set by swarm-launch (its options, the method); before tick 0, wait for this many readers of each robot's topics (2 = its agent and a recorder, so that a bag misses nothing)
+    # state_subscribers: 0    # set by swarm-launch (its options, the method); before tick 0, wait for this many readers of /swarm/state and /clock
+    # wait_for_readers: [""]    # set by swarm-launch (its options, the method); before tick 0, wait until these nodes (e.g. recorder) read every sim topic
+    report_file: ''    # write a JSON report of the run's speed here at the end
+    startup_grace: 1.0    # wall seconds between 'all readers matched' and tick 0: a match is reported before the reader side is ready, and early messages get lost
+    substeps: 10    # physics steps per tick
+    payload_mass: 20.0    # payload mass [kg]
+    payload_friction_force: 200.0    # ground friction bound on the payload [N] (> 10 foot-bots x 15 N)
+    payload_friction_torque: 100.0    # ground friction torque bound on the payload [N m]
+    robot_surface_friction: 0.2    # pymunk friction coefficient of robot shapes (pairs multiply)
+    payload_surface_friction: 0.2    # pymunk friction coefficient of the payload's shapes
+    max_force: 15.0    # largest force a foot-bot's drive exerts [N]
+    max_torque: 150.0    # largest torque a foot-bot's drive exerts [N m]
+    max_wheel_speed: 0.3    # wheel speed limit [m/s]
+    contact_tolerance: 0.02    # rim-to-payload distance that still counts as carrying (gripper reach) [m]
+    collision_slop: 0.001    # pymunk collision slop [m] (its default 0.1 is 10 cm in metre units)
+    proximity_noise: 0.0    # amplitude of uniform noise added to proximity readings
+    rab_range: 3.0    # range-and-bearing range [m]
+    rab_range_noise: 0.0    # std of Gaussian range noise [m]
+    rab_bearing_noise: 0.0    # std of Gaussian bearing noise [rad]
+    rab_drop: 0.0    # probability that one range-and-bearing packet is lost
+    rab_occlusion: false    # the payload blocks robot-to-robot range-and-bearing lines of sight
+    # publish_odom: false    # set by swarm-launch (its options, the method); run the positioning sensor /<robot>/odom (the planned methods need it)
