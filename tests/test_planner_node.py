@@ -157,16 +157,22 @@ def test_bad_requests_answered_and_node_keeps_serving(planner, ros_context):
                                      com=Point(x=0.01, y=0.0), grasp="vertices")
         # wait until the planner has received it (service introspection announces every request it receives)
         from service_msgs.msg import ServiceEventInfo
-        received = []
-        events = node.create_subscription(PlanGrasp.Event, "/plan_grasp/_service_event",
-                                 lambda e: received.append(e) if e.info.event_type == ServiceEventInfo.REQUEST_RECEIVED
-                                 and len(e.request) and len(e.request[0].vertices) == 400 else None, 10)
+        received = []                                 # sizes of the requests the planner announced receiving
+        node.create_subscription(PlanGrasp.Event, "/plan_grasp/_service_event",
+                                 lambda e: received.append(len(e.request[0].vertices))
+                                 if e.info.event_type == ServiceEventInfo.REQUEST_RECEIVED and len(e.request) else None,
+                                 100)
+        # the event path works once an event of a probe request has arrived (a sample right after a match can be
+        # lost): probe until then
         deadline = time.monotonic() + 30
-        while events.get_publisher_count() == 0 and time.monotonic() < deadline:
-            ex.spin_once(timeout_sec=0.1)             # the event subscription matches the planner's publisher
-        slow = cli.call_async(slow_req)
         while not received and time.monotonic() < deadline:
+            call(num_robots=1)
             ex.spin_once(timeout_sec=0.1)
+        assert received, "no service event ever arrived"
+        slow = cli.call_async(slow_req)
+        while 400 not in received and time.monotonic() < deadline + 30:
+            ex.spin_once(timeout_sec=0.1)
+        received = [n for n in received if n == 400]
         assert received, "the planner never received the long request"
         quick = call(num_robots=2, algorithm="exact")
         assert quick.success

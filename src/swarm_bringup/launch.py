@@ -37,9 +37,18 @@ GROUP_ABOVE = 20             # above this many robots, agents share processes un
 DOMAIN_CHECK = 1.5           # [s] of discovery before deciding that a domain is free
 
 
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Defaults shown once: not for options without one (None, flags) or whose help already says it."""
+
+    def _get_help_string(self, action):
+        if action.default is None or action.default is False or action.default == argparse.SUPPRESS \
+                or "default" in (action.help or ""):
+            return action.help
+        return super()._get_help_string(action)
+
+
 def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0],
-                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0], formatter_class=HelpFormatter)
     src = ap.add_mutually_exclusive_group()
     src.add_argument("--shape", choices=PRESETS, default="cross", help="payload preset")
     src.add_argument("--payload", metavar="FILE", help="payload outline file (JSON/YAML, metres); overrides --shape")
