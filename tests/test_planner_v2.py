@@ -219,3 +219,17 @@ def test_a_free_robot_stays_with_0_2_and_moves_either_way_evenly():
 
 def test_a_boxed_in_robot_stays():
     assert stay_frequency([5, 4, 6], {4, 5, 6}, draws=2000) == 1.0
+
+
+def test_the_launchers_request_plans_slots_2_mm_off_and_2r_plus_1_cm_apart():
+    """The planned methods' request (one code path with the service): slots a goto controller can hold."""
+    from oddrugs_planner import slots
+    from swarm_core.payload import preset
+    p = preset("square")
+    f = slots.request_fields(p, 10, "oddrugs", 0)
+    kw = {k: f[k] for k in ("seed", "time_limit", "grasp", "robot_radius", "clearance", "min_spacing")}
+    r = plan(f["vertices"], f["com"], 10, f["algorithm"], **kw)
+    assert r.success, r.message
+    check_executable(r, p.vertices, clearance=slots.CLEARANCE)
+    q = np.asarray(r.positions)
+    assert np.hypot(*(q[:, None] - q[None]).transpose(2, 0, 1))[np.triu_indices(10, 1)].min() >= 2 * R + 0.01 - 1e-9

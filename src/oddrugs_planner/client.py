@@ -22,7 +22,7 @@ def plan_slots(node, payload, poses, algorithm: str, seed: int, wait: float):
     req = PlanGrasp.Request(vertices=[Point(x=float(x), y=float(y)) for x, y in f["vertices"]],
                             com=Point(x=float(f["com"][0]), y=float(f["com"][1])), num_robots=f["num_robots"],
                             algorithm=f["algorithm"], seed=f["seed"], time_limit=f["time_limit"], grasp=f["grasp"],
-                            robot_radius=f["robot_radius"], clearance=f["clearance"])
+                            robot_radius=f["robot_radius"], clearance=f["clearance"], min_spacing=f["min_spacing"])
     cli = node.create_client(PlanGrasp, "/plan_grasp")
     executor = SingleThreadedExecutor()
     executor.add_node(node)

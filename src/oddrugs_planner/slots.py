@@ -12,14 +12,19 @@ from swarm_core.payload import Payload
 from . import grasp
 
 TIME_LIMIT = 10.0            # [s] solver time limit of the launcher's request
+# the planned methods' robots drive to their slots with the positioning sensor and then hold contact there: a slot
+# 2 mm off the payload (the rim inside the proximity sensor's full-reading range), slots 2R + 1 cm apart
+CLEARANCE = 0.002
+SLOT_SPACING = 2 * grasp.DEFAULT_RADIUS + 0.01
 
 
 def request_fields(payload: Payload, num_robots: int, algorithm: str, seed: int) -> dict:
-    """The fields of the ``/plan_grasp`` request for a swarm of ``num_robots`` foot-bots round ``payload``
-    (the service's foot-bot defaults: robot radius, 1 cm clearance, 128 candidates)."""
+    """The fields of the ``/plan_grasp`` request for a swarm of ``num_robots`` foot-bots round ``payload``: the
+    service's foot-bot grasp (128 candidates round the grown outline), with the slots ``CLEARANCE`` off the payload
+    and ``SLOT_SPACING`` apart."""
     return dict(vertices=payload.vertices, com=payload.com, num_robots=num_robots, algorithm=algorithm, seed=seed,
-                time_limit=TIME_LIMIT, grasp="footbot", robot_radius=grasp.DEFAULT_RADIUS,
-                clearance=grasp.DEFAULT_CLEARANCE)
+                time_limit=TIME_LIMIT, grasp="footbot", robot_radius=grasp.DEFAULT_RADIUS, clearance=CLEARANCE,
+                min_spacing=SLOT_SPACING)
 
 
 def assign(poses: np.ndarray, slots: np.ndarray) -> np.ndarray:
