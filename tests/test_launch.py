@@ -91,6 +91,17 @@ def launch(domain, *args, **kw):
                             env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
 
 
+def start_run(domain, *args, tick=20):
+    """A launcher started with ``args``, returned once its run is under way (``tick`` seen on /swarm/state)."""
+    listener = StateListener(domain)
+    try:
+        proc = launch(domain, *args)
+        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= tick, timeout=120), listener.explain(proc)
+    finally:
+        listener.close()
+    return proc
+
+
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory, ros_context):
     domain = fresh_domain()
@@ -209,13 +220,8 @@ def test_sigint_mid_run_leaves_a_finalized_bag(tmp_path):
     from rosbags.highlevel import AnyReader
     domain = fresh_domain()
     bag = tmp_path / "interrupted.mcap"
-    listener = StateListener(domain)
-    try:
-        proc = launch(domain, "--shape", "square", "-n", "3", "--duration", "600", "--record", str(bag))
-        # wait until the run is under way (5 simulated seconds), then Ctrl-C
-        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 50, timeout=120), listener.explain(proc)
-    finally:
-        listener.close()
+    # once the run is under way (5 simulated seconds), Ctrl-C
+    proc = start_run(domain, "--shape", "square", "-n", "3", "--duration", "600", "--record", str(bag), tick=50)
     proc.send_signal(signal.SIGINT)
     out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 130, out
@@ -265,12 +271,7 @@ def test_several_agents_in_one_process_with_a_params_file(tmp_path):
 def test_a_crashed_agent_does_not_stop_the_run(tmp_path):
     domain = fresh_domain()
     bag = tmp_path / "crash.mcap"
-    listener = StateListener(domain)
-    try:
-        proc = launch(domain, "--shape", "circle", "-n", "3", "--duration", "120", "--record", str(bag), "--quiet")
-        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 20, timeout=120), listener.explain(proc)
-    finally:
-        listener.close()
+    proc = start_run(domain, "--shape", "circle", "-n", "3", "--duration", "120", "--record", str(bag), "--quiet")
     victim = None
     for p in Path("/proc").iterdir():
         try:

@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from helpers import env_for, fresh_domain
-from test_launch import StateListener, launch, leftovers
+from test_launch import leftovers, start_run
 
 LAUNCH = [sys.executable, "-m", "swarm_bringup.launch"]
 
@@ -30,12 +30,7 @@ def test_kill_9_of_the_launcher_leaves_no_process_and_a_finalized_bag(tmp_path):
     from swarm_bringup.bag import summary
     domain = fresh_domain()
     bag = tmp_path / "killed.mcap"
-    listener = StateListener(domain)
-    try:
-        proc = launch(domain, "--shape", "circle", "-n", "4", "--duration", "600", "--record", str(bag), "--quiet")
-        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 20, timeout=120), listener.explain(proc)
-    finally:
-        listener.close()
+    proc = start_run(domain, "--shape", "circle", "-n", "4", "--duration", "600", "--record", str(bag), "--quiet")
     os.kill(proc.pid, signal.SIGKILL)
     proc.communicate(timeout=30)
     assert wait_until(lambda: leftovers(domain) == [], timeout=5.0), leftovers(domain)
@@ -47,18 +42,13 @@ def test_kill_9_of_the_launcher_leaves_no_process_and_a_finalized_bag(tmp_path):
 @pytest.mark.slow
 def test_a_second_run_on_the_same_domain_is_refused():
     domain = fresh_domain()
-    listener = StateListener(domain)
-    try:
-        first = launch(domain, "--shape", "circle", "-n", "3", "--duration", "600", "--no-record", "--quiet")
-        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 10, timeout=120), listener.explain(first)
-        second = subprocess.run([*LAUNCH, "--domain-id", domain, "-n", "3", "--no-record"], env=env_for(domain),
-                                capture_output=True, text=True, timeout=60)
-    finally:
-        listener.close()
+    first = start_run(domain, "--shape", "circle", "-n", "3", "--duration", "600", "--no-record", "--quiet", tick=10)
+    second = subprocess.run([*LAUNCH, "--domain-id", domain, "-n", "3", "--no-record"], env=env_for(domain),
+                            capture_output=True, text=True, timeout=60)
     first.send_signal(signal.SIGINT)
     first.communicate(timeout=60)
     assert second.returncode == 2, second.stdout + second.stderr
-    assert "already has nodes of a swarm graph" in second.stderr and "Traceback" not in second.stderr
+    assert "another run" in second.stderr and "Traceback" not in second.stderr
     assert first.returncode == 130
     assert wait_until(lambda: leftovers(domain) == [], timeout=5.0)
 

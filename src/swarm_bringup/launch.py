@@ -185,6 +185,9 @@ class Launcher:
         # the simulator before the agents: in LOCALHOST discovery only the first 32 participants on the machine
         # are announced to, and every agent must find the simulator (agents need not find each other); with
         # 50 agent processes started first, the simulator could come 51st and some agents never found it
+        if provenance.foreign_simulator(self.node):       # a second look, discovery having had more time
+            raise UsageError(f"ROS_DOMAIN_ID={self.domain} has another run's simulator (/swarm/state is published); "
+                             "pass another --domain-id")
         self.sim = self.sup.spawn("sim", "swarm_sim.node")
         for p in composition.agent_groups(self.names, k):
             self.sup.spawn(p.name, p.module, p.args + ["--executor", o.executor], p.ros_args, p.essential)

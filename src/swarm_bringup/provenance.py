@@ -45,20 +45,40 @@ def run_metadata(opts, domain: int) -> str:
     return json.dumps(d, default=str)
 
 
-def graph_on_domain(node, seconds: float) -> tuple[list, list]:
-    """The nodes seen on the node's domain within ``seconds`` of discovery, as (swarm graph nodes, others)."""
+def graph_on_domain(node, seconds: float, settle: float = 1.0, longest: float = 6.0) -> tuple[list, list]:
+    """The nodes seen on the node's domain, as (swarm graph nodes, others). Discovery is watched for at least
+    ``seconds``, and on while it still finds something new (``settle`` s without news ends it), ``longest`` s at
+    most: on a busy machine node names arrive well after the participants. A publisher of ``/swarm/state`` counts
+    as a swarm graph even before its node's name is known."""
     from rclpy.executors import SingleThreadedExecutor
     ex = SingleThreadedExecutor(context=node.context)
     ex.add_node(node)
-    end = time.monotonic() + seconds
-    seen = set()
-    while time.monotonic() < end:
+    start = time.monotonic()
+    last_news = start
+    seen: set = set()
+    state_publishers = 0
+    while True:
         ex.spin_once(timeout_sec=0.1)
-        seen |= {(ns.rstrip("/") + "/" + name) for name, ns in node.get_node_names_and_namespaces()}
+        now = time.monotonic()
+        names = {(ns.rstrip("/") + "/" + name) for name, ns in node.get_node_names_and_namespaces()}
+        names.discard("/" + node.get_name())
+        pubs = node.count_publishers("/swarm/state")
+        if names - seen or pubs > state_publishers:
+            last_news = now
+        seen |= names
+        state_publishers = max(state_publishers, pubs)
+        if now - start >= longest or (now - start >= seconds and now - last_news >= settle):
+            break
     ex.remove_node(node)
-    seen.discard("/" + node.get_name())
     swarm = sorted(n for n in seen if n.rsplit("/", 1)[-1] in SWARM_NODES)
+    if state_publishers and not swarm:
+        swarm = ["a publisher of /swarm/state"]
     return swarm, sorted(seen - set(swarm))
+
+
+def foreign_simulator(node) -> bool:
+    """A /swarm/state publisher on the domain before this run started its simulator: another run's."""
+    return node.count_publishers("/swarm/state") > 0
 
 
 def announce_end(node, reason: str, code: int, reader: bool, timeout: float = 3.0) -> None:
