@@ -214,3 +214,22 @@ def test_barrier_startup_timeout_for_agents_never_seen():
     assert b.expire(2.0) == []
     (name, reason), = b.expire(3.5)
     assert "start-up timeout" in reason
+
+
+@pytest.mark.parametrize("shape", ["circle", "square", "cross", "peanut"])
+def test_near_placement_is_the_papers_set_up(shape):
+    """near: every robot a short distance (0.2-0.5 m, rim to payload) outside the payload, all round it, no two
+    overlapping; the same seed gives the same poses."""
+    import shapely
+    p = preset(shape)
+    poses = placement.initial_poses(p, 10, "near", seed=4)
+    rim = shapely.distance(p.polygon, shapely.points(poses[:, :2])) - footbot.RADIUS
+    assert np.all((rim >= 0.2 - 1e-9) & (rim <= 0.5 + 1e-9))
+    d = np.hypot(*(poses[:, None, :2] - poses[None, :, :2]).transpose(2, 0, 1))[np.triu_indices(10, 1)]
+    assert d.min() >= 2 * footbot.RADIUS
+    ang = np.sort(np.arctan2(poses[:, 1] - p.com[1], poses[:, 0] - p.com[0]))
+    assert np.diff(np.r_[ang, ang[0] + 2 * np.pi]).max() < np.pi          # all round it, not one side
+    assert np.array_equal(poses, placement.initial_poses(p, 10, "near", seed=4))
+    assert not np.array_equal(poses, placement.initial_poses(p, 10, "near", seed=5))
+    with pytest.raises(placement.PlacementError, match="0 <= min <= max"):
+        placement.initial_poses(p, 10, "near", seed=4, near_gap=(0.5, 0.2))

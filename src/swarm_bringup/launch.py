@@ -24,7 +24,7 @@ from pathlib import Path
 from oddrugs_planner.client import PlanningError
 from swarm_agent import methods
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset
-from swarm_sim.placement import PLACEMENTS, PlacementError, initial_poses
+from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 
 from . import composition, live, provenance
 from .config import ConfigFileError, resolve_params
@@ -57,7 +57,10 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
     ap.add_argument("--method", choices=methods.NAMES, default="potential",
                     help="; ".join(f"{m.name}: {m.summary}" for m in methods.METHODS.values()))
     ap.add_argument("--placement", choices=PLACEMENTS, default="cluster",
-                    help="start: cluster (side by side beside the payload) or ring (random, round it)")
+                    help="start: cluster (side by side beside the payload), ring (random, 0.3-0.8 m round it) or "
+                         "near (the paper's set-up: random, --near-gap m outside it, all round it)")
+    ap.add_argument("--near-gap", type=float, nargs=2, default=list(NEAR_GAP), metavar=("MIN", "MAX"),
+                    help="near placement: rim-to-payload distance range [m]")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds")
     ap.add_argument("--seed", type=int, default=0, help="random seed (placement, noise, planner)")
     ap.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep",
@@ -156,7 +159,7 @@ class Launcher:
     def run(self) -> int:
         o = self.o
         payload = load_payload_file(o.payload) if o.payload else preset(o.shape)
-        poses = initial_poses(payload, o.robots, o.placement, o.seed)
+        poses = initial_poses(payload, o.robots, o.placement, o.seed, o.near_gap)
         method = methods.get(o.method)
         recording = self.bag is not None
         self.join_domain()

@@ -70,7 +70,10 @@ class SimNode(Node):
         ip = g("initial_poses")
         placement = g("placement") if len(ip) < 3 or any(math.isnan(x) for x in ip) else \
             np.asarray(ip, float).reshape(-1, 3)
-        self.world = World(payload, names, initial_poses(payload, len(names), placement, g("seed")), cfg)
+        gap = g("near_gap")
+        if len(gap) != 2:
+            raise ParameterError(f"parameter 'near_gap' must be [min, max], got {gap}")
+        self.world = World(payload, names, initial_poses(payload, len(names), placement, g("seed"), gap), cfg)
         self.names = names
         self.mode = g("mode")
         if self.mode not in ("lockstep", "realtime"):

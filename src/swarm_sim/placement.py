@@ -1,4 +1,5 @@
-"""Initial robot poses around a payload: ``cluster`` (the hard case), ``ring`` (random), or explicit."""
+"""Initial robot poses around a payload: ``cluster`` (the hard case), ``ring`` (random, 0.3-0.8 m out), ``near``
+(the paper's set-up, its Fig. 2: random, a short distance outside the payload all round it), or explicit."""
 from __future__ import annotations
 
 import math
@@ -10,7 +11,8 @@ from shapely.geometry import Point
 from swarm_core import footbot
 from swarm_core.payload import Payload
 
-PLACEMENTS = ("cluster", "ring")
+PLACEMENTS = ("cluster", "ring", "near")
+NEAR_GAP = (0.2, 0.5)        # [m] rim-to-payload distances of the ``near`` placement (the paper's Fig. 2, judged)
 
 
 class PlacementError(ValueError):
@@ -49,8 +51,8 @@ def ring(payload: Payload, n: int, rng: np.random.Generator, near: float = 0.3, 
             continue
         out.append((x, y, rng.uniform(-math.pi, math.pi)))
     if len(out) < n:
-        raise PlacementError(f"could not place {n} robots in a ring {near}-{far} m around the payload; "
-                         f"use fewer robots or the cluster placement")
+        raise PlacementError(f"could not place {n} robots {near}-{far} m around the payload; "
+                             "use fewer robots, a wider band or the cluster placement")
     return np.array(out)
 
 
@@ -63,13 +65,19 @@ def explicit(poses) -> np.ndarray:
     return p
 
 
-def initial_poses(payload: Payload, n: int, placement, seed: int) -> np.ndarray:
+def initial_poses(payload: Payload, n: int, placement, seed: int, near_gap=NEAR_GAP) -> np.ndarray:
+    """``near_gap``: (min, max) rim-to-payload distance [m] of the ``near`` placement."""
     rng = np.random.default_rng([seed, 7])
     if isinstance(placement, str):
         if placement == "cluster":
             poses = cluster(payload, n, rng)
         elif placement == "ring":
             poses = ring(payload, n, rng)
+        elif placement == "near":
+            lo, hi = (float(x) for x in near_gap)
+            if not 0 <= lo <= hi:
+                raise PlacementError(f"the near placement's gap must be 0 <= min <= max, got {lo}, {hi}")
+            poses = ring(payload, n, rng, near=lo, far=hi)
         else:
             raise PlacementError(f"unknown placement {placement!r}; choose one of {', '.join(PLACEMENTS)} or give poses")
     else:

@@ -9,7 +9,8 @@ swarm_sim:
     # payload_shape: cross    # set by swarm-launch (its options, the method); payload preset: circle | square | cross | peanut
     # payload_file: ''    # set by swarm-launch (its options, the method); JSON/YAML outline; overrides payload_shape
     com: [.nan]    # [x, y] CoM in the payload frame; NaN = area centroid / the file's value
-    placement: cluster    # initial placement: cluster | ring
+    placement: cluster    # initial placement: cluster | ring | near (the paper's set-up)
+    near_gap: [0.2, 0.5]    # [min, max] rim-to-payload distance [m] of the near placement
     # initial_poses: [.nan]    # set by swarm-launch (its options, the method); explicit [x0, y0, yaw0, x1, ...] (overrides placement)
     # seed: 0    # set by swarm-launch (its options, the method); random seed of placement and sensor noise
     tick_rate: 10.0    # ticks per simulated second [Hz]
