@@ -131,10 +131,10 @@ def test_a_node_started_alone_rejects_an_unknown_parameter():
     (["-n", "3", "--params", "noisey"], "no such file"),
 ])
 def test_bad_launcher_arguments_are_one_line_and_quick(tmp_path, args, reason):
-    from swarm_bringup.provenance import footbots_that_fit
+    from oddrugs_planner.grasp import fit_count
     from swarm_core.payload import preset
     if "fit round the payload 'cross'" in reason:
-        reason = f"only {footbots_that_fit(preset('cross'))} {reason}"   # the planner's own count
+        reason = f"only {fit_count(preset('cross').vertices)} {reason}"   # the planner's own count
     small = tmp_path / "small.yaml"
     small.write_text("vertices: [[0, 0], [0.2, 0], [0.2, 0.2], [0, 0.2]]\n")
     args = [str(small) if a == "SMALL" else a for a in args]

@@ -78,3 +78,10 @@ def perimeter_bound(centres: np.ndarray, spacing: float) -> int:
         return len(centres)
     length = float(np.hypot(*(np.roll(centres, -1, axis=0) - centres).T).sum())
     return max(1, math.floor(length / spacing + 1e-9))
+
+
+def fit_count(outline, radius: float = DEFAULT_RADIUS, clearance: float = DEFAULT_CLEARANCE) -> int:
+    """How many robots fit round ``outline`` touching it, 2 radius + clearance apart (placed along the dense
+    candidates, as the planner places a tight swarm)."""
+    centres, _ = candidates(outline, radius, clearance, count=DENSE_CANDIDATES)
+    return len(greedy_fit(centres, spacing_for(radius, clearance)))

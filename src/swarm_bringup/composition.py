@@ -5,7 +5,6 @@ Every node's parameters are written once, as one ROS parameter YAML file that ev
 """
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -80,6 +79,3 @@ def write_parameters(params: dict, path: Path) -> Path:
     path.write_text(yaml.safe_dump({node: {"ros__parameters": p} for node, p in params.items()}, sort_keys=False))
     return path
 
-
-def run_metadata(opts) -> str:
-    return json.dumps(dict(vars(opts)), default=str)

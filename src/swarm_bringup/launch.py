@@ -21,12 +21,13 @@ import sys
 import time
 from pathlib import Path
 
+from oddrugs_planner import grasp
 from oddrugs_planner.client import PlanningError
 from swarm_agent import methods
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 
-from . import composition, live, provenance
+from . import composition, graph, live, provenance
 from .config import ConfigFileError, resolve_params
 from .parameters import ParameterNameError, validate_file
 from .provenance import UsageError
@@ -118,7 +119,7 @@ class Launcher:
         self.o = opts
         self.stop_signal = None
         self.end_reason = ""
-        self.run_dir, self.bag, self.logs = run_paths(opts)
+        _, self.bag, self.logs = run_paths(opts)
         self.names = [f"fb{i}" for i in range(opts.robots)]
         self.params_file = self.logs / "params.yaml"
         self.live = None
@@ -142,7 +143,7 @@ class Launcher:
             # the launcher handles SIGINT/SIGTERM itself (stop the children in order, finalize the bag)
             rclpy.init(domain_id=dom, signal_handler_options=SignalHandlerOptions.NO)
             node = rclpy.create_node("swarm_launch")
-            swarm, others = provenance.graph_on_domain(node, DOMAIN_CHECK)
+            swarm, others = graph.graph_on_domain(node, DOMAIN_CHECK)
             if not swarm:
                 self.node, self.domain = node, dom
                 if others:
@@ -188,7 +189,7 @@ class Launcher:
         # the simulator before the agents: in LOCALHOST discovery only the first 32 participants on the machine
         # are announced to, and every agent must find the simulator (agents need not find each other); with
         # 50 agent processes started first, the simulator could come 51st and some agents never found it
-        if provenance.foreign_simulator(self.node):       # a second look, discovery having had more time
+        if graph.foreign_simulator(self.node):       # a second look, discovery having had more time
             raise UsageError(f"ROS_DOMAIN_ID={self.domain} has another run's simulator (/swarm/state is published); "
                              "pass another --domain-id")
         self.sim = self.sup.spawn("sim", "swarm_sim.node")
@@ -203,7 +204,7 @@ class Launcher:
             return code
         if self.node is not None:
             reason = self.end_reason or ("completed" if code in (0, 1) else f"launcher error (exit {code})")
-            provenance.announce_end(self.node, reason, code, reader=self.bag is not None and
+            graph.announce_end(self.node, reason, code, reader=self.bag is not None and
                                     any(c.name == "recorder" and c.proc.poll() is None for c in self.sup.children))
         # agents and planner first, the recorder last so it sees the end of the run
         self.sup.stop([c.name for c in self.sup.children if c.name != "recorder"])
@@ -240,12 +241,12 @@ def validate(opts):
         opts.params = str(resolve_params(opts.params))
         validate_file(opts.params)
     payload = load_payload_file(opts.payload) if opts.payload else preset(opts.shape)
-    fit = provenance.footbots_that_fit(payload)
+    fit = grasp.fit_count(payload.vertices)
     if opts.robots > fit:
         raise UsageError(f"--robots {opts.robots}: only {fit} foot-bots fit round the payload "
                          f"'{payload.name}' (1 cm apart, touching it)")
     if opts.record and not opts.no_record:
-        provenance.check_writable(Path(opts.record))
+        provenance.check_writable(opts.record, "--record")
 
 
 def main(argv=None, prog: str = "swarm-launch") -> int:

@@ -23,7 +23,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
-from swarm_ros_util import PARAMETERS_TOPIC, ParameterError, declare_table, fail, parameter_help
+from swarm_ros_util import PARAMETERS_TOPIC, RUN_END_TOPIC, ParameterError, declare_table, fail, parameter_help
 
 from .msgdefs import SchemaError, message_definition
 from .parameters import RECORDER
@@ -61,7 +61,6 @@ def qos_yaml(profiles) -> str:
 
 
 STATE_TOPIC = "/swarm/state"
-RUN_END_TOPIC = "/swarm/run_end"       # the launcher's end of the run (std_msgs/String JSON, latched)
 SIM_GONE_GRACE = 2.0                   # [s] after the simulator left: wait this long for the run's end, then finish
 
 

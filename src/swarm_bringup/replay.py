@@ -13,6 +13,7 @@ import sys
 import time
 
 from .bag import BagError, format_summary, iter_messages, load_run, summary
+from .provenance import UsageError, check_writable
 
 
 def build_parser():
@@ -29,23 +30,6 @@ def build_parser():
     return ap
 
 
-class UsageError(ValueError):
-    pass
-
-
-def _writable(path: str, what: str):
-    from pathlib import Path
-    p = Path(path)
-    try:
-        existed = p.exists()
-        with open(p, "ab"):
-            pass
-        if not existed:
-            p.unlink()
-    except OSError as exc:
-        raise UsageError(f"{what} {path}: cannot write there ({exc.strerror})") from None
-
-
 def validate(opts):
     if opts.json and not opts.summary:
         raise UsageError("--json goes with --summary (replaying a bag prints no JSON)")
@@ -54,11 +38,11 @@ def validate(opts):
     if opts.plot:
         if not opts.plot.lower().endswith((".png", ".pdf", ".svg")):
             raise UsageError(f"--plot {opts.plot}: give a .png, .pdf or .svg file")
-        _writable(opts.plot, "--plot")
+        check_writable(opts.plot, "--plot")
     if opts.animate:
         from .figures import animation_writer
         animation_writer(opts.animate)          # a clear error for an unknown format or a missing encoder
-        _writable(opts.animate, "--animate")
+        check_writable(opts.animate, "--animate")
 
 
 def _qos(meta: str):
@@ -90,9 +74,6 @@ def play(path, rate: float, topics, loop: bool, delay: float) -> int:
     import rclpy
 
     from .recorder import import_type
-    if rate <= 0:
-        print("error: --rate must be positive", file=sys.stderr)
-        return 2
     chans = _channels(path)
     stop = {"flag": False}
     rclpy.init()

@@ -176,6 +176,7 @@ def declare_table(node, table: dict, node_label: str | None = None) -> dict:
 
 
 PARAMETERS_TOPIC = "/swarm/parameters"
+RUN_END_TOPIC = "/swarm/run_end"     # the launcher's end of a run (std_msgs/String JSON, latched)
 
 
 def parameter_help(table: dict) -> str:
