@@ -84,14 +84,9 @@ class _Sums:
         self.p = prob.vertices
         self.n = prob.n
         self.target = prob.n * prob.com
-        self.dist = None
         self.s = prob.min_spacing
-        self.conflict = None                      # k x k: the two candidates are closer than the spacing
-        if prob.min_spacing > 0:
-            d = self.p[:, None, :] - self.p[None, :, :]
-            self.dist = np.hypot(d[..., 0], d[..., 1])
-            self.conflict = self.dist < self.s - 1e-12
-            np.fill_diagonal(self.conflict, False)
+        self.dist = prob.distances                # None without a minimum spacing
+        self.conflict = prob.conflicts
 
     def cost(self, sets: np.ndarray) -> np.ndarray:
         sums = self.p[sets].sum(axis=1)
@@ -103,7 +98,7 @@ def _local_search(prob: Problem, rng, deadline: float, soft_deadline: float, sum
     """Best-improvement single swaps from random feasible starts: at least ``min_restarts`` restarts (unless the
     hard ``deadline`` comes first), more until ``soft_deadline``. Returns (best set, restarts, evaluations)."""
     best, best_key, evals, r = None, None, 0, 0
-    conflict = _conflicts(prob, sums)
+    conflict = prob.conflicts
     while True:
         now = time.perf_counter()
         if best is not None and (now > deadline or (r >= min_restarts and now > soft_deadline)):
@@ -130,17 +125,6 @@ def _local_search(prob: Problem, rng, deadline: float, soft_deadline: float, sum
         if best_key[0] <= ZERO and r >= 2:
             break
     return best, r, evals
-
-
-def _conflicts(prob: Problem, sums: _Sums | None):
-    if sums is not None:
-        return sums.conflict
-    if prob.min_spacing <= 0:
-        return None
-    d = np.hypot(*(prob.vertices[:, None, :] - prob.vertices[None, :, :]).transpose(2, 0, 1))
-    c = d < prob.min_spacing - 1e-12
-    np.fill_diagonal(c, False)
-    return c
 
 
 def _random_feasible(prob, rng, conflict):

@@ -50,14 +50,18 @@ def candidates(outline, radius: float = DEFAULT_RADIUS, clearance: float = DEFAU
     return centres, contacts
 
 
+def pairwise_distances(points: np.ndarray) -> np.ndarray:
+    """k x k distances between the rows of ``points`` (k x 2)."""
+    return np.hypot(*(points[:, None, :] - points[None, :, :]).transpose(2, 0, 1))
+
+
 def greedy_fit(centres: np.ndarray, spacing: float, starts: int = 16) -> list:
     """A large set of candidates pairwise at least ``spacing`` apart, placed greedily along the ring from several
     starting points (the best kept): how many robots fit, and a feasible placement for any n up to that."""
     k = len(centres)
     if k == 0:
         return []
-    d = np.hypot(*(centres[:, None, :] - centres[None, :, :]).transpose(2, 0, 1))
-    ok = d >= spacing - 1e-12
+    ok = pairwise_distances(centres) >= spacing - 1e-12
     best: list = []
     for s in np.unique(np.linspace(0, k, min(starts, k), endpoint=False).astype(int)):
         chosen: list = []

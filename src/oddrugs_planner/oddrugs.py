@@ -21,6 +21,7 @@ import numpy as np
 
 from swarm_core import support
 
+from .grasp import greedy_fit
 from .problem import Infeasible, Options, Problem
 
 
@@ -68,7 +69,6 @@ def start_indices(prob: Problem) -> list:
         if prob.spacing_ok(out + [i]):
             out.append(i)
     if len(out) < prob.n and prob.min_spacing > 0:
-        from .grasp import greedy_fit
         out = greedy_fit(prob.vertices, prob.min_spacing)[:prob.n]
     if len(out) < prob.n:
         raise Infeasible(f"cannot place {prob.n} robots {prob.min_spacing} m apart on consecutive vertices")
@@ -80,11 +80,7 @@ def oddrugs(prob: Problem, opts: Options, redraws: int = 100, deadline: float | 
     k = len(prob.vertices)
     rng = np.random.default_rng(opts.seed)
     pos = list(opts.initial_indices) if opts.initial_indices else start_indices(prob)
-    near = None
-    if prob.min_spacing > 0:
-        v = prob.vertices
-        d = np.hypot(*(v[:, None, :] - v[None, :, :]).transpose(2, 0, 1))
-        near = [list(np.flatnonzero((row < prob.min_spacing - 1e-12) & (np.arange(k) != i))) for i, row in enumerate(d)]
+    near = None if prob.conflicts is None else [list(np.flatnonzero(row)) for row in prob.conflicts]
     visited = {frozenset(pos)}
     cost = prob.cost(pos)
     best, best_key = list(pos), prob.key(pos)

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -61,12 +62,26 @@ class Problem:
         pts = self.vertices[list(idx)]
         return (round(self.cost(idx), 12), -round(support.stability_margin(pts, self.com), 12))
 
+    @cached_property
+    def distances(self) -> np.ndarray | None:
+        """k x k distances between the candidates, when a minimum spacing applies (else None)."""
+        return grasping.pairwise_distances(self.vertices) if self.min_spacing > 0 else None
+
+    @cached_property
+    def conflicts(self) -> np.ndarray | None:
+        """k x k: two distinct candidates closer than the minimum spacing (None without one). Every planner's
+        spacing test is this one matrix."""
+        if self.distances is None:
+            return None
+        c = self.distances < self.min_spacing - 1e-12
+        np.fill_diagonal(c, False)
+        return c
+
     def spacing_ok(self, idx) -> bool:
         if self.min_spacing <= 0 or len(idx) < 2:
             return True
-        p = self.vertices[list(idx)]
-        d = np.hypot(*(p[:, None, :] - p[None, :, :]).transpose(2, 0, 1))
-        return bool(d[np.triu_indices(len(p), 1)].min() >= self.min_spacing - 1e-12)
+        idx = list(idx)
+        return not bool(self.conflicts[np.ix_(idx, idx)].any())
 
 
 @dataclass
