@@ -2,6 +2,7 @@
 import itertools
 import os
 import subprocess
+import time
 
 _next = itertools.count(1)
 
@@ -31,3 +32,14 @@ def stop(proc: subprocess.Popen, timeout=10.0) -> str:
     return proc.stdout.read() if proc.stdout else ""
 
 
+
+
+def wait_until(condition, timeout: float, step: float = 0.05) -> bool:
+    """Wait (at most ``timeout`` s) until ``condition()`` holds, for conditions no event announces (the process
+    table, a publisher's match count): the tests' one polling loop."""
+    end = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() >= end:
+            return False
+        time.sleep(step)
+    return True

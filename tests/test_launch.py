@@ -43,6 +43,7 @@ class StateListener:
         self.ctx.init(domain_id=int(domain))
         self.node = rclpy.create_node("test_listener", context=self.ctx)
         self.msgs, self.wall = [], []
+        self.arrived = threading.Condition()
         self.node.create_subscription(SwarmState, "/swarm/state", self._on, RELIABLE)
         self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
         self.ex.add_node(self.node)
@@ -51,21 +52,19 @@ class StateListener:
         self.th.start()
 
     def _on(self, m):
-        self.msgs.append(m)
-        self.wall.append(time.monotonic())
+        with self.arrived:
+            self.msgs.append(m)
+            self.wall.append(time.monotonic())
+            self.arrived.notify_all()
 
     def _spin(self):
         while self.alive and self.ctx.ok():
             self.ex.spin_once(timeout_sec=0.05)
 
     def wait_for(self, condition, timeout: float) -> bool:
-        """Wait (at most ``timeout`` s) until ``condition(messages)`` holds."""
-        end = time.monotonic() + timeout
-        while time.monotonic() < end:
-            if condition(self.msgs):
-                return True
-            time.sleep(0.05)
-        return condition(self.msgs)
+        """Wait (at most ``timeout`` s) until ``condition(messages)`` holds; woken by each message."""
+        with self.arrived:
+            return self.arrived.wait_for(lambda: condition(self.msgs), timeout=timeout)
 
     def explain(self, proc) -> str:
         """Why a run did not get going: what the launcher printed (it is stopped first)."""

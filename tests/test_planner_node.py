@@ -82,15 +82,13 @@ def test_cli_sigint_is_one_line_and_130(planner):
     proc = subprocess.Popen([sys.executable, "-m", "oddrugs_planner.cli", "--reference", "circle", "-n", "20",
                              "--algorithm", "oddrugs", "--steps", "1000000", "--time-limit", "60", "--wait", "30"],
                             env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
     # wait until the request is on its way: the client's node is in the graph
     import rclpy
     ctx = rclpy.Context()
     ctx.init(domain_id=int(domain))
     node = rclpy.create_node("sigint_watcher", context=ctx)
     try:
-        while time.monotonic() < deadline and "swarm_plan_client" not in node.get_node_names():
-            time.sleep(0.1)
+        assert node.wait_for_node("/swarm_plan_client", timeout=60), "swarm-plan never joined the graph"
     finally:
         node.destroy_node()
         ctx.try_shutdown()

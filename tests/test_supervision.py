@@ -10,19 +10,10 @@ import time
 import pytest
 import yaml
 
-from helpers import env_for, fresh_domain
+from helpers import env_for, fresh_domain, wait_until
 from test_launch import leftovers, start_run
 
 LAUNCH = [sys.executable, "-m", "swarm_bringup.launch"]
-
-
-def wait_until(condition, timeout: float, step: float = 0.1) -> bool:
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if condition():
-            return True
-        time.sleep(step)
-    return condition()
 
 
 @pytest.mark.slow
@@ -57,6 +48,7 @@ def test_a_second_run_on_the_same_domain_is_refused():
 def test_the_recorder_records_only_its_own_run(tmp_path, ros_context):
     """A second tick 0 (another run on the domain) ends the recording: the bag keeps only the first run."""
     import rclpy
+    from rclpy.duration import Duration
     from swarm_msgs.msg import SwarmState
 
     from swarm_bringup.bag import summary
@@ -75,7 +67,8 @@ def test_the_recorder_records_only_its_own_run(tmp_path, ros_context):
             m = SwarmState(tick=tick, robots=["fb0"], contact=[True], failed=[False], load_shares=[1.0])
             m.header.stamp.sec, m.header.stamp.nanosec = divmod(tick * 100_000_000, 1_000_000_000)
             pub.publish(m)
-            time.sleep(0.05)      # paced like a simulator's ticks (not a wait for a condition: the test's input)
+            # one tick at a time, as a simulator sends them: the recorder has this one before the next goes
+            assert pub.wait_for_all_acked(Duration(seconds=10)), f"tick {tick} was not acknowledged"
         out, _ = rec.communicate(timeout=30)              # it stops by itself
     finally:
         node.destroy_node()
