@@ -19,7 +19,6 @@ class Live:
     viable: bool = False
     failed: list = field(default_factory=list)
     status: dict = field(default_factory=dict)
-    ticks: int = 0
     last_state: object = None
     end_reason: str = ""
     printed_at: float = -math.inf  # sim time of the last non-TTY progress line
@@ -40,7 +39,7 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
         live.t = from_time_msg(m.header.stamp)
         if live.t0 is None:
             live.t0, live.wall0 = live.t, time.monotonic()
-        live.com_error, live.viable, live.ticks = m.com_error, m.viable, m.tick
+        live.com_error, live.viable = m.com_error, m.viable
         live.failed = [r for r, f in zip(m.robots, m.failed) if f]
 
     node.create_subscription(SwarmState, "/swarm/state", on_state, RELIABLE)
@@ -99,7 +98,7 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
             break
         if tty and now - last_print > 0.25:
             last_print = now
-            print(progress_line(live, opts, now), end="", flush=True)
+            print("\r" + progress_line(live, opts, now), end="", flush=True)
         elif not tty and not opts.quiet and live.t0 is not None and \
                 live.t >= live.printed_at + opts.progress_every - 1e-9:
             live.printed_at = live.t
@@ -114,9 +113,8 @@ def progress_line(live: Live, opts, now: float) -> str:
     rtf = (live.t - (live.t0 or 0)) / max(1e-9, now - live.wall0) if live.t0 is not None else 0.0
     ready = sum(1 for s in live.status.values() if s.ready)
     err = "   -   " if not math.isfinite(live.com_error) else f"{live.com_error * 100:6.2f} cm"
-    line = (f"t {live.t:6.1f}/{opts.duration:g} s  x{rtf:5.1f}  CoM error {err}  "
+    return (f"t {live.t:6.1f}/{opts.duration:g} s  x{rtf:5.1f}  CoM error {err}  "
             f"viable {'yes' if live.viable else 'no '}  ready {ready}/{opts.robots}  failed {len(live.failed)}")
-    return ("\r" + line) if sys.stdout.isatty() and not opts.quiet else line
 
 
 def report(code: int, live: Live | None, bag, opts) -> int:
