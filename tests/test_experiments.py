@@ -1,26 +1,44 @@
-"""swarm_bringup.experiments: the acceptance table from run rows (no runs needed)."""
+"""swarm_bringup.experiments: the variants of the sweep and the acceptance table from run rows (no runs needed)."""
 from swarm_bringup import experiments
 
 
-def _row(method, shape, n, seed, err, viable_after):
-    return {"method": method, "shape": shape, "robots": n, "seed": seed, "final_com_error_m": err,
-            "viable_after_dispersion_s": viable_after}
+def _row(method, shape, n, seed, err, viable_after, dispersion="slide", placement="cluster", tv=5.0, e30=0.01):
+    return {"method": method, "dispersion": dispersion, "placement": placement, "shape": shape, "robots": n,
+            "seed": seed, "final_com_error_m": err, "viable_after_dispersion_s": viable_after, "time_to_viable_s": tv,
+            "com_error_30s_m": e30}
+
+
+def test_potential_runs_both_dispersions_from_both_placements_by_default():
+    v = experiments.variants(["potential", "potential-refine", "oddrugs"])
+    assert [x for x in v if x[0] == "potential"] == [("potential", d, p) for d in ("slide", "step")
+                                                     for p in ("cluster", "near")]
+    assert [x for x in v if x[0] != "potential"] == [
+        ("potential-refine", "slide", "cluster"), ("oddrugs", experiments.NO_DISPERSION, "cluster")]
+    assert experiments.variants(["potential"], ["step"], ["near"]) == [("potential", "step", "near")]
+    names = {experiments.run_name(experiments.Case(*x, "cross", 5, 0)) for x in v}
+    assert len(names) == len(v)                                       # one bag name per variant
+    assert "potential-step-near-cross-n5-s0" in names and "oddrugs-cross-n5-s0" in names
 
 
 def test_acceptance_marks_each_criterion_and_gives_eq1s_bound(tmp_path, monkeypatch):
     monkeypatch.setattr(experiments, "EQ_STARTS", 4)
-    rows = [_row("potential", "square", 3, s, 0.17 + 0.001 * s, 8.0) for s in range(2)]
+    rows = [_row("potential", "square", 3, s, 0.17 + 0.001 * s, 8.0, e30=0.2) for s in range(2)]
+    rows += [_row("potential", "square", 3, s, 0.02, 3.0, dispersion="step", placement="near", tv=4.0 + s,
+                  e30=0.025) for s in range(2)]
     rows += [_row("potential-refine", "square", 3, s, 0.002, 8.0) for s in range(2)]
-    rows += [_row("potential", "circle", 3, 0, 0.004, None)]         # never viable
+    rows += [_row("potential", "circle", 3, 0, 0.004, None, tv=None, e30=None)]         # never viable
     out = tmp_path / "acceptance.md"
     experiments.write_acceptance(rows, out, seeds=2)
     text = out.read_text()
-    lines = {ln.split("|")[1].strip() + ln.split("|")[2].strip(): ln for ln in text.splitlines()
-             if ln.startswith("| square") or ln.startswith("| circle")}
-    sq = [c.strip() for c in lines["square3"].split("|")[1:-1]]
-    assert sq[2:5] == ["8 ✓", "17.1 ✗", "0.2 ✓"]                   # worst seed of each
-    assert float(sq[5]) > 10                                         # Eq. 1 cannot settle near the CoM here
-    ci = [c.strip() for c in lines["circle3"].split("|")[1:-1]]
-    assert ci[2:5] == ["never ✗", "0.4 ✓", "-"]
-    assert float(ci[5]) < 3
-    assert "3 of 5 criteria met." in text
+    cells = {tuple(c.strip() for c in ln.split("|")[1:5]): [c.strip() for c in ln.split("|")[5:-1]]
+             for ln in text.splitlines() if ln.startswith(("| square", "| circle"))}
+    slide = cells[("square", "3", "slide", "cluster")]
+    assert slide[:5] == ["5 ✓", "20 ✗", "✗", "8 ✓", "17.1 ✗"]           # worst seed of each
+    assert float(slide[5]) > 10                                       # Eq. 1's slide cannot settle near the CoM here
+    step = cells[("square", "3", "step", "near")]
+    assert step[:5] == ["5 ✓", "2.5 ✓", "✓", "3 ✓", "2 ✓"]
+    circle = cells[("circle", "3", "slide", "cluster")]
+    assert circle[:5] == ["never ✗", "no support ✗", "✗", "never ✗", "0.4 ✓"]
+    assert "| step | near | 1 of 1 |" in text and "| slide | cluster | 0 of 2 |" in text
+    assert "| square | 3 | 0.2 ✓ |" in text                           # potential-refine's 5 mm
+    assert "This project's criteria: 5 of 7 met." in text

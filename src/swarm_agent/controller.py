@@ -77,7 +77,11 @@ class Params:
     avoid_push: float = P(0.5, "share of the push that points away from the robot ahead (the rest goes round it)")
     # Eq. 1 (repulsion), in m^2-scaled units
     a: float = P(1.0, "Eq. 1 robot-robot repulsion gain")
-    b: float = P(0.0, "Eq. 1 payload-beacon repulsion gain (0 by default: see docs/controller.md)")
+    b: float = P(0.0, "Eq. 1 payload-beacon repulsion gain; its default is the dispersion's (DISPERSIONS; "
+                      "docs/controller.md)")
+    dispersion: str = P("slide", "how a robot moves under Eq. 1: 'step' (the paper's reading: face F, take a bounded "
+                                 "step, come back to the payload) or 'slide' (F projected on the payload's tangent, "
+                                 "sliding in contact)")
     disperse_time: float = P(10.0, "t_d [s] (paper: 10 s)")
     disperse_max_speed: float = P(0.10, "[m/s] speed = max * tanh(|F_t| / force_scale)")
     force_scale: float = P(1.0, "tangential force that gives 76 % of the top speed")
@@ -93,7 +97,17 @@ class Params:
     slide_gap_gain: float = P(20.0, "[rad/m] heading bend per metre of gap error")
     slide_max_bend: float = P(0.5, "[rad] largest heading bend towards or away from the payload")
     slide_turn_first: float = P(0.7, "[rad] sliding: a larger heading error turns in place first")
-    step_time: float = P(2.0, "the 'another step along the repulsion force' [s]")
+    step_time: float = P(2.0, "slide: the 'another step along the repulsion force' [s]")
+    # the step dispersion (dispersion = 'step')
+    step_length: float = P(0.05, "step: the longest step [m] (the cap of step_gain * |F|)")
+    step_gain: float = P(0.005, "step: step length per unit of |F| [m]")
+    step_speed: float = P(0.10, "step: driving speed of a step [m/s]")
+    face_tolerance: float = P(0.15, "step: a step starts once F is this close to the front [rad]")
+    step_timeout: float = P(5.0, "step: the longest STEP state (turn, then the one step) [s]")
+    step_return: float = P(0.5, "step: after a step, a robot whose highest proximity reading is below this goes back "
+                                "to the payload before the next one (0.5 = contact_threshold: after every step; "
+                                "0: only once it no longer sees the payload)")
+    step_turn_rate: float = P(3.0, "step: top turn rate when facing F [rad/s]")
     blocked_gap: float = P(0.02, "[m] a robot closer than this (rim to rim) right ahead blocks the way")
     blocked_angle: float = P(math.pi / 3, "[rad] half-width of 'right ahead' for blocked_gap")
     # READY
@@ -142,11 +156,21 @@ class Params:
         unknown = set(d) - names
         if unknown:
             raise ValueError(f"unknown controller parameter(s): {', '.join(sorted(unknown))}")
-        return cls(**d)
+        out = cls(**d)
+        if out.dispersion not in DISPERSIONS:
+            raise ValueError(f"unknown dispersion {out.dispersion!r}; choose one of {', '.join(DISPERSIONS)}")
+        return out
 
     @classmethod
     def descriptions(cls) -> dict:
         return {f.name: f.metadata.get("description", "") for f in fields(cls)}
+
+
+# dispersion -> the Params it changes from their defaults (applied under a method's own and any explicit setting)
+DISPERSIONS: dict[str, dict] = {
+    "slide": {},
+    "step": {"b": 0.3},      # measured: the best b > 0 over the 12 cases (docs/controller.md)
+}
 
 
 @dataclass
@@ -212,6 +236,11 @@ class Controller:
         State.HOLD: "_on_hold",
         State.FAILED: "_on_stopped",
     }
+    # dispersion 'step' (the paper's reading) replaces these entries
+    STEP_HANDLERS = {
+        State.DISPERSE: "_on_step_disperse",
+        State.STEP: "_on_step",
+    }
 
     def __init__(self, name: str, params: Params | None = None):
         self.name = name
@@ -229,8 +258,11 @@ class Controller:
         self._explore_since = None  # REFINE: sim time the current exploration began
         self._explore_dir = 1       # REFINE: direction of the next exploration (+1 ccw, -1 cw)
         self._explore_from = 0.0    # REFINE: estimated error when the current exploration began
+        self._phase = "face"       # step dispersion: "face" F, "go" (the step), "back" to the payload
+        self._go_until = 0.0       # step dispersion: sim time the current step ends
         self.transitions: list[tuple[float, str]] = []
-        self._handlers = {State(s): getattr(self, h) for s, h in self.HANDLERS.items()}
+        table = {**self.HANDLERS, **(self.STEP_HANDLERS if self.p.dispersion == "step" else {})}
+        self._handlers = {State(s): getattr(self, h) for s, h in table.items()}
 
     # ---- perception -------------------------------------------------------------------------------------------
     def _payload_rays(self, proximity, rab) -> list[tuple[float, float]]:
@@ -275,6 +307,7 @@ class Controller:
             self.transitions.append((t, State(state).name))
         self.state = State(state)
         self.since = t
+        self._phase = "face"
         if state == State.READY:
             self.ready = True
             self.ready_since = t
@@ -355,11 +388,74 @@ class Controller:
         return 0.0, 0.0
 
     def _end_loop(self, t):
-        """After STEP: the next cycle starts with APPROACH (usually in contact already, so READY at once)."""
+        """After STEP: the next cycle starts with APPROACH (slide: usually in contact already, so READY at once) or,
+        for the step dispersion, as the paper says, "with the alignment and approach states"."""
         self.cycle += 1
         self.ready = False
-        self._enter(State.APPROACH, t)
+        self._enter(State.ALIGN if self.p.dispersion == "step" else State.APPROACH, t)
         return 0.0, 0.0
+
+    def _on_step_disperse(self, v: Percept):
+        """DISPERSE, the paper's reading: for t_d, face F_i, take a bounded step, come back to the payload, repeat;
+        then (back in contact) WALL_FOLLOW, or the end after the last loop."""
+        p = self.p
+        if v.elapsed >= p.disperse_time:
+            if v.p_max < p.contact_threshold:      # t_d is over: back to the payload first, then the next state
+                self._phase = "back"
+                return self._approach(v.beacon, v.robots)
+            if self.cycle >= p.loops:
+                self._enter(State.REFINE if p.refine else State.DONE, v.t)
+                return 0.0, 0.0
+            self._enter(State.WALL_FOLLOW, v.t)
+            return self._wall_follow(v.rays, v.beacon)
+        if self._phase == "back":
+            if v.p_max < max(p.step_return, 1e-9):
+                return self._approach(v.beacon, v.robots)
+            self._phase = "face"
+        return self._step_move(v)
+
+    def _on_step(self, v: Percept):
+        """STEP, the paper's reading: "another step in the direction of the repulsion force" (one step, at most
+        ``step_timeout``), then the next loop from ALIGN."""
+        if self._phase == "back" or v.elapsed >= self.p.step_timeout:
+            return self._end_loop(v.t)
+        return self._step_move(v)
+
+    def step_force(self, v: Percept) -> tuple[float, float]:
+        """F_i of Eq. 1 (base_link) as the step uses it: in contact, the part pointing into the payload is dropped
+        (a robot cannot step into it)."""
+        fx, fy = repulsion(list(v.robots) + ([v.beacon] if v.beacon else []), self.p.a, self.p.b)
+        if v.surface is not None and self.contact:
+            nx, ny = math.cos(v.surface), math.sin(v.surface)
+            inward = fx * nx + fy * ny
+            if inward > 0:
+                fx, fy = fx - inward * nx, fy - inward * ny
+        return fx, fy
+
+    def step_length(self, force: float) -> float:
+        """The length of a step under a force of magnitude ``force``: step_gain * |F|, at most step_length."""
+        return min(self.p.step_length, self.p.step_gain * force)
+
+    def _step_move(self, v: Percept) -> tuple[float, float]:
+        """Phases "face" (turn in place towards F) and "go" (drive straight for the step's length); "back" next."""
+        p = self.p
+        if self._phase == "go":
+            if v.t >= self._go_until - 1e-9 or self._blocked(v.robots, 0.0):
+                self._phase = "back"
+                return 0.0, 0.0
+            return footbot.twist_to_wheels(p.step_speed, 0.0)
+        fx, fy = self.step_force(v)
+        force = math.hypot(fx, fy)
+        if force < p.force_deadband:           # nothing pushes: no step
+            self._phase = "back"
+            return 0.0, 0.0
+        heading = math.atan2(fy, fx)
+        if abs(heading) > p.face_tolerance:
+            w = max(-p.step_turn_rate, min(p.step_turn_rate, p.turn_gain * heading))
+            return footbot.twist_to_wheels(0.0, w)
+        self._phase = "go"
+        self._go_until = v.t + self.step_length(force) / p.step_speed
+        return footbot.twist_to_wheels(p.step_speed, 0.0)
 
     def _all_ready(self, t: float) -> bool:
         """Every live peer has reached READY in this cycle (or is past it) and the swarm is complete; or we have

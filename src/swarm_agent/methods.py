@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .controller import Controller, Params
+from .controller import DISPERSIONS, Controller, Params
 
 
 @dataclass(frozen=True)
@@ -23,8 +23,11 @@ class Method:
     controller: type = Controller
 
     def params_with(self, values: dict | None = None) -> Params:
-        """This method's Params: its overrides, then ``values`` (explicit settings win)."""
-        return Params.from_dict({**self.params, **(values or {})})
+        """This method's Params: the chosen dispersion's defaults, the method's overrides, then ``values`` (explicit
+        settings win)."""
+        values = values or {}
+        dispersion = values.get("dispersion", self.params.get("dispersion", Params.dispersion))
+        return Params.from_dict({**DISPERSIONS.get(dispersion, {}), **self.params, **values})
 
 
 METHODS: dict[str, Method] = {m.name: m for m in (

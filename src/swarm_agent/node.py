@@ -54,7 +54,11 @@ class AgentNode(Node):
                                  f"{', '.join(methods.NAMES)}")
         method = methods.METHODS[name]
         # the method sets the controller's defaults; each parameter given explicitly overrides them
-        table.update(parameters.controller_defaults(method.params_with()))
+        chosen = {"dispersion": overrides["dispersion"].value} if "dispersion" in overrides else {}
+        try:
+            table.update(parameters.controller_defaults(method.params_with(chosen)))
+        except ValueError as exc:
+            raise ParameterError(f"parameter 'dispersion': {exc}") from None
         values = declare_table(self, table)
         self.status_period = values.pop("status_period")
         tick_rate = values.pop("tick_rate")

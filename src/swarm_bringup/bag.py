@@ -92,6 +92,9 @@ class RunData:
     ticks: list = field(default_factory=list)    # /swarm/state ticks in the order they were recorded
 
 
+PAPER_CHECK_S = 30.0     # the paper's figures read the CoM error at 30 s from the experiment's start
+
+
 def load_run(path, keep_states=False) -> RunData:
     d = RunData()
     t, err, via, wall = [], [], [], []
@@ -123,6 +126,14 @@ def load_run(path, keep_states=False) -> RunData:
 def _first(t, mask):
     idx = np.flatnonzero(mask)
     return float(t[idx[0]]) if len(idx) else None
+
+
+def _at(t, values, when):
+    """The value at the last tick at or before ``when`` (None if the run is shorter or the value is undefined)."""
+    if not len(t) or t[-1] < when - 1e-9:
+        return None
+    v = float(values[np.searchsorted(t, when + 1e-9) - 1])
+    return v if math.isfinite(v) else None
 
 
 def _settled(t, mask):
@@ -175,6 +186,7 @@ def summary(path) -> dict:
         "time_to_viable_s": tv,
         "viable_after_dispersion_s": None if tv is None or not math.isfinite(d.disperse_t)
         else max(0.0, tv - d.disperse_t),
+        "com_error_30s_m": _at(d.t, d.com_error, PAPER_CHECK_S),
         "time_to_1cm_s": _first(d.t, err <= 0.01),
         "settled_1cm_s": _settled(d.t, err <= 0.01),
         "final_com_error_m": None if not math.isfinite(f.com_error) else float(f.com_error),
@@ -192,6 +204,8 @@ def summary(path) -> dict:
         "tick_repeats": repeats,
         "complete": end_reason == "completed" and gaps == 0 and repeats == 0 and d.ticks[:1] == [0],
         "method": run.get("method"),
+        "dispersion": run.get("dispersion"),
+        "placement": run.get("placement"),
         "payload": run.get("payload") or run.get("shape"),
         "seed": run.get("seed"),
         "domain_id": run.get("domain_id"),
@@ -205,13 +219,17 @@ def format_summary(s: dict) -> str:
     """The summary as a few lines for people."""
     def f(x, unit="s", scale=1.0):
         return "never" if x is None else f"{x * scale:.2f} {unit}"
+    def nosup(x, unit, scale):      # an undefined CoM error: no robot touches the payload then
+        return "- (no support)" if x is None else f(x, unit, scale)
     shares = ", ".join(f"{r} {v:.3f}" for r, v in s["final_load_shares"].items())
     spread = "-" if s["load_share_spread"] is None else f"{s['load_share_spread']:.4f}"
     rtf = s["real_time_factor"]
     lines = [
         "summary (from the bag):",
         f"  time to viable   {f(s['time_to_viable_s'])} (after dispersion starts: {f(s['viable_after_dispersion_s'])})",
-        f"  final CoM error  {f(s['final_com_error_m'], 'cm', 100)}; within 1 cm from {f(s['settled_1cm_s'])} on",
+        f"  CoM error        {nosup(s['com_error_30s_m'], 'cm', 100)} at 30 s, "
+        f"{nosup(s['final_com_error_m'], 'cm', 100)} at "
+        f"the end; within 1 cm from {f(s['settled_1cm_s'])} on",
         f"  load shares      {shares or '-'} (spread {spread})",
     ]
     if s["failed_robots"]:

@@ -62,6 +62,8 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
     else:
         sim["payload_shape"] = opts.shape
     agents = {"method": method.name, "swarm_size": opts.robots}
+    if getattr(opts, "dispersion", None):
+        agents["dispersion"] = opts.dispersion
     if goals is not None:
         agents["lane_radius"] = lane_radius(payload)
     out = {"/**": {"use_sim_time": True}, "swarm_sim": sim, "/**/agent": agents}

@@ -1,7 +1,9 @@
 """``swarm-experiments``: the paper's results from recorded runs, with one command.
 
-Sweeps method x payload x swarm size x seed, each run through the real launcher and node graph and recorded to its
-own bag; every metric is then computed from the bags by :func:`swarm_bringup.bag.summary` (never from memory).
+Sweeps variant (method, dispersion, placement) x payload x swarm size x seed, each run through the real launcher and
+node graph and recorded to its own bag; by default ``potential`` runs with both dispersions from both placements
+(the comparison of the paper's reading with the slide), the other methods with their defaults from the cluster;
+every metric is then computed from the bags by :func:`swarm_bringup.bag.summary` (never from memory).
 Writes ``runs.csv`` (every run), ``summary.md`` (medians and min/max over seeds) and the figures into the output
 folder (default ``docs/results``), plus the planner-only study of the paper beside the exact planner.
 """
@@ -17,8 +19,10 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
+from typing import NamedTuple
 
 from swarm_agent import methods
+from swarm_agent.controller import DISPERSIONS
 from swarm_core.payload import PRESETS, preset
 
 from . import equilibria
@@ -27,52 +31,102 @@ from .bag import BagError, load_run, summary
 METHODS = methods.NAMES
 SHAPES = PRESETS
 SIZES = (3, 5, 10)
+DISPERSION_NAMES = tuple(DISPERSIONS)
+PLACEMENT_NAMES = ("cluster", "near")
 EQ_STARTS = 100      # random starts per case for the acceptance table's settled-state bound
 QUICK = dict(methods=METHODS, shapes=("circle", "cross"), sizes=(3, 10), seeds=1)
-COLUMNS = ["method", "shape", "robots", "seed", "time_to_viable_s", "viable_after_dispersion_s", "final_com_error_m",
-           "time_to_1cm_s", "settled_1cm_s", "load_share_spread", "payload_drift_m", "final_viable", "failed_robots",
-           "real_time_factor", "bag"]
+COLUMNS = ["method", "dispersion", "placement", "shape", "robots", "seed", "time_to_viable_s",
+           "viable_after_dispersion_s", "com_error_30s_m", "final_com_error_m", "time_to_1cm_s", "settled_1cm_s",
+           "load_share_spread", "payload_drift_m", "final_viable", "failed_robots", "real_time_factor", "bag"]
 # the deterministic columns: what the same seed must reproduce exactly
 TABLE = [("time_to_viable_s", "time to viable [s]", 1),
          ("viable_after_dispersion_s", "viable after dispersion starts [s]", 1),
+         ("com_error_30s_m", "CoM error at 30 s [cm]", 100),
          ("final_com_error_m", "final CoM error [cm]", 100),
          ("settled_1cm_s", "within 1 cm from [s]", 1), ("load_share_spread", "load-share spread", 1),
          ("payload_drift_m", "payload drift [mm]", 1000)]
+NO_DISPERSION = "-"      # the planned methods' dispersion column
 
 
-def run_name(method, shape, n, seed):
-    return f"{method}-{shape}-n{n}-s{seed}"
+class Case(NamedTuple):
+    method: str
+    dispersion: str
+    placement: str
+    shape: str
+    robots: int
+    seed: int
 
 
-def one_run(method, shape, n, seed, bags: Path, duration: float, domain: int, log_dir: Path) -> dict:
-    bag = bags / f"{run_name(method, shape, n, seed)}.mcap"
-    cmd = [sys.executable, "-m", "swarm_bringup.launch", "--method", method, "--shape", shape, "--robots", str(n),
-           "--seed", str(seed), "--duration", str(duration), "--record", str(bag), "--quiet",
-           "--domain-id", str(domain)]
+def variants(names, dispersions=None, placements=None) -> list[tuple[str, str, str]]:
+    """(method, dispersion, placement) to run. Defaults: ``potential`` with every dispersion from every placement;
+    ``potential-refine`` with the default dispersion; both from the cluster unless asked; the planned methods (no
+    dispersion) from the cluster. ``dispersions``/``placements`` given: every method that uses them gets them."""
+    out = []
+    for m in names:
+        planned = methods.get(m).needs_plan
+        if planned:
+            ds = [NO_DISPERSION]
+        elif dispersions:
+            ds = list(dispersions)
+        else:
+            ds = list(DISPERSION_NAMES) if m == "potential" else [methods.get(m).params_with().dispersion]
+        ps = list(placements) if placements else (list(PLACEMENT_NAMES) if m == "potential" else ["cluster"])
+        out += [(m, d, p) for d in ds for p in ps]
+    return out
+
+
+def variant(r) -> tuple[str, str, str]:
+    return r["method"], r["dispersion"], r["placement"]
+
+
+def label(method, dispersion, placement) -> str:
+    """A variant's name in file names and tables: the method, then what differs from its plain run."""
+    parts = [method] + ([dispersion] if dispersion != NO_DISPERSION and method == "potential" else []) + \
+        ([placement] if placement != "cluster" or method == "potential" else [])
+    return "-".join(parts)
+
+
+def run_name(c: Case) -> str:
+    return f"{label(c.method, c.dispersion, c.placement)}-{c.shape}-n{c.robots}-s{c.seed}"
+
+
+def one_run(c: Case, bags: Path, duration: float, domain: int, log_dir: Path) -> dict:
+    bag = bags / f"{run_name(c)}.mcap"
+    cmd = [sys.executable, "-m", "swarm_bringup.launch", "--method", c.method, "--shape", c.shape,
+           "--robots", str(c.robots), "--seed", str(c.seed), "--duration", str(duration), "--placement", c.placement,
+           "--record", str(bag), "--quiet", "--domain-id", str(domain)]
+    if c.dispersion != NO_DISPERSION:
+        cmd += ["--dispersion", c.dispersion]
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
     log = log_dir / f"{bag.stem}.log"
     with open(log, "w") as f:
         proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, env=env, timeout=duration * 20 + 300)
     if proc.returncode not in (0, 1):
         raise RuntimeError(f"{bag.stem}: the launcher exited with {proc.returncode} (see {log})")
-    return row_from_bag(method, shape, n, seed, bag)
+    return row_from_bag(c, bag)
 
 
-def row_from_bag(method, shape, n, seed, bag: Path) -> dict:
+def row_from_bag(c: Case, bag: Path) -> dict:
+    """The run's row, every metric from the bag; the variant as the bag records it (checked against ``c``)."""
     s = summary(bag)
     row = {k: s.get(k) for k in COLUMNS if k in s}
-    row.update(method=method, shape=shape, robots=n, seed=seed, bag=str(bag),
-               failed_robots=" ".join(s["failed_robots"]))
+    recorded = (s.get("dispersion") or NO_DISPERSION, s.get("placement") or "cluster")
+    if (recorded[0] if c.dispersion != NO_DISPERSION else NO_DISPERSION, recorded[1]) != (c.dispersion, c.placement):
+        raise BagError(f"{bag}: recorded as dispersion {recorded[0]}, placement {recorded[1]}, not {c.dispersion}, "
+                       f"{c.placement}")
+    row.update(method=c.method, dispersion=c.dispersion, placement=c.placement, shape=c.shape, robots=c.robots,
+               seed=c.seed, bag=str(bag), failed_robots=" ".join(s["failed_robots"]))
     return row
 
 
-def _fmt(values, scale):
+def _fmt(values, scale, word="never"):
+    """median [min-max] of the defined values; ``word`` counts the undefined ones (never reached / no support)."""
     vals = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
     if not vals:
-        return "never"
+        return word
     med = statistics.median(vals) * scale
     missing = len(values) - len(vals)
-    extra = f" ({missing} never)" if missing else ""
+    extra = f" ({missing} {word})" if missing else ""
 
     def g(x):
         return "0" if abs(x) < 5e-4 else f"{x:.3g}"
@@ -81,74 +135,127 @@ def _fmt(values, scale):
     return f"{g(med)} [{g(min(vals) * scale)}-{g(max(vals) * scale)}]{extra}"
 
 
+def _variant_order(v):
+    m, d, p = v
+    return (METHODS.index(m), DISPERSION_NAMES.index(d) if d in DISPERSION_NAMES else -1,
+            PLACEMENT_NAMES.index(p) if p in PLACEMENT_NAMES else len(PLACEMENT_NAMES))
+
+
 def write_table(rows, path: Path, seeds: int):
     lines = [f"# Sweep summary (generated by swarm-experiments; median [min-max] over {seeds} seed(s))", "",
-             "Every figure is computed from the run's bag by `swarm-replay --summary`. Runs: cluster start, 60 s.", "",
-             "| method | payload | robots | " + " | ".join(h for _, h, _ in TABLE) + " | viable at end |",
-             "|---|---|---|" + "---|" * len(TABLE) + "---|"]
-    key = lambda r: (METHODS.index(r["method"]), SHAPES.index(r["shape"]), r["robots"])  # noqa: E731
-    for (m, s, n), grp in itertools.groupby(sorted(rows, key=key), key=lambda r: (r["method"], r["shape"], r["robots"])):
+             "Every figure is computed from the run's bag by `swarm-replay --summary`. Runs: 60 s; times from the "
+             "experiment's start unless the column says otherwise. Placement `cluster`: side by side beside the "
+             "payload; `near` (the paper's set-up): scattered 0.2-0.5 m round it.", "",
+             "| method | dispersion | placement | payload | robots | " + " | ".join(h for _, h, _ in TABLE) +
+             " | viable at end |",
+             "|---|---|---|---|---|" + "---|" * len(TABLE) + "---|"]
+    key = lambda r: (_variant_order(variant(r)), SHAPES.index(r["shape"]), r["robots"])  # noqa: E731
+    for (v, s, n), grp in itertools.groupby(sorted(rows, key=key), key=lambda r: (variant(r), r["shape"], r["robots"])):
         grp = list(grp)
-        cells = ["n/a" if k == "viable_after_dispersion_s" and methods.get(m).needs_plan else
-                 _fmt([r[k] for r in grp], scale) for k, _, scale in TABLE]
+        cells = ["n/a" if k == "viable_after_dispersion_s" and methods.get(v[0]).needs_plan else
+                 _fmt([r[k] for r in grp], scale, "no support" if "com_error" in k else "never")
+                 for k, _, scale in TABLE]
         viable = sum(1 for r in grp if r["final_viable"] in (True, "True"))
-        lines.append(f"| {m} | {s} | {n} | " + " | ".join(cells) + f" | {viable}/{len(grp)} |")
+        lines.append(f"| {' | '.join(v)} | {s} | {n} | " + " | ".join(cells) + f" | {viable}/{len(grp)} |")
     lines += ["", "n/a: the planned methods have no dispersion phase. The real-time factor of each run, which "
                   "depends on the machine's load, is in runs.csv only, so that this file is the same for the same seeds."]
     path.write_text("\n".join(lines) + "\n")
 
 
+def _worst(rows, case: dict, field):
+    """The worst (largest) value of ``field`` over the seeds of one case (the rows whose fields equal ``case``),
+    None if any seed never got there."""
+    vals = [r[field] for r in rows if all(r[k] == x for k, x in case.items())]
+    if not vals:
+        return None, 0
+    return (None if any(v is None for v in vals) else max(vals)), len(vals)
+
+
+def _mark(v, limit, scale=1.0, missing="never"):
+    return f"{missing} ✗" if v is None else f"{v * scale:.3g} {'✓' if v * scale <= limit else '✗'}"
+
+
+PAPER_VIABLE_S = 10.0    # the paper: viable within 10 s
+PAPER_COM_CM = 3.0       # the paper: within a few cm (we take 3) by 30 s
+
+
 def write_acceptance(rows, path: Path, seeds: int):
-    """The agent issue's criteria, run by run: viable within 10 s of dispersion starting; final CoM error at most
-    3 cm (potential) and 5 mm (potential-refine); worst seed shown."""
-    def worst(m, s, n, k):
-        vals = [r[k] for r in rows if (r["method"], r["shape"], r["robots"]) == (m, s, n)]
-        if not vals:
-            return None, 0
-        return (None if any(v is None for v in vals) else max(vals)), len(vals)
+    """The paper's claims and this project's criteria, case by case (worst seed): for ``potential``, per dispersion
+    and placement, viable within 10 s of the experiment's start and within 3 cm at 30 s (the paper's claims) and
+    viable within 10 s of dispersion starting and within 3 cm at the end (this project's); for
+    ``potential-refine``, final ≤ 5 mm. The settled-state bound is the slide's (swarm-equilibria)."""
     lines = [f"# Acceptance of the potential methods (generated by swarm-experiments; worst of seeds 0-{seeds - 1})",
-             "", "Cluster start, 60 s runs on the real graph. Criteria: viable within 10 s after dispersion starts; "
-             "final CoM error ≤ 3 cm (`potential`), ≤ 5 mm (`potential-refine`). The last column is not a run: it "
-             "is the smallest CoM error of the states the paper's dispersion (Eq. 1, the agents' default a and b) "
-             f"settles in on that payload, from {EQ_STARTS} random starts (`swarm-equilibria`); above 3 cm, no "
-             "settled dispersion found meets the `potential` criterion.", "",
-             "| payload | robots | viable after dispersion starts [s] | potential: final CoM error [cm] | "
-             "potential-refine: final CoM error [cm] | Eq. 1's best settled state [cm] |", "|---|---|---|---|---|---|"]
+             "", "60 s runs on the real graph. The paper's claims: viable within 10 s of the experiment's start, "
+             "within a few cm (3 cm here) by 30 s. This project's criteria: viable within 10 s after dispersion "
+             "starts; final CoM error ≤ 3 cm (`potential`), ≤ 5 mm (`potential-refine`). The last column is not a "
+             "run: it is the smallest CoM error of the states the slide dispersion (Eq. 1 projected on the payload's "
+             f"tangent, the agents' default a and b) settles in on that payload, from {EQ_STARTS} random starts "
+             "(`swarm-equilibria`); above 3 cm, no settled slide meets the `potential` criterion. It says nothing "
+             "about the step dispersion.", "",
+             "| payload | robots | dispersion | placement | viable from start [s] | CoM error at 30 s [cm] | "
+             "paper's claims | viable after dispersion starts [s] | final CoM error [cm] | slide's best settled "
+             "state [cm] |", "|---|---|---|---|---|---|---|---|---|---|"]
     b_over_a = equilibria.default_b_over_a()
-    ok = lambda v, lim: "never ✗" if v is None else f"{v:.3g} {'✓' if v <= lim else '✗'}"  # noqa: E731
+    met: dict = {}
     passed = total = 0
+    pot = sorted({variant(r) for r in rows if r["method"] == "potential"}, key=_variant_order)
     for s in SHAPES:
         for n in SIZES:
-            tv, k = worst("potential", s, n, "viable_after_dispersion_s")
-            if not k:
-                continue
-            e1, _ = worst("potential", s, n, "final_com_error_m")
-            e2, k2 = worst("potential-refine", s, n, "final_com_error_m")
-            cells = [ok(tv, 10.0), ok(None if e1 is None else e1 * 100, 3.0),
-                     ok(None if e2 is None else e2 * 100, 0.5) if k2 else "-"]
-            passed += sum(c.endswith("✓") for c in cells)
-            total += sum(c != "-" for c in cells)
-            bound = equilibria.best_settled_error(preset(s), n, b_over_a, EQ_STARTS) * 100
-            lines.append(f"| {s} | {n} | " + " | ".join(cells) + f" | {bound:.2f} |")
-    lines += ["", f"{passed} of {total} criteria met."]
+            bound = None
+            for v in pot:
+                key = dict(zip(("method", "dispersion", "placement"), v), shape=s, robots=n)
+                tv, k = _worst(rows, key, "time_to_viable_s")
+                if not k:
+                    continue
+                e30, _ = _worst(rows, key, "com_error_30s_m")
+                ta, _ = _worst(rows, key, "viable_after_dispersion_s")
+                ef, _ = _worst(rows, key, "final_com_error_m")
+                paper = tv is not None and tv <= PAPER_VIABLE_S and e30 is not None and e30 * 100 <= PAPER_COM_CM
+                met.setdefault(v[1:], [0, 0])
+                met[v[1:]][0] += paper
+                met[v[1:]][1] += 1
+                ours = [_mark(ta, 10.0), _mark(ef, 3.0, 100, "no support")]
+                passed += sum(c.endswith("✓") for c in ours)
+                total += 2
+                if bound is None:
+                    bound = equilibria.best_settled_error(preset(s), n, b_over_a, EQ_STARTS) * 100
+                lines.append(f"| {s} | {n} | {v[1]} | {v[2]} | {_mark(tv, PAPER_VIABLE_S)} | "
+                             f"{_mark(e30, PAPER_COM_CM, 100, 'no support')} | {'✓' if paper else '✗'} | " + " | ".join(ours) +
+                             f" | {bound:.2f} |")
+    lines += ["", "| dispersion | placement | cases meeting the paper's claims |", "|---|---|---|"]
+    lines += [f"| {d} | {p} | {a} of {b} |" for (d, p), (a, b) in sorted(met.items())]
+    refine = [("potential-refine", s, n) for s in SHAPES for n in SIZES]
+    cells = []
+    for m, s, n in refine:
+        e, k = _worst(rows, dict(method=m, shape=s, robots=n), "final_com_error_m")
+        if k:
+            cells.append(f"| {s} | {n} | {_mark(e, 0.5, 100)} |")
+            passed += cells[-1].endswith("✓ |")
+            total += 1
+    if cells:
+        lines += ["", "`potential-refine` (cluster start, its default dispersion):", "",
+                  "| payload | robots | final CoM error [cm] |", "|---|---|---|"] + cells
+    lines += ["", f"This project's criteria: {passed} of {total} met."]
     path.write_text("\n".join(lines) + "\n")
 
 
-def figures(rows, out: Path, methods, shapes, sizes):
+def figures(rows, out: Path, shapes, sizes):
+    """Per variant: the final configurations and the CoM error over time of seed 0."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from .figures import draw_configuration, plot_error
-    seed0 = {(r["method"], r["shape"], r["robots"]): r for r in rows if int(r["seed"]) == 0}
+    seed0 = {(variant(r), r["shape"], r["robots"]): r for r in rows if int(r["seed"]) == 0}
     colors = dict(zip(sizes, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
-    for m in methods:
+    for v in sorted({variant(r) for r in rows}, key=_variant_order):
+        name = label(*v)
         fig, axes = plt.subplots(len(shapes), len(sizes), figsize=(3.2 * len(sizes), 3.2 * len(shapes)),
                                  squeeze=False)
         fig2, axes2 = plt.subplots(1, len(shapes), figsize=(4 * len(shapes), 3.4), squeeze=False)
         for i, s in enumerate(shapes):
             for j, n in enumerate(sizes):
-                r = seed0.get((m, s, n))
+                r = seed0.get((v, s, n))
                 ax = axes[i][j]
                 if r is None:
                     ax.axis("off")
@@ -157,15 +264,15 @@ def figures(rows, out: Path, methods, shapes, sizes):
                 draw_configuration(ax, d, d.final, title=f"{s}, {n} robots: {d.final.com_error * 100:.2f} cm")
                 ax.title.set_fontsize(9)
                 ax.tick_params(labelsize=7)
-                plot_error(axes2[0][i], d, label=f"{n} robots", color=colors[n])
+                plot_error(axes2[0][i], d, label=f"{n} robots", color=colors.get(n))
             axes2[0][i].set_title(s)
             axes2[0][i].legend(fontsize=7)
-        fig.suptitle(f"final configurations, method '{m}' (seed 0)")
+        fig.suptitle(f"final configurations, {name} (seed 0)")
         fig.tight_layout()
-        fig.savefig(out / f"configurations-{m}.png", dpi=90)
-        fig2.suptitle(f"CoM error over time, method '{m}' (seed 0)")
+        fig.savefig(out / f"configurations-{name}.png", dpi=90)
+        fig2.suptitle(f"CoM error over time, {name} (seed 0)")
         fig2.tight_layout()
-        fig2.savefig(out / f"com-error-{m}.png", dpi=90)
+        fig2.savefig(out / f"com-error-{name}.png", dpi=90)
         plt.close(fig)
         plt.close(fig2)
 
@@ -212,6 +319,11 @@ def main(argv=None) -> int:
     ap.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
     ap.add_argument("--shapes", nargs="+", choices=SHAPES, default=list(SHAPES))
     ap.add_argument("--sizes", nargs="+", type=int, default=list(SIZES))
+    ap.add_argument("--dispersions", nargs="+", choices=DISPERSION_NAMES,
+                    help="dispersions of the potential methods (default: both for potential, the default for "
+                         "potential-refine)")
+    ap.add_argument("--placements", nargs="+", choices=PLACEMENT_NAMES,
+                    help="start placements (default: both for potential, cluster for the others)")
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
     ap.add_argument("--quick", action="store_true",
@@ -229,13 +341,14 @@ def main(argv=None) -> int:
     bags.mkdir(parents=True, exist_ok=True)
     logs = bags / "logs"
     logs.mkdir(exist_ok=True)
-    todo = list(itertools.product(o.methods, o.shapes, o.sizes, range(o.seeds)))
+    todo = [Case(*v, s, n, seed) for v in variants(o.methods, o.dispersions, o.placements) for s in o.shapes
+            for n in o.sizes for seed in range(o.seeds)]
     rows, pending = [], []
     for t in todo:
-        bag = bags / f"{run_name(*t)}.mcap"
+        bag = bags / f"{run_name(t)}.mcap"
         if o.resume and bag.exists():
             try:
-                rows.append(row_from_bag(*t, bag))     # a complete bag: reuse it
+                rows.append(row_from_bag(t, bag))     # a complete bag: reuse it
                 continue
             except (BagError, OSError, ValueError):
                 pass                                   # unreadable or unfinished: run it again
@@ -245,7 +358,7 @@ def main(argv=None) -> int:
     base = 20 + os.getpid() % 30
     with tqdm(total=len(todo), initial=len(rows), unit="run", desc="sweep", dynamic_ncols=True) as bar, \
             ThreadPoolExecutor(max_workers=max(1, o.jobs)) as pool:
-        futs = {pool.submit(one_run, *t, bags, o.duration, (base + 7 * k) % 100 + 1, logs): t
+        futs = {pool.submit(one_run, t, bags, o.duration, (base + 7 * k) % 100 + 1, logs): t
                 for k, t in enumerate(pending)}
         for fut in as_completed(futs):
             try:
@@ -253,16 +366,17 @@ def main(argv=None) -> int:
             except (RuntimeError, BagError, subprocess.TimeoutExpired) as exc:
                 errors.append(str(exc))
                 tqdm.write(f"error: {exc}")
-            bar.set_postfix_str(run_name(*futs[fut]))
+            bar.set_postfix_str(run_name(futs[fut]))
             bar.update(1)
     with open(out / "runs.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
-        for r in sorted(rows, key=lambda r: (r["method"], r["shape"], r["robots"], r["seed"])):
+        for r in sorted(rows, key=lambda r: (_variant_order(variant(r)), SHAPES.index(r["shape"]), r["robots"],
+                                             r["seed"])):
             w.writerow({k: r.get(k) for k in COLUMNS})
     write_table(rows, out / "summary.md", o.seeds)
     write_acceptance(rows, out / "acceptance.md", o.seeds)
-    figures(rows, out, o.methods, o.shapes, o.sizes)
+    figures(rows, out, o.shapes, o.sizes)
     planner_study(out, seeds=5 if o.quick else 20)
     rtf = [r["real_time_factor"] for r in rows if r.get("real_time_factor")]
     if rtf:

@@ -24,6 +24,7 @@ from pathlib import Path
 from oddrugs_planner import grasp
 from oddrugs_planner.client import PlanningError
 from swarm_agent import methods
+from swarm_agent.controller import DISPERSIONS
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 
@@ -57,6 +58,10 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
                     help=f"swarm size (at most as many as fit round the payload, and {MAX_ROBOTS})")
     ap.add_argument("--method", choices=methods.NAMES, default="potential",
                     help="; ".join(f"{m.name}: {m.summary}" for m in methods.METHODS.values()))
+    ap.add_argument("--dispersion", choices=tuple(DISPERSIONS),
+                    help="how the potential methods disperse under Eq. 1: step (the paper's reading: face F, a "
+                         "bounded step, back to the payload) or slide (F along the payload's tangent, in contact); "
+                         "default: the agents' (docs/controller.md)")
     ap.add_argument("--placement", choices=PLACEMENTS, default="cluster",
                     help="start: cluster (side by side beside the payload), ring (random, 0.3-0.8 m round it) or "
                          "near (the paper's set-up: random, --near-gap m outside it, all round it)")

@@ -24,7 +24,8 @@
     avoid_weight: 2.0    # weight of the push aside at contact (falls off quadratically to avoid_range)
     avoid_push: 0.5    # share of the push that points away from the robot ahead (the rest goes round it)
     a: 1.0    # Eq. 1 robot-robot repulsion gain
-    b: 0.0    # Eq. 1 payload-beacon repulsion gain (0 by default: see docs/controller.md)
+    # b: 0.0    # set by swarm-launch (its options, the method); Eq. 1 payload-beacon repulsion gain; its default is the dispersion's (DISPERSIONS; docs/controller.md)
+    # dispersion: slide    # set by swarm-launch (its options, the method); how a robot moves under Eq. 1: 'step' (the paper's reading: face F, take a bounded step, come back to the payload) or 'slide' (F projected on the payload's tangent, sliding in contact)
     disperse_time: 10.0    # t_d [s] (paper: 10 s)
     disperse_max_speed: 0.1    # [m/s] speed = max * tanh(|F_t| / force_scale)
     force_scale: 1.0    # tangential force that gives 76 % of the top speed
@@ -39,7 +40,14 @@
     slide_gap_gain: 20.0    # [rad/m] heading bend per metre of gap error
     slide_max_bend: 0.5    # [rad] largest heading bend towards or away from the payload
     slide_turn_first: 0.7    # [rad] sliding: a larger heading error turns in place first
-    step_time: 2.0    # the 'another step along the repulsion force' [s]
+    step_time: 2.0    # slide: the 'another step along the repulsion force' [s]
+    step_length: 0.05    # step: the longest step [m] (the cap of step_gain * |F|)
+    step_gain: 0.005    # step: step length per unit of |F| [m]
+    step_speed: 0.1    # step: driving speed of a step [m/s]
+    face_tolerance: 0.15    # step: a step starts once F is this close to the front [rad]
+    step_timeout: 5.0    # step: the longest STEP state (turn, then the one step) [s]
+    step_return: 0.5    # step: after a step, a robot whose highest proximity reading is below this goes back to the payload before the next one (0.5 = contact_threshold: after every step; 0: only once it no longer sees the payload)
+    step_turn_rate: 3.0    # step: top turn rate when facing F [rad/s]
     blocked_gap: 0.02    # [m] a robot closer than this (rim to rim) right ahead blocks the way
     blocked_angle: 1.0471975511965976    # [rad] half-width of 'right ahead' for blocked_gap
     peer_timeout: 2.0    # [s] a robot not heard for this long is no longer waited for
