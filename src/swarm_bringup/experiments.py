@@ -348,10 +348,11 @@ def main(argv=None) -> int:
         bag = bags / f"{run_name(t)}.mcap"
         if o.resume and bag.exists():
             try:
-                rows.append(row_from_bag(t, bag))     # a complete bag: reuse it
-                continue
+                if summary(bag)["complete"]:
+                    rows.append(row_from_bag(t, bag))     # a complete bag: reuse it
+                    continue
             except (BagError, OSError, ValueError):
-                pass                                   # unreadable or unfinished: run it again
+                pass                                       # unreadable or unfinished: run it again
         pending.append(t)
     from tqdm import tqdm
     errors = []
