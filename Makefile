@@ -4,7 +4,9 @@ VENV  := .venv
 VPY   := $(VENV)/bin/python
 PIP   := $(VPY) -m pip --disable-pip-version-check -q
 MSGS  := src/swarm_msgs_py
-MSGS_SRC := $(wildcard $(MSGS)/msg/*.msg $(MSGS)/srv/*.srv) $(MSGS)/CMakeLists.txt $(MSGS)/package.xml $(MSGS)/pyproject.toml
+TF2   := src/tf2_msgs_py
+MSGS_SRC := $(wildcard $(MSGS)/msg/*.msg $(MSGS)/srv/*.srv) $(MSGS)/CMakeLists.txt $(MSGS)/package.xml $(MSGS)/pyproject.toml \
+            $(wildcard $(TF2)/msg/*.msg) $(TF2)/CMakeLists.txt $(TF2)/package.xml $(TF2)/pyproject.toml
 STAMP_BASE := $(VENV)/.stamp-base
 STAMP_MSGS := $(VENV)/.stamp-msgs
 STAMP_PROJ := $(VENV)/.stamp-project
@@ -22,12 +24,12 @@ $(STAMP_BASE): requirements/ros.txt requirements/msgs-build.txt
 	$(PIP) install -r requirements/ros.txt -r requirements/msgs-build.txt
 	@touch $@
 
-# 2. swarm_msgs, built by rosidl only when an interface file, its build files or the ROS pins changed
+# 2. swarm_msgs and tf2_msgs (no wheel exists), built by rosidl only when an interface file, its build files or the ROS pins changed
 $(STAMP_MSGS): $(STAMP_BASE) $(MSGS_SRC)
 	@scripts/check_toolchain.sh
-	@echo "building the swarm_msgs interfaces with rosidl (about a minute)"
-	$(PIP) install --no-build-isolation --force-reinstall --no-deps ./$(MSGS)
-	@$(VPY) -c "import swarm_msgs.msg, swarm_msgs.srv" && touch $@
+	@echo "building the swarm_msgs and tf2_msgs interfaces with rosidl (about two minutes)"
+	$(PIP) install --no-build-isolation --force-reinstall --no-deps ./$(MSGS) ./$(TF2)
+	@$(VPY) -c "import swarm_msgs.msg, swarm_msgs.srv, tf2_msgs.msg" && touch $@
 
 # 3. the project itself (editable) and its test tools
 $(STAMP_PROJ): $(STAMP_MSGS) pyproject.toml

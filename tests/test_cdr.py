@@ -102,3 +102,23 @@ def test_garbage_is_a_clear_error(bad):
                    cdr.decode_rab_data, cdr.decode_odometry):
         with pytest.raises(cdr.CdrError):
             decode(bad)
+
+
+@pytest.mark.parametrize("frames", [FRAMES[:3], FRAMES[3:], FRAMES[::-1], []])
+def test_tf_message_matches_rclpy(frames):
+    from geometry_msgs.msg import TransformStamped
+    from tf2_msgs.msg import TFMessage
+    rng = np.random.default_rng(len(frames))
+    ours_in, m = [], TFMessage()
+    for i, f in enumerate(frames):
+        xyz, quat = tuple(rng.normal(size=3)), tuple(rng.normal(size=4))
+        ours_in.append(((STAMP[0] + i, STAMP[1]), "world", f, xyz, quat))
+        t = TransformStamped()
+        t.header.stamp.sec, t.header.stamp.nanosec = STAMP[0] + i, STAMP[1]
+        t.header.frame_id, t.child_frame_id = "world", f
+        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = xyz
+        r = t.transform.rotation
+        r.x, r.y, r.z, r.w = quat
+        m.transforms.append(t)
+    theirs = same_wire(cdr.encode_tf_message(ours_in), m)
+    assert cdr.decode_tf_message(theirs) == [(s, p, c, pytest.approx(x), pytest.approx(q)) for s, p, c, x, q in ours_in]

@@ -161,6 +161,36 @@ def test_bag_opens_with_mcap_ros2_and_has_rosbag2_metadata(recorded):
     assert summ.chunk_indexes, "the bag is not chunked"
 
 
+def test_bag_has_what_a_viewer_needs(recorded):
+    """Read with the mcap library only: /tf has every robot at every tick, /tf_static is there, /swarm/markers draws
+    every robot and the payload in world, and every scan's frame is reachable from world through /tf."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    tf_ticks, static, scan_frames, scene = [], [], set(), None
+    with open(recorded["bag"], "rb") as f:
+        for _, ch, _, m in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(
+                topics=["/tf", "/tf_static", "/swarm/markers", "/fb0/proximity", "/fb1/proximity", "/fb2/proximity"]):
+            if ch.topic == "/tf":
+                tf_ticks.append({(t.header.frame_id, t.child_frame_id) for t in m.transforms})
+            elif ch.topic == "/tf_static":
+                static.append({(t.header.frame_id, t.child_frame_id) for t in m.transforms})
+            elif ch.topic == "/swarm/markers":
+                scene = m
+            else:
+                scan_frames.add(m.header.frame_id)
+    robots = {("world", f"fb{i}/base_link") for i in range(3)}
+    assert len(tf_ticks) == 251 and all(t == robots | {("world", "payload")} for t in tf_ticks)
+    assert static == [{("payload", "payload/com")}]
+    assert scan_frames == {child for _, child in robots}            # each scan's frame is a child of world in /tf
+    drawn = [mk for mk in scene.markers if mk.action == 0]          # ADD (the first marker clears the last scene)
+    assert {mk.header.frame_id for mk in drawn} == {"world"}
+    assert sorted(mk.text for mk in drawn if mk.ns == "names") == ["fb0", "fb1", "fb2"]
+    assert sum(mk.ns == "robots" for mk in drawn) == 3
+    (outline,) = [mk for mk in drawn if mk.ns == "payload"]
+    assert len(outline.points) >= 4 and (outline.points[0].x, outline.points[0].y) == \
+        (outline.points[-1].x, outline.points[-1].y)
+
+
 def test_bag_says_how_it_was_made_and_that_it_is_whole(recorded):
     from swarm_bringup.bag import metadata, summary
     meta = metadata(recorded["bag"])["swarm_run"]

@@ -227,7 +227,8 @@ def format_summary(s: dict) -> str:
     lines = [
         "summary (from the bag):",
         f"  time to viable   {f(s['time_to_viable_s'])} (after dispersion starts: {f(s['viable_after_dispersion_s'])})",
-        f"  CoM error        {nosup(s['com_error_30s_m'], 'cm', 100)} at 30 s, "
+        f"  CoM error        {'- (shorter run)' if s['duration_s'] < PAPER_CHECK_S else nosup(s['com_error_30s_m'], 'cm', 100)}"
+        " at 30 s, "
         f"{nosup(s['final_com_error_m'], 'cm', 100)} at "
         f"the end; within 1 cm from {f(s['settled_1cm_s'])} on",
         f"  load shares      {shares or '-'} (spread {spread})",

@@ -66,6 +66,7 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
         agents["dispersion"] = opts.dispersion
     if goals is not None:
         agents["lane_radius"] = lane_radius(payload)
+        sim["slots"] = [float(v) for g in goals for v in g[:2]]
     out = {"/**": {"use_sim_time": True}, "swarm_sim": sim, "/**/agent": agents}
     if goals is not None:
         for n, g in zip(names, goals):

@@ -28,7 +28,7 @@ from swarm_agent.controller import DISPERSIONS
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 
-from . import composition, graph, live, provenance
+from . import composition, foxglove_view, graph, live, provenance
 from .config import ConfigFileError, resolve_params
 from .parameters import ParameterNameError, validate_file
 from .provenance import UsageError
@@ -91,6 +91,9 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
                     help="oddrugs/hybrid methods: the planner that places the robots")
     ap.add_argument("--wait-subscribers", type=int, default=0, metavar="N",
                     help="before the first tick, wait for N more readers of /swarm/state (a visualiser, a test)")
+    ap.add_argument("--foxglove", type=int, nargs="?", const=foxglove_view.DEFAULT_PORT, metavar="PORT",
+                    help="serve the run live to the Foxglove app on ws://127.0.0.1:PORT (default port "
+                         f"{foxglove_view.DEFAULT_PORT}); with --wait-subscribers 1, tick 0 waits for the viewer")
     ap.add_argument("--plot", action="store_true", help="also write the run's figure next to the bag")
     ap.add_argument("--quiet", action="store_true", help="no live progress line")
     ap.add_argument("--progress-every", type=float, default=5.0, metavar="SIM_S",
@@ -177,6 +180,13 @@ class Launcher:
         composition.write_parameters(params, self.params_file)
         if recording:
             self.sup.spawn("recorder", "swarm_bringup.recorder", [str(self.bag)])
+        if o.foxglove is not None:
+            self.sup.spawn("foxglove", "swarm_bringup.foxglove_view",
+                           ["--port", str(o.foxglove)] + (["--wait-viewer"] if o.wait_subscribers > 0 else []),
+                           essential=False)
+            print(f"Foxglove: open ws://127.0.0.1:{o.foxglove} in the Foxglove app (Open connection -> Foxglove "
+                  "WebSocket); layout: docs/foxglove-layout.json"
+                  + ("; tick 0 waits for the viewer" if o.wait_subscribers > 0 else ""))
         where = f"bag {self.bag}" if recording else "not recorded"
         print(f"{where}; logs in {self.logs} (ROS_DOMAIN_ID={self.domain}, {o.discovery.lower()} discovery)")
         k = agents_per_process(o)
@@ -252,6 +262,8 @@ def validate(opts):
                          f"'{payload.name}' (1 cm apart, touching it)")
     if opts.record and not opts.no_record:
         provenance.check_writable(opts.record, "--record")
+    if opts.foxglove is not None:
+        foxglove_view.check_port(opts.foxglove)
 
 
 def main(argv=None, prog: str = "swarm-launch") -> int:

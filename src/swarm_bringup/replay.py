@@ -2,7 +2,7 @@
 
 Default: republish every recorded topic (``/clock`` included) with its recorded timing, so other nodes, or a Foxglove
 bridge, see the run again. ``--summary`` (``--json``), ``--plot OUT.png`` and ``--animate OUT.gif`` read the bag and
-never touch DDS.
+never touch DDS; nor does ``--foxglove [PORT]``, which serves the bag to the Foxglove app over its WebSocket protocol.
 """
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ import sys
 import time
 
 from .bag import BagError, format_summary, iter_messages, load_run, summary
+from .foxglove_view import DEFAULT_PORT, check_port
 from .provenance import UsageError, check_writable
 
 
@@ -27,6 +28,11 @@ def build_parser():
     ap.add_argument("--json", action="store_true", help="with --summary: one JSON object")
     ap.add_argument("--plot", metavar="PNG", help="final configuration and CoM error over time")
     ap.add_argument("--animate", metavar="OUT.gif|OUT.mp4", help="an animation of the run (.mp4 needs ffmpeg)")
+    ap.add_argument("--foxglove", type=int, nargs="?", const=DEFAULT_PORT, metavar="PORT",
+                    help="serve the bag to the Foxglove app on ws://127.0.0.1:PORT (default port "
+                         f"{DEFAULT_PORT}) instead of the ROS graph: plays at --rate once a viewer subscribes")
+    ap.add_argument("--wait", type=float, default=None, metavar="S",
+                    help="with --foxglove: give up when no viewer subscribed within S wall seconds (default: wait)")
     return ap
 
 
@@ -35,6 +41,13 @@ def validate(opts):
         raise UsageError("--json goes with --summary (replaying a bag prints no JSON)")
     if opts.rate <= 0:
         raise UsageError(f"--rate must be positive, got {opts.rate}")
+    if opts.foxglove is not None:
+        if opts.summary or opts.plot or opts.animate or opts.loop or opts.topics:
+            raise UsageError("--foxglove serves the bag as it is: not with --summary, --plot, --animate, --loop or "
+                             "--topics")
+        check_port(opts.foxglove)
+    if opts.wait is not None and (opts.foxglove is None or opts.wait <= 0):
+        raise UsageError("--wait goes with --foxglove and must be positive")
     if opts.plot:
         if not opts.plot.lower().endswith((".png", ".pdf", ".svg")):
             raise UsageError(f"--plot {opts.plot}: give a .png, .pdf or .svg file")
@@ -138,6 +151,14 @@ def main(argv=None) -> int:
                 if opts.animate:
                     animate_run(d, opts.animate)
                     print(f"animation: {opts.animate}", file=sys.stderr if opts.json else sys.stdout)
+            return 0
+        if opts.foxglove is not None:
+            from .foxglove_view import serve_bag
+            summary(opts.bag)                             # a clear error for a file that is not a run's bag
+            try:
+                serve_bag(opts.bag, opts.foxglove, opts.rate, opts.wait)
+            except KeyboardInterrupt:
+                return 130
             return 0
         return play(opts.bag, opts.rate, opts.topics, opts.loop, opts.delay)
     except BagError as exc:

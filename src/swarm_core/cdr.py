@@ -235,3 +235,35 @@ def decode_odometry(r: _Reader):
     r.align(8)
     v = r.unpack(_ODOM)
     return stamp, frame, child, v[0:3], v[3:7], v[43:46], v[46:49]
+
+
+# ---- tf2_msgs/TFMessage -------------------------------------------------------------------------------------------
+_TRANSFORM = struct.Struct("<7d")
+
+
+def encode_tf_message(transforms) -> bytes:
+    """``transforms``: (stamp, parent frame, child frame, (x, y, z), (qx, qy, qz, qw)) tuples."""
+    w = _Writer()
+    w.b += _U32.pack(len(transforms))
+    for stamp, parent, child, xyz, quat in transforms:
+        w.align(4)
+        w.header(stamp, parent)
+        w.string(child)
+        w.align(8)
+        w.b += _TRANSFORM.pack(*xyz, *quat)
+    return bytes(w.b)
+
+
+@_decoder("TFMessage")
+def decode_tf_message(r: _Reader):
+    """-> [(stamp, parent frame, child frame, (x, y, z), (qx, qy, qz, qw)), ...]."""
+    (n,) = r.unpack(_U32)
+    out = []
+    for _ in range(n):
+        r.align(4)
+        stamp, parent = r.header()
+        child = r.string()
+        r.align(8)
+        v = r.unpack(_TRANSFORM)
+        out.append((stamp, parent, child, v[:3], v[3:]))
+    return out

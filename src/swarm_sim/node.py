@@ -4,7 +4,10 @@ Per robot (namespace ``/<robot>``): publishes every enabled sensor unit of :mod:
 sensor_msgs/LaserScan, ``rab``: swarm_msgs/RangeAndBearing, ``odom``: nav_msgs/Odometry with ``publish_odom``);
 subscribes the actuator units of :mod:`swarm_core.actuators` (``cmd_vel``: geometry_msgs/TwistStamped,
 ``rab_data``: swarm_msgs/RabData). Global: ``/clock``, ``/swarm/state`` (swarm_msgs/SwarmState), and the latched
-``/payload/polygon`` (geometry_msgs/PolygonStamped) and ``/payload/com`` (geometry_msgs/PointStamped).
+``/payload/polygon`` (geometry_msgs/PolygonStamped) and ``/payload/com`` (geometry_msgs/PointStamped). For viewers:
+``/tf`` (tf2_msgs/TFMessage: world -> <robot>/base_link and world -> payload, every tick), the latched ``/tf_static``
+(payload -> payload/com) and ``/swarm/markers`` (visualization_msgs/MarkerArray, the scene of :mod:`swarm_sim.scene`,
+robots coloured by the state their agents report on ``/swarm/status``).
 """
 from __future__ import annotations
 
@@ -14,13 +17,15 @@ import time
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import Point32, PointStamped, PolygonStamped, Pose2D
+from geometry_msgs.msg import Point, Point32, PointStamped, PolygonStamped, Pose2D
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
-from swarm_msgs.msg import SwarmState
+from swarm_msgs.msg import AgentStatus, SwarmState
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker, MarkerArray
 
-from swarm_core import actuators
+from swarm_core import actuators, cdr
 from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
@@ -39,7 +44,7 @@ from swarm_ros_util import (
     to_time_msg,
 )
 
-from . import parameters
+from . import parameters, scene
 from .lockstep import Barrier
 from .placement import PlacementError, initial_poses
 from .world import ConfigError, World, WorldConfig
@@ -109,6 +114,21 @@ class SimNode(Node):
                       lambda stamp, value, n=name: self._on_cmd(n, stamp, value), raw)
             subscribe(self, actuators.rab_emitter, f"/{name}/{actuators.rab_emitter.NAME}",
                       lambda stamp, value, n=name: self._on_data(n, stamp, value), raw)
+        # for viewers: transforms, the scene, the agents' states (colours)
+        self.publish_tf = g("publish_tf")
+        self.markers_period = g("markers_period")
+        self.markers_wall_rate = g("markers_wall_rate")
+        slots = [v for v in g("slots") if not math.isnan(v)]
+        if len(slots) % 2:
+            raise ParameterError(f"parameter 'slots' must be [x0, y0, x1, y1, ...], got {len(slots)} numbers")
+        self.slots = np.asarray(slots, float).reshape(-1, 2)
+        self._next_scene = 0.0
+        self._next_scene_wall = 0.0
+        self._agent_states: dict[str, str] = {}
+        self.tf_pub = self.create_publisher(TFMessage, "/tf", RELIABLE)
+        self.tf_static_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED)
+        self.markers_pub = self.create_publisher(MarkerArray, "/swarm/markers", RELIABLE)
+        self.create_subscription(AgentStatus, "/swarm/status", self._on_status, RELIABLE)
         self._publish_payload()
         self._params_pub = publish_parameters(self)
         self.get_logger().info(
@@ -135,6 +155,9 @@ class SimNode(Node):
             self._data_tick[name] = data
             self._check_complete()
 
+    def _on_status(self, m):
+        self._agent_states[m.robot] = m.state_name
+
     def _check_complete(self):
         if self._future is not None and not self._future.done() and self.barrier.complete():
             self._future.set_result(True)
@@ -149,6 +172,8 @@ class SimNode(Node):
         com.point.x, com.point.y = map(float, self.world.payload.com)
         self.poly_pub.publish(poly)
         self.com_pub.publish(com)
+        if self.publish_tf:
+            self.tf_static_pub.publish(cdr.encode_tf_message(scene.static_transforms((0, 0), self.world.payload.com)))
 
     def _publish_tick(self, sensed, only=None):
         """Publish tick k: /clock, every live robot's sensors, then /swarm/state. The ground-truth state goes last, so
@@ -182,6 +207,47 @@ class SimNode(Node):
         m.load_shares = [float(s) for s in g.load_shares]
         self.state_pub.publish(m)
         self.last_state = g
+        if self.publish_tf:
+            self.tf_pub.publish(cdr.encode_tf_message(scene.tf_transforms((stamp.sec, stamp.nanosec), g.names,
+                                                                          g.poses, g.payload_pose)))
+        if self._scene_due(g.t):
+            self.markers_pub.publish(self._scene(stamp, g))
+
+    def _scene_due(self, t: float) -> bool:
+        """Every markers_period of sim time (every tick at 0); in realtime, at most markers_wall_rate per second."""
+        if self.markers_period < 0 or t < self._next_scene - 1e-9:
+            return False
+        now = time.monotonic()
+        if self.mode == "realtime" and self.markers_wall_rate > 0:
+            if now < self._next_scene_wall:
+                return False
+            self._next_scene_wall = now + 1.0 / self.markers_wall_rate
+        self._next_scene = t + self.markers_period
+        return True
+
+    def _scene(self, stamp, g) -> MarkerArray:
+        px, py, pa = g.payload_pose
+        c, s = math.cos(pa), math.sin(pa)
+        outline = self.world.payload.vertices @ np.array([[c, s], [-s, c]]) + (px, py)
+        arr = MarkerArray()
+        clear = Marker()
+        clear.header.stamp, clear.header.frame_id, clear.action = stamp, scene.WORLD, Marker.DELETEALL
+        arr.markers.append(clear)                 # markers that are gone (the centroid with no support) disappear
+        kinds = {"cylinder": Marker.CYLINDER, "arrow": Marker.ARROW, "text": Marker.TEXT_VIEW_FACING,
+                 "line_strip": Marker.LINE_STRIP, "sphere": Marker.SPHERE}
+        for spec in scene.markers(g.names, g.poses, g.contact, g.failed, outline, g.com, self._agent_states,
+                                  self.slots):
+            mk = Marker()
+            mk.header.stamp, mk.header.frame_id = stamp, scene.WORLD
+            mk.ns, mk.id, mk.type, mk.action = spec.ns, spec.id, kinds[spec.kind], Marker.ADD
+            mk.pose.position.x, mk.pose.position.y, mk.pose.position.z = spec.x, spec.y, spec.z
+            _, _, mk.pose.orientation.z, mk.pose.orientation.w = scene.yaw_quaternion(spec.yaw)
+            mk.scale.x, mk.scale.y, mk.scale.z = (float(v) for v in spec.scale)
+            mk.color.r, mk.color.g, mk.color.b, mk.color.a = (float(v) for v in spec.color)
+            mk.points = [Point(x=float(x), y=float(y), z=float(z)) for x, y, z in spec.points]
+            mk.text = spec.text
+            arr.markers.append(mk)
+        return arr
 
     # ---- loops ------------------------------------------------------------------------------------------------
     def _finished(self) -> bool:
@@ -210,6 +276,8 @@ class SimNode(Node):
         if not self.wait_for_readers:
             return []
         topics = ["/clock", "/swarm/state", "/payload/polygon", "/payload/com"]
+        topics += (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"] if self.markers_period >= 0
+                                                                        else [])
         topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units]
         out = []
         for t in topics:
@@ -277,7 +345,7 @@ class SimNode(Node):
         """Wait until the readers have acknowledged the last tick's messages: a reliable sample still in flight is
         lost when its writer's process exits, and the bag would miss the end of the run."""
         from rclpy.duration import Duration
-        pubs = [self.clock_pub, self.state_pub, *(o.publisher for o in self.outlets.values())]
+        pubs = [self.clock_pub, self.state_pub, self.tf_pub, self.markers_pub, *(o.publisher for o in self.outlets.values())]
         end = time.monotonic() + timeout
         for pub in pubs:
             left = end - time.monotonic()

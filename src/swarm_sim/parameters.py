@@ -32,6 +32,13 @@ NODE = {
                            "recorder, so that a bag misses nothing)"),
     "state_subscribers": (0, "before tick 0, wait for this many readers of /swarm/state and /clock"),
     "wait_for_readers": ([""], "before tick 0, wait until these nodes (e.g. recorder) read every sim topic"),
+    "publish_tf": (True, "publish /tf (world -> <robot>/base_link, world -> payload) every tick and the latched "
+                         "/tf_static (payload -> payload/com)"),
+    "markers_period": (0.0, "sim seconds between scenes on /swarm/markers (visualization_msgs/MarkerArray); 0 = every "
+                            "tick; negative = no scene"),
+    "markers_wall_rate": (10.0, "realtime mode: at most this many scenes per wall second (0 = no cap)"),
+    "slots": ([float("nan")], "planned grasp slots [x0, y0, x1, y1, ...] in world, drawn in the scene (swarm-launch "
+                              "sets them for the planned methods)"),
     "report_file": ("", "write a JSON report of the run's speed here at the end"),
     "startup_grace": (1.0, "wall seconds between 'all readers matched' and tick 0: a match is reported before the "
                            "reader side is ready, and early messages get lost"),

@@ -1,0 +1,182 @@
+"""The run in the Foxglove app, live or from a bag, over Foxglove's WebSocket protocol (the official foxglove-sdk).
+
+Foxglove (app or browser) -> "Open connection" -> "Foxglove WebSocket" -> ``ws://localhost:8765``. The channels are the
+ROS topics a viewer needs (:data:`VIEW_TOPICS`: the scene, the transforms, ground truth, the agents' status, the
+events, the payload and every robot's proximity scan), each with its ROS 2 schema (``ros2msg``) and its messages as
+they are on the wire (CDR), so Foxglove decodes them exactly as it decodes a bag.
+
+* live (``swarm-launch --foxglove [PORT]``): this module's node, started by the launcher beside the recorder,
+  subscribes to those topics as serialized messages and forwards the bytes. With ``--wait-viewer`` (the launcher's
+  ``--wait-subscribers``) it subscribes to ``/swarm/state`` only once a viewer subscribes to a channel, and the
+  simulator (which waits for that many readers of ``/swarm/state`` before tick 0) waits for the viewer.
+* bag (``swarm-replay BAG --foxglove [PORT]``): :func:`serve_bag` reads the bag with the mcap library (no ROS) and
+  plays it once a viewer subscribes, at the run's pace times ``rate``, with the recorded log times.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+import threading
+import time
+
+DEFAULT_PORT = 8765
+VIEW_TOPICS = re.compile(r"^(/swarm/(markers|state|status|events)|/tf|/tf_static|/payload/(polygon|com)"
+                         r"|/[^/]+/proximity)$")
+LATCHED_TOPICS = {"/tf_static", "/payload/polygon", "/payload/com"}
+
+
+def selected(topic: str) -> bool:
+    return bool(VIEW_TOPICS.match(topic))
+
+
+class _Viewers:
+    """A foxglove ServerListener that counts channel subscriptions and wakes whoever waits for the first one."""
+
+    def __init__(self):
+        self.first = threading.Event()
+        self.subscriptions = 0
+
+    def on_subscribe(self, client, channel):
+        self.subscriptions += 1
+        self.first.set()
+
+    def on_unsubscribe(self, client, channel):
+        self.subscriptions = max(0, self.subscriptions - 1)
+
+
+def check_port(port: int, option: str = "--foxglove") -> None:
+    """The port can be served on localhost: a one-line error naming it now, not a traceback from the SDK later."""
+    import socket
+
+    from .provenance import UsageError
+    if not 0 <= port <= 65535:
+        raise UsageError(f"{option} {port}: not a port number (0-65535)")
+    if port == 0:
+        return
+    with socket.socket() as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            s.bind(("127.0.0.1", port))
+        except OSError as exc:
+            raise UsageError(f"{option} {port}: cannot serve on that port ({exc.strerror}); pass another "
+                             "port") from None
+
+
+def start_server(port: int, name: str):
+    """The SDK's WebSocket server on localhost:``port`` (0: any free port) and its viewer counter."""
+    import foxglove
+    viewers = _Viewers()
+    server = foxglove.start_server(name=name, host="127.0.0.1", port=port, server_listener=viewers)
+    return server, viewers
+
+
+def channel(topic: str, schema_name: str, schema_text: bytes):
+    import foxglove
+    return foxglove.Channel(topic, message_encoding="cdr",
+                            schema=foxglove.Schema(name=schema_name, encoding="ros2msg", data=schema_text))
+
+
+# ---- a bag ----------------------------------------------------------------------------------------------------------
+def serve_bag(path, port: int = DEFAULT_PORT, rate: float = 1.0, wait: float | None = None, echo=print) -> int:
+    """Serve the bag's view topics to Foxglove: wait for a viewer (at most ``wait`` s; None = until stopped), then
+    play the messages at ``rate`` times the recorded pace (0: as fast as possible). -> messages sent."""
+    from mcap.reader import make_reader
+    server, viewers = start_server(port, f"swarm-replay {path}")
+    try:
+        with open(path, "rb") as f:
+            reader = make_reader(f)
+            summary = reader.get_summary()
+            channels = {}
+            for cid, ch in summary.channels.items():
+                if selected(ch.topic):
+                    sch = summary.schemas[ch.schema_id]
+                    channels[cid] = channel(ch.topic, sch.name, sch.data)
+            echo(f"Foxglove: open ws://127.0.0.1:{server.port} in the Foxglove app ({len(channels)} channels); "
+                 "playing once a viewer subscribes (Ctrl-C stops)")
+            if not viewers.first.wait(timeout=wait):
+                echo(f"no viewer subscribed within {wait:g} s")
+                return 0
+            sent, t0, w0 = 0, None, time.monotonic()
+            for _, ch, msg in reader.iter_messages(topics=[c.topic for c in summary.channels.values()
+                                                           if selected(c.topic)], log_time_order=True):
+                t0 = msg.log_time if t0 is None else t0
+                if rate > 0:
+                    ahead = (msg.log_time - t0) * 1e-9 / rate - (time.monotonic() - w0)
+                    if ahead > 0:
+                        time.sleep(ahead)
+                channels[ch.id].log(msg.data, log_time=msg.log_time)
+                sent += 1
+            time.sleep(0.5)                   # let the last messages leave before the server stops
+            echo(f"played {sent} messages")
+            return sent
+    finally:
+        server.stop()
+
+
+# ---- live: a ROS node that forwards the view topics ---------------------------------------------------------------
+def run_live(port: int, wait_viewer: bool) -> int:
+    import rclpy
+    from rclpy.node import Node
+
+    from swarm_ros_util import LATCHED, RELIABLE, message_class
+
+    from .msgdefs import SchemaError, message_definition
+
+    class LiveView(Node):
+        def __init__(self, server, viewers):
+            super().__init__("foxglove_view")
+            self.viewers, self.wait_viewer = viewers, wait_viewer
+            self.channels, self.subs, self.deferred = {}, [], set()
+            # on the wall clock: with use_sim_time there is no /clock before the simulator's tick 0
+            from rclpy.clock import Clock, ClockType
+            self.create_timer(0.2, self._scan, clock=Clock(clock_type=ClockType.STEADY_TIME))
+            self._scan()
+
+        def _scan(self):
+            for topic, types in self.get_topic_names_and_types():
+                if topic in self.channels or not selected(topic) or not types:
+                    continue
+                if topic == "/swarm/state" and self.wait_viewer and not self.viewers.first.is_set():
+                    continue                  # the simulator waits for this reader: it comes with the viewer
+                try:
+                    schema = message_definition(types[0]).encode()
+                    cls = message_class(types[0])
+                except (SchemaError, ImportError, AttributeError, ValueError) as exc:
+                    self.get_logger().warning(f"not serving {topic} ({types[0]}): {exc}")
+                    self.channels[topic] = None
+                    continue
+                ch = channel(topic, types[0], schema)
+                self.channels[topic] = ch
+                qos = LATCHED if topic in LATCHED_TOPICS else RELIABLE
+                self.subs.append(self.create_subscription(
+                    cls, topic, lambda data, c=ch: c.log(data, log_time=time.time_ns()), qos, raw=True))
+
+    rclpy.init()
+    server, viewers = start_server(port, "swarm-launch")
+    print(f"Foxglove: open ws://127.0.0.1:{server.port} in the Foxglove app", flush=True)
+    node = LiveView(server, viewers)
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+        pass
+    finally:
+        server.stop()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="swarm-foxglove", description="Serve the running graph's view topics to the "
+                                 "Foxglove app (started by swarm-launch --foxglove).")
+    ap.add_argument("--port", type=int, default=DEFAULT_PORT)
+    ap.add_argument("--wait-viewer", action="store_true",
+                    help="subscribe to /swarm/state only once a viewer has subscribed (the simulator then waits)")
+    import rclpy.utilities
+    o = ap.parse_args(rclpy.utilities.remove_ros_args(sys.argv if argv is None else argv)[1:])
+    return run_live(o.port, o.wait_viewer)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
