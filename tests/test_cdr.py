@@ -122,3 +122,28 @@ def test_tf_message_matches_rclpy(frames):
         m.transforms.append(t)
     theirs = same_wire(cdr.encode_tf_message(ours_in), m)
     assert cdr.decode_tf_message(theirs) == [(s, p, c, pytest.approx(x), pytest.approx(q)) for s, p, c, x, q in ours_in]
+
+
+def test_marker_array_matches_rclpy():
+    from geometry_msgs.msg import Point
+    from visualization_msgs.msg import Marker, MarkerArray
+    rng = np.random.default_rng(5)
+    ours, m = [], MarkerArray()
+    for i, (ns, text, npts) in enumerate([("", "", 0), ("robots", "fb0", 0), ("payload", "", 5), ("names", "abc", 2),
+                                          ("x" * 7, "fb10", 1)]):
+        pose, scale, color = tuple(rng.normal(size=7)), tuple(rng.random(3)), tuple(float(np.float32(c))
+                                                                                    for c in rng.random(4))
+        pts = [tuple(rng.normal(size=3)) for _ in range(npts)]
+        ours.append((ns, i, i % 4, i % 3, pose, scale, color, pts, text))
+        mk = Marker()
+        mk.header.stamp.sec, mk.header.stamp.nanosec = STAMP
+        mk.header.frame_id, mk.ns, mk.id, mk.type, mk.action, mk.text = "world", ns, i, i % 4, i % 3, text
+        p = mk.pose
+        p.position.x, p.position.y, p.position.z = pose[:3]
+        p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = pose[3:]
+        mk.scale.x, mk.scale.y, mk.scale.z = scale
+        mk.color.r, mk.color.g, mk.color.b, mk.color.a = color
+        mk.points = [Point(x=x, y=y, z=z) for x, y, z in pts]
+        m.markers.append(mk)
+    same_wire(cdr.encode_marker_array(STAMP, "world", ours), m)
+    same_wire(cdr.encode_marker_array(STAMP, "world", []), MarkerArray())

@@ -267,3 +267,69 @@ def decode_tf_message(r: _Reader):
         v = r.unpack(_TRANSFORM)
         out.append((stamp, parent, child, v[:3], v[3:]))
     return out
+
+
+# ---- visualization_msgs/MarkerArray -------------------------------------------------------------------------------
+_I3 = struct.Struct("<3i")
+_POSE_SCALE = struct.Struct("<10d")       # pose (position, orientation), scale
+_COLOR_LIFE = struct.Struct("<4fiIB")     # color (r, g, b, a), lifetime (sec, nanosec), frame_locked
+_ZERO = struct.Struct("<I")
+
+
+def encode_marker_array(stamp, frame_id: str, markers) -> bytes:
+    """``markers``: (ns, id, type, action, pose (x, y, z, qx, qy, qz, qw), scale (x, y, z), color (r, g, b, a),
+    points [(x, y, z), ...], text) tuples; every marker stamped ``stamp`` in ``frame_id``, no lifetime, no colours
+    per point, texture, UV coordinates or mesh (what a scene of discs, lines and labels needs)."""
+    w = _Writer()
+    w.b += _U32.pack(len(markers))
+    for ns, mid, kind, action, pose, scale, color, points, text in markers:
+        w.align(4)
+        w.header(stamp, frame_id)
+        w.string(ns)
+        w.align(4)
+        w.b += _I3.pack(mid, kind, action)
+        w.align(8)
+        w.b += _POSE_SCALE.pack(*pose, *scale)
+        w.b += _COLOR_LIFE.pack(*color, 0, 0, 0)
+        w.align(4)
+        w.b += _U32.pack(len(points))
+        if points:
+            w.align(8)
+            w.b += np.asarray(points, dtype="<f8").tobytes()
+        w.align(4)
+        w.b += _MARKER_MIDDLE
+        w.string(text)
+        w.b += _MARKER_TAIL[(len(w.b) - 4) % 4]
+    return bytes(w.b)
+
+
+def _constant(fill, start: int = 0) -> bytes:
+    """The bytes ``fill(writer)`` writes from a position ``start`` (mod 4) past an aligned one."""
+    w = _Writer()
+    w.b += b"\x00" * start
+    fill(w)
+    return bytes(w.b[4 + start:])
+
+
+def _middle(w):
+    w.b += _ZERO.pack(0)                      # colors[]
+    w.string("")                              # texture_resource
+    w.align(4)
+    w.header((0, 0), "")                      # texture: sensor_msgs/CompressedImage
+    w.string("")                              #   format
+    w.octets(b"")                             #   data
+    w.align(4)
+    w.b += _ZERO.pack(0)                      # uv_coordinates[]
+
+
+def _tail(w):
+    w.string("")                              # mesh_resource
+    w.string("")                              # mesh_file.filename
+    w.octets(b"")                             # mesh_file.data
+    w.b += b"\x00"                            # mesh_use_embedded_materials
+
+
+# between points[] and text, and after text, a Marker of ours is the same bytes every time (only 4-byte alignment
+# happens there, so the tail depends only on the position mod 4)
+_MARKER_MIDDLE = _constant(_middle)
+_MARKER_TAIL = [_constant(_tail, k) for k in range(4)]

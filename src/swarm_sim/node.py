@@ -17,13 +17,13 @@ import time
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import Point, Point32, PointStamped, PolygonStamped, Pose2D
+from geometry_msgs.msg import Point32, PointStamped, PolygonStamped, Pose2D
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from swarm_msgs.msg import AgentStatus, SwarmState
 from tf2_msgs.msg import TFMessage
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import MarkerArray
 
 from swarm_core import actuators, cdr
 from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset
@@ -225,29 +225,13 @@ class SimNode(Node):
         self._next_scene = t + self.markers_period
         return True
 
-    def _scene(self, stamp, g) -> MarkerArray:
+    def _scene(self, stamp, g) -> bytes:
+        """This tick's MarkerArray, serialized (swarm_core.cdr: rclpy's message objects cost 3x the physics)."""
         px, py, pa = g.payload_pose
         c, s = math.cos(pa), math.sin(pa)
         outline = self.world.payload.vertices @ np.array([[c, s], [-s, c]]) + (px, py)
-        arr = MarkerArray()
-        clear = Marker()
-        clear.header.stamp, clear.header.frame_id, clear.action = stamp, scene.WORLD, Marker.DELETEALL
-        arr.markers.append(clear)                 # markers that are gone (the centroid with no support) disappear
-        kinds = {"cylinder": Marker.CYLINDER, "arrow": Marker.ARROW, "text": Marker.TEXT_VIEW_FACING,
-                 "line_strip": Marker.LINE_STRIP, "sphere": Marker.SPHERE}
-        for spec in scene.markers(g.names, g.poses, g.contact, g.failed, outline, g.com, self._agent_states,
-                                  self.slots):
-            mk = Marker()
-            mk.header.stamp, mk.header.frame_id = stamp, scene.WORLD
-            mk.ns, mk.id, mk.type, mk.action = spec.ns, spec.id, kinds[spec.kind], Marker.ADD
-            mk.pose.position.x, mk.pose.position.y, mk.pose.position.z = spec.x, spec.y, spec.z
-            _, _, mk.pose.orientation.z, mk.pose.orientation.w = scene.yaw_quaternion(spec.yaw)
-            mk.scale.x, mk.scale.y, mk.scale.z = (float(v) for v in spec.scale)
-            mk.color.r, mk.color.g, mk.color.b, mk.color.a = (float(v) for v in spec.color)
-            mk.points = [Point(x=float(x), y=float(y), z=float(z)) for x, y, z in spec.points]
-            mk.text = spec.text
-            arr.markers.append(mk)
-        return arr
+        specs = scene.markers(g.names, g.poses, g.contact, g.failed, outline, g.com, self._agent_states, self.slots)
+        return cdr.encode_marker_array((stamp.sec, stamp.nanosec), scene.WORLD, scene.wire(specs))
 
     # ---- loops ------------------------------------------------------------------------------------------------
     def _finished(self) -> bool:

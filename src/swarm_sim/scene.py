@@ -108,3 +108,17 @@ def markers(names, poses, contact, failed, outline_world, com, states: dict | No
         out.append(Marker("slots", k, "cylinder", float(sx), float(sy), 0.002, scale=(2 * r, 2 * r, 0.004),
                           color=(0.3, 0.3, 0.3, 0.35)))
     return out
+
+
+MARKER_TYPES = {"arrow": 0, "sphere": 2, "cylinder": 3, "line_strip": 4, "text": 9}   # visualization_msgs/Marker
+ADD, DELETEALL = 0, 3
+
+
+def wire(markers) -> list:
+    """The markers as :func:`swarm_core.cdr.encode_marker_array` takes them, after a DELETEALL: what is no longer
+    drawn (the centroid once no robot carries) disappears from the viewer."""
+    out = [("", 0, 0, DELETEALL, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), [], "")]
+    for m in markers:
+        out.append((m.ns, m.id, MARKER_TYPES[m.kind], ADD, (m.x, m.y, m.z, *yaw_quaternion(m.yaw)),
+                    tuple(float(v) for v in m.scale), tuple(float(v) for v in m.color), m.points, m.text))
+    return out
