@@ -194,3 +194,13 @@ def test_a_busy_port_is_a_clear_error(small_bag):
                            capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and f"--foxglove {port}: cannot serve on that port" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_the_layout_file_is_the_one_the_code_writes():
+    from pathlib import Path
+
+    from swarm_bringup import foxglove_view
+    path = Path(__file__).parents[1] / "docs" / "foxglove-layout.json"
+    assert path.read_text() == foxglove_view.layout()
+    text = path.read_text()
+    assert "/swarm/markers" in text and "/swarm/state.com_error" in text and "/swarm/status" in text

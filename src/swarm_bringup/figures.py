@@ -22,19 +22,36 @@ def _world_outline(d, state):
     return d.polygon @ np.array([[c, s], [-s, c]]) + (pp.x, pp.y)
 
 
-def draw_configuration(ax, d, state, title=""):
-    """Robots and their support polygon on the payload (the paper's Figs. 3-6, 11-12)."""
+def trails(d, upto=None) -> dict:
+    """Each robot's path (world x, y) over the recorded states, up to sim time ``upto`` (all when None)."""
+    out: dict = {}
+    for s in d.states:
+        if upto is not None and stamp_to_s(s.header.stamp.sec, s.header.stamp.nanosec) > upto + 1e-9:
+            break
+        for name, p in zip(s.robots, s.poses):
+            out.setdefault(name, []).append((p.x, p.y))
+    return {k: np.asarray(v) for k, v in out.items()}
+
+
+def draw_configuration(ax, d, state, title="", paths: dict | None = None, names: bool = True):
+    """Robots and their support polygon on the payload (the paper's Figs. 3-6, 11-12), axes in metres; ``paths``:
+    robot -> its trajectory, drawn faded; ``names``: label each robot."""
     from matplotlib.patches import Circle
     if d.polygon is not None:
         ring = _world_outline(d, state)
         ax.fill(*np.vstack([ring, ring[:1]]).T, color="0.85", ec="0.4", lw=1, label="payload")
+    for k, xy_path in enumerate((paths or {}).values()):
+        ax.plot(*xy_path.T, "-", color="tab:blue", alpha=0.25, lw=0.8, label="trajectories" if k == 0 else None)
     xy = np.array([[p.x, p.y] for p in state.poses])
     contact = np.asarray(state.contact, bool)
     failed = np.asarray(state.failed, bool)
-    for (x, y), p, c, f in zip(xy, state.poses, contact, failed):
+    for (x, y), p, c, f, name in zip(xy, state.poses, contact, failed, state.robots):
         col = "tab:red" if f else ("tab:blue" if c else "tab:gray")
         ax.add_patch(Circle((x, y), footbot.RADIUS, fc=col, ec="k", lw=0.5, alpha=0.8))
         ax.plot([x, x + footbot.RADIUS * math.cos(p.theta)], [y, y + footbot.RADIUS * math.sin(p.theta)], "k-", lw=0.8)
+        if names:
+            ax.annotate(name, (x, y), xytext=(0, footbot.RADIUS * 0 + 9), textcoords="offset points", ha="center",
+                        fontsize=6, color="0.15")
     if contact.sum() >= 3:
         h = support.hull_vertices(xy[contact])
         ax.fill(*np.vstack([h, h[:1]]).T, fill=False, ec="tab:blue", ls="--", lw=1, label="support polygon")
@@ -42,6 +59,8 @@ def draw_configuration(ax, d, state, title=""):
         ax.plot(*support.support_centroid(xy[contact]), "+", color="tab:green", ms=12, mew=2, label="support centroid")
     ax.plot(state.com.x, state.com.y, "x", color="tab:red", ms=10, mew=2, label="CoM")
     ax.set_aspect("equal")
+    ax.set_xlabel("x [m]", fontsize=8)
+    ax.set_ylabel("y [m]", fontsize=8)
     ax.set_title(title or f"t = {stamp_to_s(state.header.stamp.sec, state.header.stamp.nanosec):.1f} s, "
                           f"CoM error {state.com_error * 100:.2f} cm")
 
@@ -50,8 +69,8 @@ def plot_run(d, path, title=""):
     """Final configuration beside CoM error over time (the paper's Figs. 7-10)."""
     plt = _plt()
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.8), gridspec_kw={"width_ratios": [1, 1.3]})
-    draw_configuration(a, d, d.final)
-    a.legend(loc="best", fontsize=7, framealpha=0.6)
+    draw_configuration(a, d, d.final, paths=trails(d) if d.states else None)
+    a.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=7, framealpha=0.8)
     plot_error(b, d)
     if title:
         fig.suptitle(title)
@@ -70,16 +89,21 @@ def plot_error(ax, d, label=None, color=None):
                             alpha=0.08, step="post", label="viable")
         if math.isfinite(d.disperse_t):
             ax.axvline(d.disperse_t, color="0.5", ls=":", label="dispersion starts")
+        for cm, ls in ((1.0, "--"), (3.0, "-.")):
+            ax.axhline(cm, color="0.35", ls=ls, lw=0.8, label=f"{cm:g} cm")
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8)
+            ax.legend(fontsize=7, loc="upper right", framealpha=0.8)
     ax.set_yscale("log")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("CoM error [cm]")
     ax.grid(True, which="both", alpha=0.3)
 
 
-def animate_run(d, path, every=0.5, fps=10):
+def animate_run(d, path, every=0.25, speed=1.0):
+    """The run as an animation at ``speed`` times its real pace (a frame every ``every`` sim seconds), each frame
+    stamped with its sim time, with the robots' trajectories so far."""
     plt = _plt()
+    fps = max(1, round(speed / every))
     from matplotlib.animation import FuncAnimation
     states = d.states
     if not states:
@@ -92,7 +116,10 @@ def animate_run(d, path, every=0.5, fps=10):
 
     def frame(i):
         ax.clear()
-        draw_configuration(ax, d, states[min(picks[i], len(states) - 1)])
+        st = states[min(picks[i], len(states) - 1)]
+        t = stamp_to_s(st.header.stamp.sec, st.header.stamp.nanosec)
+        draw_configuration(ax, d, st, paths=trails(d, upto=t))
+        ax.text(0.02, 0.02, f"t = {t:5.1f} s", transform=ax.transAxes, fontsize=9, family="monospace")
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
 

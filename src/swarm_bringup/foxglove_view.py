@@ -180,3 +180,44 @@ def main(argv=None) -> int:
 
 if __name__ == "__main__":
     sys.exit(main())
+
+
+# ---- the layout users import ------------------------------------------------------------------------------------------
+LAYOUT_ROBOTS = 10       # the layout's plots list this many load shares and scans (the launcher's default swarm)
+
+
+def layout(robots: int = LAYOUT_ROBOTS) -> str:
+    """The Foxglove layout of ``docs/foxglove-layout.json`` (the SDK's layout API; a test keeps the file in sync):
+    the 3D scene from above in ``world`` with the markers and the proximity scans, the CoM error and the load shares
+    over time, and the agents' state table."""
+    import json
+
+    from foxglove import layouts as L
+    scans = {f"/fb{i}/proximity": L.BaseRendererLaserScanTopicSettings(visible=True, point_size=4,
+                                                                          color_mode="flat", flat_color="#2060c080")
+             for i in range(robots)}
+    scene = L.ThreeDeePanel(title="swarm (world, from above)", config=L.ThreeDeeConfig(
+        follow_tf="world", follow_mode="follow-none",
+        camera_state=L.ThreeDeeCameraState(distance=3.5, perspective=False, phi=0.0, target=(0.0, 0.0, 0.0),
+                                           theta_offset=0.0),
+        topics={"/swarm/markers": L.BaseRendererRosMarkerTopicSettings(visible=True),
+                "/payload/polygon": L.BaseRendererRosPolygonTopicSettings(visible=False), **scans}))
+    err = L.PlotPanel(title="CoM error [m] (1 cm, 3 cm)", config=L.PlotConfig(
+        paths=[L.PlotSeries(value="/swarm/state.com_error", label="CoM error", enabled=True,
+                            timestamp_method="headerStamp")],
+        min_y_value=0.0, show_legend=True, y_axis_label="m"))
+    shares = L.PlotPanel(title="load shares", config=L.PlotConfig(
+        paths=[L.PlotSeries(value=f"/swarm/state.load_shares[{i}]", label=f"fb{i}", enabled=True,
+                            timestamp_method="headerStamp") for i in range(robots)],
+        show_legend=True, legend_display="left"))
+    states = L.TablePanel(title="agents (/swarm/status)", config=L.TableConfig(topic_path="/swarm/status"))
+    transitions = L.StateTransitionsPanel(title="agent states", config=L.StateTransitionsConfig(paths=[
+        L.StateTransitionsSeries(value=f'/swarm/status{{robot=="fb{i}"}}.state_name', label=f"fb{i}",
+                                 timestamp_method="headerStamp") for i in range(robots)]))
+    right = L.SplitContainer(direction="column", items=[
+        L.SplitItem(proportion=1, content=err), L.SplitItem(proportion=1, content=shares),
+        L.SplitItem(proportion=1, content=L.TabContainer(tabs=[L.TabItem(title="states", content=transitions),
+                                                              L.TabItem(title="status table", content=states)]))])
+    top = L.Layout(content=L.SplitContainer(direction="row", items=[L.SplitItem(proportion=1.4, content=scene),
+                                                                    L.SplitItem(proportion=1, content=right)]))
+    return json.dumps(json.loads(top.to_json()), indent=2) + "\n"

@@ -144,7 +144,7 @@ def report(code: int, live: Live | None, bag, opts) -> int:
             from .figures import plot_run
             png = bag.with_suffix(".png")
             name = opts.shape if not opts.payload else opts.payload
-            plot_run(load_run(bag), png, title=f"{name} / {opts.method} / {opts.robots} robots")
+            plot_run(load_run(bag, keep_states=True), png, title=f"{name} / {opts.method} / {opts.robots} robots")
             print(f"  figure        {png}")
         if code == 0 and not s["final_viable"]:
             code = 1

@@ -142,7 +142,7 @@ def main(argv=None) -> int:
                 print(json.dumps(s) if opts.json else format_summary(s))
             if opts.plot or opts.animate:
                 from .figures import animate_run, plot_run
-                d = load_run(opts.bag, keep_states=bool(opts.animate))
+                d = load_run(opts.bag, keep_states=True)      # trajectories, frames
                 if d.final is None:
                     raise BagError(f"{opts.bag}: no /swarm/state messages to plot")
                 if opts.plot:
