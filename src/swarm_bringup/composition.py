@@ -57,6 +57,12 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
            "state_subscribers": 1 + (1 if recording else 0) + max(0, opts.wait_subscribers)}
     if recording:
         sim["wait_for_readers"] = ["recorder"]
+    if getattr(opts, "fault", None):
+        sim["faults"] = list(opts.fault)
+    if getattr(opts, "faults", None):
+        sim["faults_file"] = str(opts.faults)
+    if getattr(opts, "fail_rate", 0.0):
+        sim["fail_rate"] = float(opts.fail_rate)
     if opts.payload:
         sim["payload_file"] = str(opts.payload)
     else:

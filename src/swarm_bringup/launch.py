@@ -91,6 +91,12 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
                     help="oddrugs/hybrid methods: the planner that places the robots")
     ap.add_argument("--wait-subscribers", type=int, default=0, metavar="N",
                     help="before the first tick, wait for N more readers of /swarm/state (a visualiser, a test)")
+    ap.add_argument("--fault", action="append", default=[], metavar="ROBOT:KIND@T",
+                    help="a fault during the run, repeatable: stop, remove, sensor=proximity|rab/drop|freeze, "
+                         "join[=X,Y,YAW] (e.g. fb3:stop@20; a joining robot is absent until then)")
+    ap.add_argument("--faults", metavar="FILE.yaml", help="a YAML list of faults ({robot, kind, t, sensor, mode, pose})")
+    ap.add_argument("--fail-rate", type=float, default=0.0, metavar="PER_MIN",
+                    help="seeded random stop failures per robot per minute")
     ap.add_argument("--foxglove", type=int, nargs="?", const=foxglove_view.DEFAULT_PORT, metavar="PORT",
                     help="serve the run live to the Foxglove app on ws://127.0.0.1:PORT (default port "
                          f"{foxglove_view.DEFAULT_PORT}); with --wait-subscribers 1, tick 0 waits for the viewer")
@@ -264,6 +270,17 @@ def validate(opts):
         provenance.check_writable(opts.record, "--record")
     if opts.foxglove is not None:
         foxglove_view.check_port(opts.foxglove)
+    from swarm_sim import faults
+    names = [f"fb{i}" for i in range(opts.robots)]
+    try:
+        plan = [faults.parse(f, names) for f in opts.fault]
+        if opts.faults:
+            opts.faults = str(Path(opts.faults).resolve())
+            plan += faults.load_file(opts.faults, names)
+        faults.random_failures(names, opts.fail_rate, opts.duration, opts.seed)
+        faults.validate_schedule(plan)
+    except faults.FaultError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def main(argv=None, prog: str = "swarm-launch") -> int:

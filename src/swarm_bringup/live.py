@@ -18,6 +18,7 @@ class Live:
     com_error: float = float("nan")
     viable: bool = False
     failed: list = field(default_factory=list)
+    active: list | None = None     # robots on the field and driven by their agents (None before the first state)
     status: dict = field(default_factory=dict)
     last_state: object = None
     end_reason: str = ""
@@ -41,6 +42,8 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
             live.t0, live.wall0 = live.t, time.monotonic()
         live.com_error, live.viable = m.com_error, m.viable
         live.failed = [r for r, f in zip(m.robots, m.failed) if f]
+        live.active = [r for r, st in zip(m.robots, m.status) if st == SwarmState.ACTIVE] if len(m.status) else \
+            [r for r, f in zip(m.robots, m.failed) if not f]
 
     node.create_subscription(SwarmState, "/swarm/state", on_state, RELIABLE)
     node.create_subscription(AgentStatus, "/swarm/status", lambda m: live.status.__setitem__(m.robot, m), RELIABLE)
@@ -111,10 +114,12 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
 
 def progress_line(live: Live, opts, now: float) -> str:
     rtf = (live.t - (live.t0 or 0)) / max(1e-9, now - live.wall0) if live.t0 is not None else 0.0
-    ready = sum(1 for s in live.status.values() if s.ready)
+    active = live.active if live.active is not None else list(live.status)
+    ready = sum(1 for r, s in live.status.items() if s.ready and r in active)
     err = "   -   " if not math.isfinite(live.com_error) else f"{live.com_error * 100:6.2f} cm"
+    n = len(active) if live.active is not None else opts.robots
     return (f"t {live.t:6.1f}/{opts.duration:g} s  x{rtf:5.1f}  CoM error {err}  "
-            f"viable {'yes' if live.viable else 'no '}  ready {ready}/{opts.robots}  failed {len(live.failed)}")
+            f"viable {'yes' if live.viable else 'no '}  ready {ready}/{n} live  failed {len(live.failed)}")
 
 
 def report(code: int, live: Live | None, bag, opts) -> int:

@@ -36,6 +36,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/RabData.msg"
   "msg/AgentStatus.msg"
   "msg/SwarmState.msg"
+  "msg/SwarmEvent.msg"
   "srv/PlanGrasp.srv"
   DEPENDENCIES std_msgs geometry_msgs
 )

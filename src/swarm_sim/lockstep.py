@@ -22,10 +22,11 @@ class Barrier:
     _got: dict = field(default_factory=dict)        # name -> set of kinds for the current tick
     _since: float = 0.0
     _last: dict = field(default_factory=dict)       # name -> wall time of its last useful message
+    absent: set = field(default_factory=set)        # robots not on the field yet: not waited for until they join
 
     def begin(self, tick: int, now: float) -> None:
         self.tick = tick
-        self._got = {n: set() for n in self.names if n not in self.failed}
+        self._got = {n: set() for n in self.names if n not in self.failed and n not in self.absent}
         self._since = now
         for n in self.names:
             self._last.setdefault(n, now)
@@ -42,7 +43,7 @@ class Barrier:
         return True
 
     def live(self) -> list:
-        return [n for n in self.names if n not in self.failed]
+        return [n for n in self.names if n not in self.failed and n not in self.absent]
 
     def waiting(self) -> list:
         """Live robots that have not yet sent both answers for the current tick."""
@@ -64,6 +65,11 @@ class Barrier:
         for n, reason in out:
             self.fail(n, reason)
         return out
+
+    def join(self, name: str, now: float) -> None:
+        """The robot is on the field from the next tick on: wait for it (its silence counts from now)."""
+        self.absent.discard(name)
+        self._last[name] = now
 
     def fail(self, name: str, reason: str) -> None:
         self.failed.setdefault(name, reason)

@@ -21,7 +21,7 @@ from geometry_msgs.msg import Point32, PointStamped, PolygonStamped, Pose2D
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
-from swarm_msgs.msg import AgentStatus, SwarmState
+from swarm_msgs.msg import AgentStatus, SwarmEvent, SwarmState
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
@@ -44,7 +44,7 @@ from swarm_ros_util import (
     to_time_msg,
 )
 
-from . import parameters, scene
+from . import faults, parameters, scene
 from .lockstep import Barrier
 from .placement import PlacementError, initial_poses
 from .world import ConfigError, World, WorldConfig
@@ -78,7 +78,17 @@ class SimNode(Node):
         gap = g("near_gap")
         if len(gap) != 2:
             raise ParameterError(f"parameter 'near_gap' must be [min, max], got {gap}")
-        self.world = World(payload, names, initial_poses(payload, len(names), placement, g("seed"), gap), cfg)
+        try:
+            plan = [faults.parse(f, names) for f in g("faults") if f]
+            if g("faults_file"):
+                plan += faults.load_file(g("faults_file"), names)
+            plan += faults.random_failures(names, g("fail_rate"), g("duration") or float("inf"), g("seed"))
+            self.faults = faults.Schedule(plan)
+        except faults.FaultError as exc:
+            raise ParameterError(str(exc)) from None
+        absent = faults.joiners(plan)
+        self.world = World(payload, names, initial_poses(payload, len(names), placement, g("seed"), gap), cfg,
+                           absent=absent)
         self.names = names
         self.mode = g("mode")
         if self.mode not in ("lockstep", "realtime"):
@@ -98,7 +108,7 @@ class SimNode(Node):
         self.report_file = g("report_file")
         self.startup_grace = g("startup_grace")
         self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
-        self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"))
+        self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"), absent=set(absent))
         self._future: Future | None = None
         self._data_tick = {}
 
@@ -125,6 +135,7 @@ class SimNode(Node):
         self._next_scene = 0.0
         self._next_scene_wall = 0.0
         self._agent_states: dict[str, str] = {}
+        self.events_pub = self.create_publisher(SwarmEvent, "/swarm/events", RELIABLE)
         self.tf_pub = self.create_publisher(TFMessage, "/tf", RELIABLE)
         self.tf_static_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED)
         self.markers_pub = self.create_publisher(MarkerArray, "/swarm/markers", RELIABLE)
@@ -183,7 +194,7 @@ class SimNode(Node):
         if only is None:
             self.clock_pub.publish(Clock(clock=stamp))
         for i, name in enumerate(self.names):
-            if self.world.failed[i] or (only is not None and name not in only):
+            if self.world.failed[i] or not self.world.present[i] or (only is not None and name not in only):
                 continue
             for u in self.units:
                 self.outlets[(u.NAME, name)].publish(raw_stamp, name, sensed.readings[u.NAME][i])
@@ -199,6 +210,8 @@ class SimNode(Node):
         m.poses = [Pose2D(x=float(x), y=float(y), theta=float(a)) for x, y, a in g.poses]
         m.contact = [bool(c) for c in g.contact]
         m.failed = [bool(f) for f in g.failed]
+        m.status = [SwarmState.ABSENT if not p and n in self.barrier.absent else SwarmState.REMOVED if not p else
+                    SwarmState.FAILED if f else SwarmState.ACTIVE for n, p, f in zip(g.names, g.present, g.failed)]
         m.payload_pose = Pose2D(x=float(g.payload_pose[0]), y=float(g.payload_pose[1]), theta=float(g.payload_pose[2]))
         m.com.x, m.com.y = float(g.com[0]), float(g.com[1])
         m.com_error = float(g.com_error)
@@ -230,7 +243,8 @@ class SimNode(Node):
         px, py, pa = g.payload_pose
         c, s = math.cos(pa), math.sin(pa)
         outline = self.world.payload.vertices @ np.array([[c, s], [-s, c]]) + (px, py)
-        specs = scene.markers(g.names, g.poses, g.contact, g.failed, outline, g.com, self._agent_states, self.slots)
+        specs = scene.markers(g.names, g.poses, g.contact, g.failed, outline, g.com, self._agent_states, self.slots,
+                              g.present)
         return cdr.encode_marker_array((stamp.sec, stamp.nanosec), scene.WORLD, scene.wire(specs))
 
     # ---- loops ------------------------------------------------------------------------------------------------
@@ -241,6 +255,24 @@ class SimNode(Node):
         self.barrier.fail(name, reason)
         self.world.set_failed(name)
         self.get_logger().warning(f"robot {name} failed: {reason}; it is stopped and the run goes on")
+        self._event(name, "agent_failure", reason)
+
+    def _event(self, robot: str, kind: str, detail: str):
+        e = SwarmEvent()
+        e.header.stamp, e.header.frame_id = to_time_msg(self.world.t), "world"
+        e.tick, e.robot, e.kind, e.detail = self.world.tick, robot, kind, detail
+        self.events_pub.publish(e)
+
+    def _apply_faults(self):
+        """The faults due at this tick, before it is sensed (a loop function's PreStep)."""
+        for f in self.faults.due(self.world.t):
+            self.world.apply_fault(f)
+            if f.kind in ("stop", "remove"):
+                self.barrier.fail(f.robot, f"fault: {f.kind}")
+            elif f.kind == "join":
+                self.barrier.join(f.robot, time.monotonic())
+            self.get_logger().info(f"fault: {f.describe()}")
+            self._event(f.robot, f.kind, f.describe())
 
     def _missing(self, n) -> str:
         """What robot ``n`` still lacks before tick 0 ('' when nothing): its agent, or enough readers."""
@@ -259,7 +291,7 @@ class SimNode(Node):
         """(topic, node) pairs of ``wait_for_readers`` not yet subscribed to a topic this node publishes."""
         if not self.wait_for_readers:
             return []
-        topics = ["/clock", "/swarm/state", "/payload/polygon", "/payload/com"]
+        topics = ["/clock", "/swarm/state", "/swarm/events", "/payload/polygon", "/payload/com"]
         topics += (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"] if self.markers_period >= 0
                                                                         else [])
         topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units]
@@ -293,6 +325,7 @@ class SimNode(Node):
         tm = self.timing
         while rclpy.ok():
             c0 = time.perf_counter()
+            self._apply_faults()
             sensed = self.world.sense()
             self.barrier.begin(self.world.tick, time.monotonic())
             self._future = Future()
@@ -329,7 +362,8 @@ class SimNode(Node):
         """Wait until the readers have acknowledged the last tick's messages: a reliable sample still in flight is
         lost when its writer's process exits, and the bag would miss the end of the run."""
         from rclpy.duration import Duration
-        pubs = [self.clock_pub, self.state_pub, self.tf_pub, self.markers_pub, *(o.publisher for o in self.outlets.values())]
+        pubs = [self.clock_pub, self.state_pub, self.events_pub, self.tf_pub, self.markers_pub,
+                *(o.publisher for o in self.outlets.values())]
         end = time.monotonic() + timeout
         for pub in pubs:
             left = end - time.monotonic()
@@ -358,6 +392,7 @@ class SimNode(Node):
         period = self.world.config.tick / max(self.rate_factor, 1e-6)
         nxt = self.wall0 = time.monotonic()
         while rclpy.ok():
+            self._apply_faults()
             self._publish_tick(self.world.sense())
             if self._finished():
                 break

@@ -39,6 +39,10 @@ NODE = {
     "markers_wall_rate": (10.0, "realtime mode: at most this many scenes per wall second (0 = no cap)"),
     "slots": ([float("nan")], "planned grasp slots [x0, y0, x1, y1, ...] in world, drawn in the scene (swarm-launch "
                               "sets them for the planned methods)"),
+    "faults": ([""], "scheduled faults, each ROBOT:KIND[=ARG]@T (swarm_sim.faults: stop, remove, "
+                     "sensor=proximity|rab/drop|freeze, join[=X,Y,YAW]); e.g. ['fb3:stop@30']"),
+    "faults_file": ("", "a YAML list of faults ({robot, kind, t, sensor, mode, pose}), added to 'faults'"),
+    "fail_rate": (0.0, "seeded random stop failures: per robot per minute (0 = none)"),
     "report_file": ("", "write a JSON report of the run's speed here at the end"),
     "startup_grace": (1.0, "wall seconds between 'all readers matched' and tick 0: a match is reported before the "
                            "reader side is ready, and early messages get lost"),

@@ -78,13 +78,18 @@ def _closed(ring) -> list:
     return pts + pts[:1]
 
 
-def markers(names, poses, contact, failed, outline_world, com, states: dict | None = None, slots=None) -> list:
-    """The scene of one tick, every marker in ``world``; ``states``: robot -> its agent's state name."""
+def markers(names, poses, contact, failed, outline_world, com, states: dict | None = None, slots=None,
+            present=None) -> list:
+    """The scene of one tick, every marker in ``world``; ``states``: robot -> its agent's state name; robots not
+    ``present`` (removed, not joined yet) are not drawn."""
     states = states or {}
+    present = np.ones(len(names), bool) if present is None else np.asarray(present, bool)
     r = footbot.RADIUS
     out = [Marker("payload", 0, "line_strip", scale=(0.01, 0, 0), color=(0.2, 0.2, 0.2, 1.0),
                   points=_closed(outline_world))]
     for i, (n, (x, y, a)) in enumerate(zip(names, poses)):
+        if not present[i]:
+            continue
         col = FAILED_ROBOT if failed[i] else STATE_COLORS.get(states.get(n, ""), UNKNOWN)
         if not contact[i]:
             col = (*col[:3], 0.55)                         # not carrying: drawn lighter
@@ -94,7 +99,7 @@ def markers(names, poses, contact, failed, outline_world, com, states: dict | No
         out.append(Marker("headings", i, "arrow", scale=(0.012, 0.025, 0.025), color=(0.1, 0.1, 0.1, 1.0),
                           points=[(x, y, 0.06), tip]))
     xy = np.asarray(poses, float)[:, :2] if len(poses) else np.zeros((0, 2))
-    on = np.asarray(contact, bool) & ~np.asarray(failed, bool)
+    on = np.asarray(contact, bool) & ~np.asarray(failed, bool) & present
     hull = support.hull_vertices(xy[on]) if on.sum() >= 3 else xy[on]
     out.append(Marker("support", 0, "line_strip", scale=(0.008, 0, 0), color=(0.1, 0.4, 0.9, 1.0),
                       points=_closed(hull) if len(hull) >= 3 else [(float(p[0]), float(p[1]), 0.0) for p in hull]))

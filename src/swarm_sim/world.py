@@ -90,6 +90,7 @@ class GroundTruth:
     com: np.ndarray              # CoM in the world frame
     metrics: support.SupportMetrics | None
     load_shares: np.ndarray      # per robot, 0 when not in contact
+    present: np.ndarray | None = None   # n bool: on the field (not removed, not waiting to join)
 
     @property
     def com_error(self) -> float:
@@ -101,7 +102,9 @@ class GroundTruth:
 
 
 class World:
-    def __init__(self, payload: Payload, names, poses, config: WorldConfig | None = None):
+    def __init__(self, payload: Payload, names, poses, config: WorldConfig | None = None, absent=()):
+        """``absent``: robots not on the field until they join (:meth:`apply_fault`); ``poses`` holds where they
+        join by default."""
         self.config = cfg = config or WorldConfig()
         if cfg.tick <= 0 or cfg.substeps < 1:
             raise ConfigError("tick must be > 0 and substeps >= 1")
@@ -114,7 +117,9 @@ class World:
         self.index = {name: i for i, name in enumerate(self.names)}
         self.rng = np.random.default_rng(cfg.seed)
         self.tick = 0
-        self.failed = np.zeros(self.n, bool)
+        self.failed = np.zeros(self.n, bool)       # stopped: no motors, no emitter (a fault, or its agent died)
+        self.present = np.ones(self.n, bool)       # on the field (not removed, not waiting to join)
+        self.sensor_faults: dict = {}              # (robot index, unit NAME) -> [mode, frozen reading]
         self.rab_data = [b""] * self.n
         self._cmd = np.zeros((self.n, 2))
         self._geometry = None      # per-tick cache of _tick_geometry()
@@ -146,7 +151,10 @@ class World:
         space.add(fr, tr)
 
         # foot-bots: a disc driven through velocity constraints to a kinematic control body (ARGoS dynamics2d)
-        self.bodies, self.controls = [], []
+        self.bodies, self.controls, self._parts = [], [], []
+        unknown = set(absent) - set(self.names)
+        if unknown:
+            raise ConfigError(f"absent robots not in the run: {', '.join(sorted(unknown))}")
         for x, y, yaw in poses:
             b = pymunk.Body(footbot.MASS, pymunk.moment_for_circle(footbot.MASS, 0, footbot.RADIUS))
             b.position, b.angle = (x, y), yaw
@@ -158,9 +166,13 @@ class World:
             piv.max_bias, piv.max_force = 0.0, cfg.max_force
             gear = pymunk.GearJoint(c, b, 0.0, 1.0)
             gear.max_bias, gear.max_force = 0.0, cfg.max_torque
-            space.add(b, s, c, piv, gear)
             self.bodies.append(b)
             self.controls.append(c)
+            self._parts.append((b, s, c, piv, gear))
+            if self.names[len(self.bodies) - 1] in absent:
+                self.present[len(self.bodies) - 1] = False
+            else:
+                space.add(b, s, c, piv, gear)
 
     # ---- commands ---------------------------------------------------------------------------------------------
     def set_command(self, name: str, linear: float, angular: float) -> None:
@@ -179,6 +191,31 @@ class World:
         i = self.index[name]
         self.failed[i] = True
         self._cmd[i] = 0.0
+
+    def apply_fault(self, fault) -> None:
+        """Apply a :class:`swarm_sim.faults.Fault` now (see that module for the kinds)."""
+        i = self.index[fault.robot]
+        if fault.kind == "stop":
+            self.set_failed(fault.robot)
+        elif fault.kind == "remove":
+            self.set_failed(fault.robot)
+            if self.present[i]:
+                self.space.remove(*self._parts[i])
+                self.present[i] = False
+        elif fault.kind == "sensor":
+            self.sensor_faults[(i, fault.sensor)] = [fault.mode, None]
+        elif fault.kind == "join":
+            if not self.present[i]:
+                b, c = self.bodies[i], self.controls[i]
+                if fault.pose:
+                    b.position, b.angle = fault.pose[:2], fault.pose[2]
+                    c.position, c.angle = b.position, b.angle
+                self.space.add(*self._parts[i])
+                self.present[i] = True
+                self._geometry = None
+        else:
+            raise ValueError(f"unknown fault kind {fault.kind!r}")
+        self._geometry = None
 
     # ---- time -------------------------------------------------------------------------------------------------
     @property
@@ -238,18 +275,39 @@ class World:
         return self._geometry[1:]
 
     def sense(self) -> Sensed:
-        """Every enabled sensor unit's readings for every robot, in the order of ``swarm_core.sensors.UNITS``."""
+        """Every enabled sensor unit's readings for every robot, in the order of ``swarm_core.sensors.UNITS``; None
+        for a robot not on the field. Robots off the field are neither seen nor heard; a sensor fault replaces that
+        robot's reading (nothing, or the reading of the tick it struck)."""
         poses, outline, poly, com, rim = self._tick_geometry()
-        scene = sensor_units.Scene(self.names, poses, outline, poly, com, rim, ~self.failed, self.rab_data)
-        return Sensed(self.t, self.tick, {u.NAME: u.simulate(scene, self.config, self.rng) for u in self.units})
+        here = np.flatnonzero(self.present)
+        if len(here) == self.n:
+            scene = sensor_units.Scene(self.names, poses, outline, poly, com, rim, ~self.failed, self.rab_data)
+            readings = {u.NAME: u.simulate(scene, self.config, self.rng) for u in self.units}
+        else:
+            scene = sensor_units.Scene([self.names[i] for i in here], poses[here], outline, poly, com, rim[here],
+                                       ~self.failed[here], [self.rab_data[i] for i in here])
+            readings = {}
+            for u in self.units:
+                full = [None] * self.n
+                for i, r in zip(here, u.simulate(scene, self.config, self.rng)):
+                    full[i] = r
+                readings[u.NAME] = full
+        for (i, unit), fault in self.sensor_faults.items():
+            if unit in readings and readings[unit][i] is not None:
+                if fault[0] == "drop":
+                    readings[unit][i] = sensor_units.BY_NAME[unit].dropped(self.config)
+                else:
+                    fault[1] = readings[unit][i] if fault[1] is None else fault[1]
+                    readings[unit][i] = fault[1]
+        return Sensed(self.t, self.tick, readings)
 
     def state(self) -> GroundTruth:
         poses, _, _, com, rim = self._tick_geometry()
-        contact = rim <= self.config.contact_tolerance
+        contact = (rim <= self.config.contact_tolerance) & self.present & ~self.failed    # carriers only
         shares = np.zeros(self.n)
         metrics = None
         if contact.any():
             metrics = support.evaluate(poses[contact, :2], com)
             shares[contact] = metrics.load_shares
         return GroundTruth(self.t, self.tick, self.names, poses, contact, self.failed.copy(), self.payload_pose(),
-                           com, metrics, shares)
+                           com, metrics, shares, self.present.copy())

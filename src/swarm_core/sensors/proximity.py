@@ -100,6 +100,11 @@ def simulate(scene, cfg, rng) -> list[Ring]:
     return [Ring(d, p, cfg.tick) for d, p in zip(dist, prox)]
 
 
+def dropped(cfg) -> Ring:
+    """What a dead ring reads: nothing on any ray."""
+    return Ring(np.full(len(ANGLES), np.inf), np.zeros(len(ANGLES)), cfg.tick)
+
+
 def value(reading: Ring):
     return reading.intensities
 

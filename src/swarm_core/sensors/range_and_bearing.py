@@ -90,6 +90,11 @@ def readings(names, poses, alive, data, beacon_xy, rng: np.random.Generator, rab
     return out
 
 
+def dropped(cfg) -> list:
+    """What a dead receiver hears: nobody."""
+    return []
+
+
 def simulate(scene, cfg, rng) -> list[list[Reading]]:
     return readings(scene.names, scene.poses, scene.alive, scene.rab_data, scene.com, rng, cfg.rab_range,
                     cfg.rab_range_noise, cfg.rab_bearing_noise, cfg.rab_drop,

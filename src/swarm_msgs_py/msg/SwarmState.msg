@@ -3,8 +3,13 @@ std_msgs/Header header              # stamp: sim time [s]; frame_id: "world"
 uint64 tick                         # tick index (0 = initial state)
 string[] robots                     # robot names, in a fixed order used by every array below
 geometry_msgs/Pose2D[] poses        # robot poses in the world frame (x, y [m], theta [rad])
-bool[] contact                      # robot touches the payload
-bool[] failed                       # the robot's agent went silent or crashed; the robot is stopped
+bool[] contact                      # robot carries: touches the payload, on the field and not stopped
+bool[] failed                       # the robot is stopped: a stop or remove fault, or its agent went silent or crashed
+uint8 ACTIVE=0                      # status: on the field and driven by its agent
+uint8 FAILED=1                      # status: stopped where it is (a stop fault, or its agent died); carries nothing
+uint8 REMOVED=2                     # status: taken off the field
+uint8 ABSENT=3                      # status: not on the field yet (it joins later)
+uint8[] status                      # per robot (same order): one of the constants above
 geometry_msgs/Pose2D payload_pose   # payload frame origin in the world frame
 geometry_msgs/Point com             # payload centre of mass in the world frame [m]
 float64 com_error                   # distance from the CoM to the support centroid of the robots in contact [m]; NaN if none touches

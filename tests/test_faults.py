@@ -1,0 +1,122 @@
+"""swarm_sim.faults and their effect on the world (pure: no ROS)."""
+import numpy as np
+import pytest
+
+from swarm_core import footbot
+from swarm_core.payload import preset
+from swarm_sim import faults
+from swarm_sim.lockstep import Barrier
+from swarm_sim.world import World, WorldConfig
+
+NAMES = ["fb0", "fb1", "fb2"]
+
+
+def touching_world(absent=()):
+    """Three robots touching a square's sides (rims 5 mm off), facing it."""
+    p = preset("square")
+    h = p.vertices[:, 0].max()
+    r = h + footbot.RADIUS + 0.005
+    poses = [[r, 0.0, np.pi], [-r, 0.0, 0.0], [0.0, r, -np.pi / 2]]
+    return World(p, NAMES, poses, WorldConfig(seed=0), absent=absent)
+
+
+def heard_by(world, i):
+    return {r.sender for r in world.sense().readings["rab"][i]}
+
+
+@pytest.mark.parametrize("spec, want", [
+    ("fb1:stop@20", faults.Fault("fb1", "stop", 20.0)),
+    ("fb2:remove@0", faults.Fault("fb2", "remove", 0.0)),
+    ("fb0:sensor=rab/drop@15.5", faults.Fault("fb0", "sensor", 15.5, "rab", "drop")),
+    ("fb1:join=0.8,0,3.14@20", faults.Fault("fb1", "join", 20.0, pose=(0.8, 0.0, 3.14))),
+])
+def test_specifications(spec, want):
+    assert faults.parse(spec, NAMES) == want
+
+
+@pytest.mark.parametrize("spec, message", [
+    ("fb7:stop@20", "no robot 'fb7' in this run"),
+    ("fb1:stop@-3", "non-negative"),
+    ("fb1:explode@3", "unknown kind 'explode'"),
+    ("fb1:sensor=eyes/drop@3", "sensor=UNIT/MODE"),
+    ("fb1:sensor@3", "needs sensor=UNIT/MODE"),
+    ("fb1:stop=now@3", "takes no argument"),
+    ("fb1 stop 3", "write ROBOT:KIND@T"),
+    ("fb1:stop@soon", "'soon' is not a time"),
+])
+def test_bad_specifications_are_one_clear_error(spec, message):
+    with pytest.raises(faults.FaultError, match=message):
+        faults.parse(spec, NAMES)
+
+
+def test_a_fault_before_its_robots_join_is_refused():
+    plan = [faults.parse("fb2:join@20", NAMES), faults.parse("fb2:stop@10", NAMES)]
+    with pytest.raises(faults.FaultError, match="only joins at t = 20"):
+        faults.Schedule(plan)
+
+
+def test_the_schedule_hands_out_each_fault_once_in_its_tick():
+    s = faults.Schedule([faults.parse(x, NAMES) for x in ("fb1:stop@2", "fb0:remove@1", "fb2:stop@1")])
+    assert s.due(0.9) == []
+    assert [(f.robot, f.kind) for f in s.due(1.0)] == [("fb0", "remove"), ("fb2", "stop")]
+    assert [f.robot for f in s.due(5.0)] == ["fb1"] and s.due(9.0) == []
+
+
+def test_random_failures_are_seeded():
+    a = faults.random_failures([f"fb{i}" for i in range(50)], 1.0, 60.0, seed=3)
+    assert a == faults.random_failures([f"fb{i}" for i in range(50)], 1.0, 60.0, seed=3)
+    assert a != faults.random_failures([f"fb{i}" for i in range(50)], 1.0, 60.0, seed=4)
+    assert 15 < len(a) < 45 and all(f.kind == "stop" and 0 <= f.t < 60 for f in a)  # 1 - e^-1 = 63 % of 50
+    with pytest.raises(faults.FaultError, match="fail-rate"):
+        faults.random_failures(NAMES, -1.0, 60.0, 0)
+
+
+def test_stop_leaves_a_silent_dead_weight_that_carries_nothing():
+    w = touching_world()
+    assert w.state().contact.all() and heard_by(w, 0) == {"payload", "fb1", "fb2"}
+    w.apply_fault(faults.parse("fb1:stop@0", NAMES))
+    before = w.poses()[1].copy()
+    w.step({"fb1": (0.2, 0.0)})                                         # its commands are ignored
+    g = w.state()
+    assert np.allclose(w.poses()[1], before, atol=1e-6)
+    assert g.failed[1] and g.present[1] and not g.contact[1] and g.contact[[0, 2]].all()
+    assert heard_by(w, 0) == {"payload", "fb2"}                          # its emitter is dead
+
+
+def test_remove_takes_the_robot_off_the_field():
+    w = touching_world()
+    w.apply_fault(faults.parse("fb2:remove@0", NAMES))
+    g, sensed = w.state(), w.sense()
+    assert not g.present[2] and not g.contact[2] and g.failed[2]
+    assert sensed.readings["rab"][2] is None and sensed.readings["proximity"][2] is None
+    assert heard_by(w, 0) == {"payload", "fb1"}
+    # its body is gone: a robot driven through where it stood meets nothing there
+    w.step({"fb0": (0.0, 0.0)})
+    assert len(w.space.bodies) == 1 + 2 * 2                              # payload + 2 robots (body + control)
+
+
+def test_sensor_faults_drop_or_freeze_one_sensor():
+    w = touching_world()
+    w.apply_fault(faults.parse("fb0:sensor=rab/drop@0", NAMES))
+    w.apply_fault(faults.parse("fb1:sensor=proximity/freeze@0", NAMES))
+    first = w.sense()
+    assert first.readings["rab"][0] == [] and heard_by(w, 1) == {"payload", "fb0", "fb2"}
+    frozen = first.readings["proximity"][1].intensities.copy()
+    for _ in range(10):
+        w.step({"fb1": (-0.1, 0.0)})                                     # backs away from the payload
+    assert np.array_equal(w.sense().readings["proximity"][1].intensities, frozen)
+    assert w.sense().readings["proximity"][2].intensities.max() > 0      # the others' rings still work
+
+
+def test_a_robot_that_joins_is_not_there_before():
+    w = touching_world(absent={"fb2"})
+    g = w.state()
+    assert not g.present[2] and not g.contact[2] and heard_by(w, 0) == {"payload", "fb1"}
+    w.apply_fault(faults.parse("fb2:join@5", NAMES))
+    assert w.state().present[2] and w.state().contact[2] and "fb2" in heard_by(w, 0)
+    b = Barrier(NAMES, absent={"fb2"})
+    b.begin(0, now=0.0)
+    assert b.waiting() == ["fb0", "fb1"]
+    b.join("fb2", now=1.0)
+    b.begin(1, now=1.0)
+    assert b.waiting() == NAMES
