@@ -120,3 +120,13 @@ def test_a_robot_that_joins_is_not_there_before():
     b.join("fb2", now=1.0)
     b.begin(1, now=1.0)
     assert b.waiting() == NAMES
+
+
+def test_refinement_rebalances_after_a_robot_is_removed():
+    """The closed loop without ROS: 10 robots refining on the peanut, fb3 taken off at 20 s; the other nine no
+    longer hear it, drop it from their centroid estimate and re-balance (live supports within 5 mm)."""
+    from swarm_bringup import offline
+    r = offline.run(preset("peanut"), 10, 60.0, seed=0, method="potential-refine", fault_specs=["fb3:remove@20"])
+    g = r.world.state()
+    assert not g.present[3] and g.contact.sum() == 9
+    assert g.com_error <= 0.005

@@ -319,3 +319,29 @@ def test_a_crashed_agent_does_not_stop_the_run(tmp_path):
     assert s["failed_robots"] == ["fb1"]
     assert s["duration_s"] == pytest.approx(120.0)               # the run went on to its end
     assert leftovers(domain) == []
+
+
+def test_a_fault_is_in_the_bag_and_a_bad_one_is_refused(tmp_path):
+    """--fault fb1:stop@2: the event on /swarm/events, fb1 failed in /swarm/state from then on and no carrier;
+    a bad specification is one line, exit 2, before anything starts."""
+    from swarm_msgs.msg import SwarmState
+
+    from swarm_bringup.bag import iter_messages
+    domain = fresh_domain()
+    bad = subprocess.run([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "-n", "3",
+                          "--fault", "fb7:stop@2"], env=env_for(domain), capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "no robot 'fb7' in this run" in bad.stderr and "Traceback" not in bad.stderr
+    bag = tmp_path / "run.mcap"
+    proc = launch(domain, "--shape", "square", "-n", "3", "--duration", "5", "--record", str(bag), "--quiet",
+                  "--fault", "fb1:stop@2")
+    out, _ = proc.communicate(timeout=240)
+    assert proc.returncode in (0, 1), out
+    events, states = [], []
+    for topic, _, _, _, m in iter_messages(bag, topics=["/swarm/events", "/swarm/state"]):
+        (events if topic == "/swarm/events" else states).append(m)
+    assert [(e.robot, e.kind, e.tick) for e in events] == [("fb1", "stop", 20)]
+    for m in states:
+        failed = m.tick >= 20
+        assert (m.status[1] == SwarmState.FAILED) == failed and bool(m.failed[1]) == failed
+        assert not (failed and m.contact[1])
+    assert "failed robots    fb1" in out

@@ -90,6 +90,7 @@ class RunData:
     disperse_t: float = float("nan")
     counts: dict = field(default_factory=dict)
     ticks: list = field(default_factory=list)    # /swarm/state ticks in the order they were recorded
+    events: list = field(default_factory=list)   # /swarm/events: faults and agent failures, as dicts
 
 
 PAPER_CHECK_S = 30.0     # the paper's figures read the CoM error at 30 s from the experiment's start
@@ -98,7 +99,7 @@ PAPER_CHECK_S = 30.0     # the paper's figures read the CoM error at 30 s from t
 def load_run(path, keep_states=False) -> RunData:
     d = RunData()
     t, err, via, wall = [], [], [], []
-    wanted = {"/swarm/state", "/swarm/status", "/payload/polygon"}
+    wanted = {"/swarm/state", "/swarm/status", "/payload/polygon", "/swarm/events"}
     for topic, _, _log_t, pub_t, m in iter_messages(path, decode=wanted):
         d.counts[topic] = d.counts.get(topic, 0) + 1
         if topic == "/swarm/state":
@@ -115,6 +116,9 @@ def load_run(path, keep_states=False) -> RunData:
         elif topic == "/swarm/status":
             if m.state == State.DISPERSE and not math.isfinite(d.disperse_t):
                 d.disperse_t = stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec)
+        elif topic == "/swarm/events":
+            d.events.append({"t": stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec), "tick": int(m.tick),
+                             "robot": m.robot, "kind": m.kind, "detail": m.detail})
         elif topic == "/payload/polygon":
             d.polygon = np.array([[p.x, p.y] for p in m.polygon.points])
     order = np.argsort(t, kind="stable")
@@ -197,6 +201,8 @@ def summary(path) -> dict:
         "load_share_spread": support.load_spread(shares[contact]) if contact.any() else None,
         "payload_drift_m": float(math.hypot(p1.x - p0.x, p1.y - p0.y)),
         "failed_robots": failed,
+        "live_robots": int(sum(1 for x in f.status if x == 0)) if len(f.status) else len(f.robots) - len(failed),
+        "events": d.events,
         "real_time_factor": span_sim / span_wall if span_wall and span_wall > 0 else None,
         "message_counts": dict(sorted(d.counts.items())),
         "end_reason": end_reason,
@@ -234,7 +240,10 @@ def format_summary(s: dict) -> str:
         f"  load shares      {shares or '-'} (spread {spread})",
     ]
     if s["failed_robots"]:
-        lines.append(f"  failed robots    {', '.join(s['failed_robots'])}")
+        lines.append(f"  failed robots    {', '.join(s['failed_robots'])} ({s['live_robots']} of {s['robots']} live)")
+    for e in s["events"]:
+        lines.append(f"  event            t {e['t']:.1f} s: {e['robot']} {e['kind']}"
+                     + (f" ({e['detail']})" if e["kind"] == "agent_failure" else ""))
     lines.append(f"  ended            {s['end_reason']}" + ("" if s["complete"] else
                  f" (INCOMPLETE run: {s['tick_gaps']} ticks missing, {s['tick_repeats']} repeated)"))
     lines += [f"  real-time factor {'-' if rtf is None else f'{rtf:.1f}x'}; payload drift "

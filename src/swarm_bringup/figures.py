@@ -45,7 +45,10 @@ def draw_configuration(ax, d, state, title="", paths: dict | None = None, names:
     xy = np.array([[p.x, p.y] for p in state.poses])
     contact = np.asarray(state.contact, bool)
     failed = np.asarray(state.failed, bool)
-    for (x, y), p, c, f, name in zip(xy, state.poses, contact, failed, state.robots):
+    status = list(state.status) if len(getattr(state, "status", [])) else [0] * len(xy)
+    for (x, y), p, c, f, name, st in zip(xy, state.poses, contact, failed, state.robots, status):
+        if st in (2, 3):                    # removed, or not joined yet: not on the field
+            continue
         col = "tab:red" if f else ("tab:blue" if c else "tab:gray")
         ax.add_patch(Circle((x, y), footbot.RADIUS, fc=col, ec="k", lw=0.5, alpha=0.8))
         ax.plot([x, x + footbot.RADIUS * math.cos(p.theta)], [y, y + footbot.RADIUS * math.sin(p.theta)], "k-", lw=0.8)
@@ -89,6 +92,10 @@ def plot_error(ax, d, label=None, color=None):
                             alpha=0.08, step="post", label="viable")
         if math.isfinite(d.disperse_t):
             ax.axvline(d.disperse_t, color="0.5", ls=":", label="dispersion starts")
+        for k, e in enumerate(getattr(d, "events", [])):
+            ax.axvline(e["t"], color="tab:red", ls="-", lw=0.8, alpha=0.6, label="faults" if k == 0 else None)
+            ax.annotate(f"{e['robot']} {e['kind']}", (e["t"], 1.0), xycoords=("data", "axes fraction"),
+                        rotation=90, va="top", ha="right", fontsize=6, color="tab:red")
         for cm, ls in ((1.0, "--"), (3.0, "-.")):
             ax.axhline(cm, color="0.35", ls=ls, lw=0.8, label=f"{cm:g} cm")
         if ax.get_legend_handles_labels()[0]:

@@ -26,13 +26,18 @@ class OfflineRun:
 
 
 def run(payload: Payload, n: int, duration: float, placement="cluster", seed: int = 0,
-        params=None, goals=None, config: WorldConfig | None = None, method: str = "potential") -> OfflineRun:
-    """``params``: a Params or a dict of overrides of ``method``'s parameters."""
+        params=None, goals=None, config: WorldConfig | None = None, method: str = "potential",
+        fault_specs=()) -> OfflineRun:
+    """``params``: a Params or a dict of overrides of ``method``'s parameters; ``fault_specs``: as
+    ``swarm-launch --fault`` takes them (a stopped or removed robot's controller no longer runs)."""
+    from swarm_sim import faults
     names = [f"fb{i}" for i in range(n)]
+    plan = [faults.parse(f, names) for f in fault_specs]
+    schedule = faults.Schedule(plan)
     m = methods.get(method)
     if config is None:
         config = WorldConfig(seed=seed, publish_odom=goals is not None or m.needs_odometry)
-    world = World(payload, names, initial_poses(payload, n, placement, seed), config)
+    world = World(payload, names, initial_poses(payload, n, placement, seed), config, absent=faults.joiners(plan))
     base = params if isinstance(params, dict) else (dict(params.__dict__) if params else {})
     ctrls = []
     for i, name in enumerate(names):
@@ -43,9 +48,13 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
     out = OfflineRun(world=world, controllers=ctrls)
     units = world.units
     while world.t < duration - 1e-9:
+        for f in schedule.due(world.t):
+            world.apply_fault(f)
         sensed = world.sense()
         cmds = {}
         for i, (name, c) in enumerate(zip(names, ctrls)):
+            if world.failed[i] or not world.present[i]:
+                continue
             s = Sensors(sensed.t, **{u.FIELD: u.value(sensed.readings[u.NAME][i]) for u in units})
             left, right = c.step(s)
             cmds[name] = footbot.wheels_to_twist(left, right)
