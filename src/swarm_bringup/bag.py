@@ -201,7 +201,8 @@ def summary(path) -> dict:
         "load_share_spread": support.load_spread(shares[contact]) if contact.any() else None,
         "payload_drift_m": float(math.hypot(p1.x - p0.x, p1.y - p0.y)),
         "failed_robots": failed,
-        "live_robots": int(sum(1 for x in f.status if x == 0)) if len(f.status) else len(f.robots) - len(failed),
+        "live_robots": int(sum(1 for x in f.status if x == 0)) if len(getattr(f, "status", ())) else
+        len(f.robots) - len(failed),                  # (bags from before SwarmState.status: not failed = live)
         "events": d.events,
         "real_time_factor": span_sim / span_wall if span_wall and span_wall > 0 else None,
         "message_counts": dict(sorted(d.counts.items())),
