@@ -161,6 +161,36 @@ def test_bag_opens_with_mcap_ros2_and_has_rosbag2_metadata(recorded):
     assert summ.chunk_indexes, "the bag is not chunked"
 
 
+def test_bag_has_what_a_viewer_needs(recorded):
+    """Read with the mcap library only: /tf has every robot at every tick, /tf_static is there, /swarm/markers draws
+    every robot and the payload in world, and every scan's frame is reachable from world through /tf."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    tf_ticks, static, scan_frames, scene = [], [], set(), None
+    with open(recorded["bag"], "rb") as f:
+        for _, ch, _, m in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(
+                topics=["/tf", "/tf_static", "/swarm/markers", "/fb0/proximity", "/fb1/proximity", "/fb2/proximity"]):
+            if ch.topic == "/tf":
+                tf_ticks.append({(t.header.frame_id, t.child_frame_id) for t in m.transforms})
+            elif ch.topic == "/tf_static":
+                static.append({(t.header.frame_id, t.child_frame_id) for t in m.transforms})
+            elif ch.topic == "/swarm/markers":
+                scene = m
+            else:
+                scan_frames.add(m.header.frame_id)
+    robots = {("world", f"fb{i}/base_link") for i in range(3)}
+    assert len(tf_ticks) == 251 and all(t == robots | {("world", "payload")} for t in tf_ticks)
+    assert static == [{("payload", "payload/com")}]
+    assert scan_frames == {child for _, child in robots}            # each scan's frame is a child of world in /tf
+    drawn = [mk for mk in scene.markers if mk.action == 0]          # ADD (the first marker clears the last scene)
+    assert {mk.header.frame_id for mk in drawn} == {"world"}
+    assert sorted(mk.text for mk in drawn if mk.ns == "names") == ["fb0", "fb1", "fb2"]
+    assert sum(mk.ns == "robots" for mk in drawn) == 3
+    (outline,) = [mk for mk in drawn if mk.ns == "payload"]
+    assert len(outline.points) >= 4 and (outline.points[0].x, outline.points[0].y) == \
+        (outline.points[-1].x, outline.points[-1].y)
+
+
 def test_bag_says_how_it_was_made_and_that_it_is_whole(recorded):
     from swarm_bringup.bag import metadata, summary
     meta = metadata(recorded["bag"])["swarm_run"]
@@ -289,3 +319,29 @@ def test_a_crashed_agent_does_not_stop_the_run(tmp_path):
     assert s["failed_robots"] == ["fb1"]
     assert s["duration_s"] == pytest.approx(120.0)               # the run went on to its end
     assert leftovers(domain) == []
+
+
+def test_a_fault_is_in_the_bag_and_a_bad_one_is_refused(tmp_path):
+    """--fault fb1:stop@2: the event on /swarm/events, fb1 failed in /swarm/state from then on and no carrier;
+    a bad specification is one line, exit 2, before anything starts."""
+    from swarm_msgs.msg import SwarmState
+
+    from swarm_bringup.bag import iter_messages
+    domain = fresh_domain()
+    bad = subprocess.run([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "-n", "3",
+                          "--fault", "fb7:stop@2"], env=env_for(domain), capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "no robot 'fb7' in this run" in bad.stderr and "Traceback" not in bad.stderr
+    bag = tmp_path / "run.mcap"
+    proc = launch(domain, "--shape", "square", "-n", "3", "--duration", "5", "--record", str(bag), "--quiet",
+                  "--fault", "fb1:stop@2")
+    out, _ = proc.communicate(timeout=240)
+    assert proc.returncode in (0, 1), out
+    events, states = [], []
+    for topic, _, _, _, m in iter_messages(bag, topics=["/swarm/events", "/swarm/state"]):
+        (events if topic == "/swarm/events" else states).append(m)
+    assert [(e.robot, e.kind, e.tick) for e in events] == [("fb1", "stop", 20)]
+    for m in states:
+        failed = m.tick >= 20
+        assert (m.status[1] == SwarmState.FAILED) == failed and bool(m.failed[1]) == failed
+        assert not (failed and m.contact[1])
+    assert "failed robots    fb1" in out

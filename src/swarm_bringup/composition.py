@@ -57,6 +57,12 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
            "state_subscribers": 1 + (1 if recording else 0) + max(0, opts.wait_subscribers)}
     if recording:
         sim["wait_for_readers"] = ["recorder"]
+    if getattr(opts, "fault", None):
+        sim["faults"] = list(opts.fault)
+    if getattr(opts, "faults", None):
+        sim["faults_file"] = str(opts.faults)
+    if getattr(opts, "fail_rate", 0.0):
+        sim["fail_rate"] = float(opts.fail_rate)
     if opts.payload:
         sim["payload_file"] = str(opts.payload)
     else:
@@ -66,6 +72,7 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
         agents["dispersion"] = opts.dispersion
     if goals is not None:
         agents["lane_radius"] = lane_radius(payload)
+        sim["slots"] = [float(v) for g in goals for v in g[:2]]
     out = {"/**": {"use_sim_time": True}, "swarm_sim": sim, "/**/agent": agents}
     if goals is not None:
         for n, g in zip(names, goals):

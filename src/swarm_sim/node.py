@@ -4,7 +4,10 @@ Per robot (namespace ``/<robot>``): publishes every enabled sensor unit of :mod:
 sensor_msgs/LaserScan, ``rab``: swarm_msgs/RangeAndBearing, ``odom``: nav_msgs/Odometry with ``publish_odom``);
 subscribes the actuator units of :mod:`swarm_core.actuators` (``cmd_vel``: geometry_msgs/TwistStamped,
 ``rab_data``: swarm_msgs/RabData). Global: ``/clock``, ``/swarm/state`` (swarm_msgs/SwarmState), and the latched
-``/payload/polygon`` (geometry_msgs/PolygonStamped) and ``/payload/com`` (geometry_msgs/PointStamped).
+``/payload/polygon`` (geometry_msgs/PolygonStamped) and ``/payload/com`` (geometry_msgs/PointStamped). For viewers:
+``/tf`` (tf2_msgs/TFMessage: world -> <robot>/base_link and world -> payload, every tick), the latched ``/tf_static``
+(payload -> payload/com) and ``/swarm/markers`` (visualization_msgs/MarkerArray, the scene of :mod:`swarm_sim.scene`,
+robots coloured by the state their agents report on ``/swarm/status``).
 """
 from __future__ import annotations
 
@@ -18,9 +21,11 @@ from geometry_msgs.msg import Point32, PointStamped, PolygonStamped, Pose2D
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
-from swarm_msgs.msg import SwarmState
+from swarm_msgs.msg import AgentStatus, SwarmEvent, SwarmState
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
 
-from swarm_core import actuators
+from swarm_core import actuators, cdr
 from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
@@ -39,7 +44,7 @@ from swarm_ros_util import (
     to_time_msg,
 )
 
-from . import parameters
+from . import faults, parameters, scene
 from .lockstep import Barrier
 from .placement import PlacementError, initial_poses
 from .world import ConfigError, World, WorldConfig
@@ -73,7 +78,17 @@ class SimNode(Node):
         gap = g("near_gap")
         if len(gap) != 2:
             raise ParameterError(f"parameter 'near_gap' must be [min, max], got {gap}")
-        self.world = World(payload, names, initial_poses(payload, len(names), placement, g("seed"), gap), cfg)
+        try:
+            plan = [faults.parse(f, names) for f in g("faults") if f]
+            if g("faults_file"):
+                plan += faults.load_file(g("faults_file"), names)
+            plan += faults.random_failures(names, g("fail_rate"), g("duration") or float("inf"), g("seed"))
+            self.faults = faults.Schedule(plan)
+        except faults.FaultError as exc:
+            raise ParameterError(str(exc)) from None
+        absent = faults.joiners(plan)
+        self.world = World(payload, names, initial_poses(payload, len(names), placement, g("seed"), gap), cfg,
+                           absent=absent)
         self.names = names
         self.mode = g("mode")
         if self.mode not in ("lockstep", "realtime"):
@@ -93,7 +108,7 @@ class SimNode(Node):
         self.report_file = g("report_file")
         self.startup_grace = g("startup_grace")
         self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
-        self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"))
+        self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"), absent=set(absent))
         self._future: Future | None = None
         self._data_tick = {}
 
@@ -109,6 +124,22 @@ class SimNode(Node):
                       lambda stamp, value, n=name: self._on_cmd(n, stamp, value), raw)
             subscribe(self, actuators.rab_emitter, f"/{name}/{actuators.rab_emitter.NAME}",
                       lambda stamp, value, n=name: self._on_data(n, stamp, value), raw)
+        # for viewers: transforms, the scene, the agents' states (colours)
+        self.publish_tf = g("publish_tf")
+        self.markers_period = g("markers_period")
+        self.markers_wall_rate = g("markers_wall_rate")
+        slots = [v for v in g("slots") if not math.isnan(v)]
+        if len(slots) % 2:
+            raise ParameterError(f"parameter 'slots' must be [x0, y0, x1, y1, ...], got {len(slots)} numbers")
+        self.slots = np.asarray(slots, float).reshape(-1, 2)
+        self._next_scene = 0.0
+        self._next_scene_wall = 0.0
+        self._agent_states: dict[str, str] = {}
+        self.events_pub = self.create_publisher(SwarmEvent, "/swarm/events", RELIABLE)
+        self.tf_pub = self.create_publisher(TFMessage, "/tf", RELIABLE)
+        self.tf_static_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED)
+        self.markers_pub = self.create_publisher(MarkerArray, "/swarm/markers", RELIABLE)
+        self.create_subscription(AgentStatus, "/swarm/status", self._on_status, RELIABLE)
         self._publish_payload()
         self._params_pub = publish_parameters(self)
         self.get_logger().info(
@@ -135,6 +166,9 @@ class SimNode(Node):
             self._data_tick[name] = data
             self._check_complete()
 
+    def _on_status(self, m):
+        self._agent_states[m.robot] = m.state_name
+
     def _check_complete(self):
         if self._future is not None and not self._future.done() and self.barrier.complete():
             self._future.set_result(True)
@@ -149,6 +183,8 @@ class SimNode(Node):
         com.point.x, com.point.y = map(float, self.world.payload.com)
         self.poly_pub.publish(poly)
         self.com_pub.publish(com)
+        if self.publish_tf:
+            self.tf_static_pub.publish(cdr.encode_tf_message(scene.static_transforms((0, 0), self.world.payload.com)))
 
     def _publish_tick(self, sensed, only=None):
         """Publish tick k: /clock, every live robot's sensors, then /swarm/state. The ground-truth state goes last, so
@@ -158,7 +194,7 @@ class SimNode(Node):
         if only is None:
             self.clock_pub.publish(Clock(clock=stamp))
         for i, name in enumerate(self.names):
-            if self.world.failed[i] or (only is not None and name not in only):
+            if self.world.failed[i] or not self.world.present[i] or (only is not None and name not in only):
                 continue
             for u in self.units:
                 self.outlets[(u.NAME, name)].publish(raw_stamp, name, sensed.readings[u.NAME][i])
@@ -174,6 +210,8 @@ class SimNode(Node):
         m.poses = [Pose2D(x=float(x), y=float(y), theta=float(a)) for x, y, a in g.poses]
         m.contact = [bool(c) for c in g.contact]
         m.failed = [bool(f) for f in g.failed]
+        m.status = [SwarmState.ABSENT if not p and n in self.barrier.absent else SwarmState.REMOVED if not p else
+                    SwarmState.FAILED if f else SwarmState.ACTIVE for n, p, f in zip(g.names, g.present, g.failed)]
         m.payload_pose = Pose2D(x=float(g.payload_pose[0]), y=float(g.payload_pose[1]), theta=float(g.payload_pose[2]))
         m.com.x, m.com.y = float(g.com[0]), float(g.com[1])
         m.com_error = float(g.com_error)
@@ -182,6 +220,32 @@ class SimNode(Node):
         m.load_shares = [float(s) for s in g.load_shares]
         self.state_pub.publish(m)
         self.last_state = g
+        if self.publish_tf:
+            self.tf_pub.publish(cdr.encode_tf_message(scene.tf_transforms((stamp.sec, stamp.nanosec), g.names,
+                                                                          g.poses, g.payload_pose)))
+        if self._scene_due(g.t):
+            self.markers_pub.publish(self._scene(stamp, g))
+
+    def _scene_due(self, t: float) -> bool:
+        """Every markers_period of sim time (every tick at 0); in realtime, at most markers_wall_rate per second."""
+        if self.markers_period < 0 or t < self._next_scene - 1e-9:
+            return False
+        now = time.monotonic()
+        if self.mode == "realtime" and self.markers_wall_rate > 0:
+            if now < self._next_scene_wall:
+                return False
+            self._next_scene_wall = now + 1.0 / self.markers_wall_rate
+        self._next_scene = t + self.markers_period
+        return True
+
+    def _scene(self, stamp, g) -> bytes:
+        """This tick's MarkerArray, serialized (swarm_core.cdr: rclpy's message objects cost 3x the physics)."""
+        px, py, pa = g.payload_pose
+        c, s = math.cos(pa), math.sin(pa)
+        outline = self.world.payload.vertices @ np.array([[c, s], [-s, c]]) + (px, py)
+        specs = scene.markers(g.names, g.poses, g.contact, g.failed, outline, g.com, self._agent_states, self.slots,
+                              g.present)
+        return cdr.encode_marker_array((stamp.sec, stamp.nanosec), scene.WORLD, scene.wire(specs))
 
     # ---- loops ------------------------------------------------------------------------------------------------
     def _finished(self) -> bool:
@@ -191,6 +255,24 @@ class SimNode(Node):
         self.barrier.fail(name, reason)
         self.world.set_failed(name)
         self.get_logger().warning(f"robot {name} failed: {reason}; it is stopped and the run goes on")
+        self._event(name, "agent_failure", reason)
+
+    def _event(self, robot: str, kind: str, detail: str):
+        e = SwarmEvent()
+        e.header.stamp, e.header.frame_id = to_time_msg(self.world.t), "world"
+        e.tick, e.robot, e.kind, e.detail = self.world.tick, robot, kind, detail
+        self.events_pub.publish(e)
+
+    def _apply_faults(self):
+        """The faults due at this tick, before it is sensed (a loop function's PreStep)."""
+        for f in self.faults.due(self.world.t):
+            self.world.apply_fault(f)
+            if f.kind in ("stop", "remove"):
+                self.barrier.fail(f.robot, f"fault: {f.kind}")
+            elif f.kind == "join":
+                self.barrier.join(f.robot, time.monotonic())
+            self.get_logger().info(f"fault: {f.describe()}")
+            self._event(f.robot, f.kind, f.describe())
 
     def _missing(self, n) -> str:
         """What robot ``n`` still lacks before tick 0 ('' when nothing): its agent, or enough readers."""
@@ -209,7 +291,9 @@ class SimNode(Node):
         """(topic, node) pairs of ``wait_for_readers`` not yet subscribed to a topic this node publishes."""
         if not self.wait_for_readers:
             return []
-        topics = ["/clock", "/swarm/state", "/payload/polygon", "/payload/com"]
+        topics = ["/clock", "/swarm/state", "/swarm/events", "/payload/polygon", "/payload/com"]
+        topics += (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"] if self.markers_period >= 0
+                                                                        else [])
         topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units]
         out = []
         for t in topics:
@@ -241,6 +325,7 @@ class SimNode(Node):
         tm = self.timing
         while rclpy.ok():
             c0 = time.perf_counter()
+            self._apply_faults()
             sensed = self.world.sense()
             self.barrier.begin(self.world.tick, time.monotonic())
             self._future = Future()
@@ -277,7 +362,8 @@ class SimNode(Node):
         """Wait until the readers have acknowledged the last tick's messages: a reliable sample still in flight is
         lost when its writer's process exits, and the bag would miss the end of the run."""
         from rclpy.duration import Duration
-        pubs = [self.clock_pub, self.state_pub, *(o.publisher for o in self.outlets.values())]
+        pubs = [self.clock_pub, self.state_pub, self.events_pub, self.tf_pub, self.markers_pub,
+                *(o.publisher for o in self.outlets.values())]
         end = time.monotonic() + timeout
         for pub in pubs:
             left = end - time.monotonic()
@@ -306,6 +392,7 @@ class SimNode(Node):
         period = self.world.config.tick / max(self.rate_factor, 1e-6)
         nxt = self.wall0 = time.monotonic()
         while rclpy.ok():
+            self._apply_faults()
             self._publish_tick(self.world.sense())
             if self._finished():
                 break
