@@ -183,3 +183,34 @@ def test_bad_requests_name_the_problem(kw, reason):
 def test_com_outside_is_answered_but_unsupported():
     r = plan([[0, 0], [1, 0], [1, 1], [0, 1]], (3, 3), 3, "exact")
     assert r.success and not r.supported and "outside the payload" in r.message
+
+
+def test_single_failure_by_hand():
+    # a square of 4 at (±1, ±1), CoM at the origin: losing any corner leaves a triangle whose centroid is 1/3 of
+    # the diagonal away, sqrt(2)/3; the CoM is then on that triangle's hypotenuse (margin 0)
+    sq = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], float)
+    e, m = support.single_failure(sq, (0, 0))
+    assert e == pytest.approx(math.sqrt(2) / 3) and m == pytest.approx(0.0, abs=1e-12)
+    assert support.objective(sq, (0, 0), "robust") == pytest.approx(math.sqrt(2) / 3)
+    assert support.single_failure(sq[:1], (0, 0)) == (math.inf, -math.inf)
+
+
+@pytest.mark.parametrize("k, n, seed", [(7, 3, 0), (8, 4, 1), (9, 4, 2), (10, 5, 3), (11, 3, 4)])
+def test_robust_objective_equals_brute_force(k, n, seed):
+    """The exact planner with objective robust (exhaustive here: a proof) against every subset by hand, and it is
+    never worse after a loss than the com optimum."""
+    rng = np.random.default_rng(seed)
+    a = np.sort(rng.uniform(0, 2 * np.pi, k))
+    v = np.c_[np.cos(a), np.sin(a)] * rng.uniform(0.4, 1.0, k)[:, None]
+    com = tuple(rng.uniform(-0.2, 0.2, 2))
+    truth = brute(v, com, n, "robust")
+    r = plan(v, com, n, "exact", "robust", grasp="vertices")
+    assert r.success and r.proven and r.cost == pytest.approx(truth, abs=1e-12)
+    assert r.failure_com_error == pytest.approx(r.cost, abs=1e-12)
+    com_plan = plan(v, com, n, "exact", "com", grasp="vertices")
+    assert com_plan.failure_com_error >= r.failure_com_error - 1e-12
+
+
+def test_robust_needs_two_robots():
+    r = plan(reference.circle(), (0, 0), 1, "exact", "robust", grasp="vertices")
+    assert not r.success and "at least 2 robots" in r.message

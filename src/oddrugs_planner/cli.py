@@ -52,7 +52,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="footbot grasp: rim-to-payload gap, and extra gap between robots [m] (default 0.01)")
     ap.add_argument("--algorithm", choices=ALGORITHMS, default="oddrugs", help="planner (default oddrugs)")
     ap.add_argument("--objective", choices=OBJECTIVES, default="com",
-                    help="com: CoM-to-support-centroid distance; load: load-share spread (default com)")
+                    help="com: CoM-to-support-centroid distance; load: load-share spread; robust: the worst CoM error "
+                         "after losing any one robot (default com)")
     ap.add_argument("--centroid", choices=CENTROID_METHODS, default="points",
                     help="points: mean of the chosen points; hull: mean of their hull vertices, the reference "
                          "code's (default points)")
@@ -133,12 +134,13 @@ def to_dict(res) -> dict:
         "steps": int(res.steps), "first_supported_step": int(res.first_supported_step),
         "load_shares": [float(s) for s in res.load_shares], "solve_time_s": float(res.solve_time),
         "max_robots": int(res.max_robots), "min_spacing": _num(res.min_spacing),
+        "failure_com_error": _num(res.failure_com_error), "failure_margin": _num(res.failure_margin),
         "cost_history": [float(c) for c in res.cost_history],
     }
 
 
 def _num(x):
-    return None if x is None or (isinstance(x, float) and math.isnan(x)) else float(x)
+    return None if x is None or (isinstance(x, float) and not math.isfinite(x)) else float(x)
 
 
 def validate(opts):
@@ -201,6 +203,10 @@ def main(argv=None) -> int:
             print(f"  candidates {d['indices']}")
             print(f"  positions {[[round(x, 4), round(y, 4)] for x, y in d['positions']]}")
             print(f"  load shares {[round(s, 4) for s in d['load_shares']]}")
+            fe, fm = d["failure_com_error"], d["failure_margin"]
+            if fe is not None and fm is not None:
+                print(f"  losing any one robot: worst CoM error {fe:.6g} m, worst stability margin {fm:.6g} m"
+                      + ("" if fm >= -1e-9 else " (a loss that tips the payload)"))
     if opts.plot and d["success"]:
         from .figure import plot_plan
         plot_plan(opts.plot, outline, com, d["positions"], centroid_method=opts.centroid,

@@ -65,6 +65,7 @@ class PlannerNode(Node):
         res.gap, res.lower_bound, res.proven = r.gap, r.lower_bound, r.proven
         res.load_shares, res.solve_time = r.load_shares, r.solve_time_s
         res.max_robots, res.min_spacing = r.max_robots, r.min_spacing
+        res.failure_com_error, res.failure_margin = r.failure_com_error, r.failure_margin
         summary = f"{len(req.vertices)} vertices, {req.num_robots} robots, {r.algorithm}/{r.objective}: {r.message}"
         if r.success:
             self.get_logger().info(summary)

@@ -4,6 +4,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
+from swarm_core import support
+
 from .exact import exact
 from .oddrugs import oddrugs
 from .problem import Infeasible, PlanError, make_problem
@@ -33,6 +35,8 @@ class PlanResult:
     grasp: str = ""
     max_robots: int = 0                               # footbot grasp: robots that fit round the payload
     min_spacing: float = 0.0                          # the spacing the plan keeps [m]
+    failure_com_error: float = float("nan")           # the worst CoM error after losing any one robot [m]
+    failure_margin: float = float("nan")              # the worst stability margin after losing any one robot [m]
 
     def as_dict(self) -> dict:
         return dict(self.__dict__)
@@ -70,9 +74,10 @@ def plan(vertices, com, num_robots, algorithm="oddrugs", objective="com", **kw) 
     elif not supported:
         note += "; the CoM is not inside the support polygon"
     contacts = prob.contacts[idx].tolist() if prob.contacts is not None else []
+    f_err, f_margin = support.single_failure(prob.vertices[list(idx)], prob.com, prob.centroid)
     return PlanResult(
         True, note, opts.algorithm, prob.objective, [int(i) for i in idx], prob.vertices[idx].tolist(), contacts,
         float(prob.cost(idx)), float(m.com_error), supported, float(m.stability_margin), [float(c) for c in history],
         int(first), int(steps), float(gap), float(lower), bool(proven), [float(s) for s in m.load_shares],
-        time.perf_counter() - t0, prob.grasp, prob.fit, prob.min_spacing)
+        time.perf_counter() - t0, prob.grasp, prob.fit, prob.min_spacing, float(f_err), float(f_margin))
 

@@ -13,7 +13,7 @@ from swarm_core.payload import PayloadError, make_payload
 from . import grasp as grasping
 
 ALGORITHMS = ("oddrugs", "exact")
-OBJECTIVES = ("com", "load")
+OBJECTIVES = ("com", "load", "robust")
 GRASPS = ("footbot", "vertices")   # robot centres round the outline (executable) | the listed vertices themselves
 # limits of one request (documented in the README): bigger requests are refused with this reason
 MAX_VERTICES = 2000
@@ -130,6 +130,8 @@ def make_problem(vertices, com, n, algorithm="oddrugs", objective="com", centroi
     # keep the caller's vertex order (make_payload may reverse a clockwise outline): indices refer to the request
     if n < 1:
         raise PlanError(f"the number of robots must be at least 1, got {n}")
+    if objective == "robust" and n < 2:
+        raise PlanError("objective robust needs at least 2 robots (it plans for the loss of any one)")
     if n > MAX_ROBOTS:
         raise PlanError(f"too many robots: {n} (the limit is {MAX_ROBOTS})")
     if not math.isfinite(min_spacing) or min_spacing < 0:

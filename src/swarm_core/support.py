@@ -22,6 +22,7 @@ Definitions (all in one frame, metres):
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -135,16 +136,33 @@ def evaluate(points, com, method: str = "points") -> SupportMetrics:
     )
 
 
+def single_failure(points, com, method: str = "points") -> tuple[float, float]:
+    """The support after losing any one robot: (worst CoM error [m], worst stability margin [m]) over the n
+    configurations of n - 1 robots; (inf, -inf) for fewer than 2 robots (nothing is left)."""
+    p = _as_points(points)
+    if len(p) < 2:
+        return math.inf, -math.inf
+    worst_e, worst_m = 0.0, math.inf
+    for i in range(len(p)):
+        rest = np.delete(p, i, axis=0)
+        worst_e = max(worst_e, com_error(rest, com, method))
+        worst_m = min(worst_m, stability_margin(rest, com))
+    return worst_e, worst_m
+
+
 def objective(points, com, objective_name: str = "com", method: str = "points") -> float:
-    """The planners' objectives: ``com`` = CoM error [m]; ``load`` = load-share spread."""
+    """The planners' objectives: ``com`` = CoM error [m]; ``load`` = load-share spread; ``robust`` = the worst CoM
+    error after losing any one robot [m]."""
     if objective_name == "com":
         return com_error(points, com, method)
     if objective_name == "load":
         return load_spread(load_shares(points, com))
-    raise ValueError(f"unknown objective {objective_name!r}; choose 'com' or 'load'")
+    if objective_name == "robust":
+        return single_failure(points, com, method)[0]
+    raise ValueError(f"unknown objective {objective_name!r}; choose 'com', 'load' or 'robust'")
 
 
 __all__ = [
     "CENTROID_METHODS", "SupportMetrics", "com_error", "evaluate", "hull_vertices", "is_viable", "load_shares",
-    "load_spread", "objective", "stability_margin", "support_centroid",
+    "load_spread", "objective", "single_failure", "stability_margin", "support_centroid",
 ]
