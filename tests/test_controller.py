@@ -206,3 +206,39 @@ def test_refine_blocked_by_a_neighbour_makes_room_once_the_swarm_is_stuck():
             moving_at = 0.1 * k
     assert moving_at is not None and moving_at >= c.p.explore_after - 1e-9
     assert c._explore_dir == -1                            # away from the neighbour
+
+
+def done_robot(**kw):
+    """A robot that has finished (DONE) hearing fb1 and fb2."""
+    c = Controller("fb0", Params(swarm_size=3, disperse_time=0.5, loops=0, **kw))
+    c.state, c.since = DISPERSE, 0.0
+    rab = [Reading("payload", 0.6, 0.0), peer("fb1", 0.8, 2.0, DISPERSE), peer("fb2", 0.8, -2.0, DISPERSE)]
+    t = 0.0
+    while c.state != DONE:
+        c.step(Sensors(t, touching(), rab))
+        t += 0.1
+    return c, rab, t
+
+
+def test_a_finished_robot_re_disperses_when_a_peer_falls_silent():
+    c, rab, t = done_robot(adapt=True)
+    quiet = rab[:2]                                                  # fb2 is no longer heard
+    while c.state == DONE and t < 10:
+        c.step(Sensors(t, touching(), quiet))
+        t += 0.1
+    assert c.state == DISPERSE
+    assert t == pytest.approx(c.transitions[-2][0] + c.p.peer_timeout, abs=0.25)   # after peer_timeout, not before
+    while c.state == DISPERSE and t < 20:                            # one more dispersion, then DONE again
+        c.step(Sensors(t, touching(), quiet))
+        t += 0.1
+    assert c.state == DONE
+
+
+def test_a_finished_robot_re_disperses_for_a_newcomer_and_not_without_adapt():
+    c, rab, t = done_robot(adapt=True)
+    c.step(Sensors(t, touching(), rab + [peer("fb3", 0.9, 1.0, APPROACH, contact=False)]))
+    assert c.state == DISPERSE
+    c, rab, t = done_robot(adapt=False)
+    for k in range(40):
+        c.step(Sensors(t + 0.1 * k, touching(), rab[:2] + [peer("fb3", 0.9, 1.0, APPROACH)]))
+    assert c.state == DONE

@@ -110,6 +110,10 @@ class Params:
     step_turn_rate: float = P(3.0, "step: top turn rate when facing F [rad/s]")
     blocked_gap: float = P(0.02, "[m] a robot closer than this (rim to rim) right ahead blocks the way")
     blocked_angle: float = P(math.pi / 3, "[rad] half-width of 'right ahead' for blocked_gap")
+    # adaptation (issue #16): the swarm changed
+    adapt: bool = P(False, "in DONE, re-disperse when the set of robots this one hears changed (one fell silent "
+                           "for peer_timeout, or a newcomer appeared); off by default: measured, it helps after a "
+                           "removal and hurts beside a stopped robot (docs/controller.md)")
     # READY
     peer_timeout: float = P(2.0, "[s] a robot not heard for this long is no longer waited for")
     ready_timeout: float = P(30.0, "[s] longest wait in READY (a robot that cannot reach the payload must not block)")
@@ -231,7 +235,7 @@ class Controller:
         State.WALL_FOLLOW: "_on_wall_follow",
         State.STEP: "_on_disperse",
         State.REFINE: "_on_refine",
-        State.DONE: "_on_stopped",
+        State.DONE: "_on_done",
         State.GOTO_SLOT: "_on_goto_slot",
         State.HOLD: "_on_hold",
         State.FAILED: "_on_stopped",
@@ -260,6 +264,7 @@ class Controller:
         self._explore_from = 0.0    # REFINE: estimated error when the current exploration began
         self._phase = "face"       # step dispersion: "face" F, "go" (the step), "back" to the payload
         self._go_until = 0.0       # step dispersion: sim time the current step ends
+        self.roster: frozenset | None = None   # DONE: the live peers when it began (adaptation)
         self.transitions: list[tuple[float, str]] = []
         table = {**self.HANDLERS, **(self.STEP_HANDLERS if self.p.dispersion == "step" else {})}
         self._handlers = {State(s): getattr(self, h) for s, h in table.items()}
@@ -311,6 +316,8 @@ class Controller:
         if state == State.READY:
             self.ready = True
             self.ready_since = t
+        if state == State.DONE:
+            self.roster = frozenset(self.live_peers(t))
 
     def fail(self) -> None:
         """Stop for good (the node calls this when the controller raised)."""
@@ -385,6 +392,14 @@ class Controller:
         return self._hold(v.sensors)
 
     def _on_stopped(self, v: Percept):
+        return 0.0, 0.0
+
+    def _on_done(self, v: Percept):
+        """Stopped in contact; with ``adapt``, a change in who is heard (a peer silent for ``peer_timeout``, or a
+        newcomer) starts one more dispersion, so the survivors or the grown swarm spread again."""
+        if self.p.adapt and self.roster is not None and frozenset(self.live_peers(v.t)) != self.roster:
+            self._enter(State.DISPERSE, v.t)
+            return self._handlers[State.DISPERSE](v._replace(elapsed=0.0))
         return 0.0, 0.0
 
     def _end_loop(self, t):
