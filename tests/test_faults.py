@@ -130,3 +130,43 @@ def test_refinement_rebalances_after_a_robot_is_removed():
     g = r.world.state()
     assert not g.present[3] and g.contact.sum() == 9
     assert g.com_error <= 0.005
+
+
+# ---- malicious agents ---------------------------------------------------------------------------------------------
+def test_a_liar_announces_ready_contact_and_done_whatever_is_true():
+    from swarm_agent import protocol
+    from swarm_agent.controller import Controller, Params
+    from swarm_agent.states import State
+    honest, liar = Controller("fb0", Params()), Controller("fb1", Params(attack="lie"))
+    assert protocol.decode(honest.broadcast()) == protocol.PeerData(State.ALIGN, 0, False, False)
+    assert protocol.decode(liar.broadcast()) == protocol.PeerData(State.DONE, 0, True, True)
+    with pytest.raises(ValueError, match="unknown attack 'bite'"):
+        Params.from_dict({"attack": "bite"})
+
+
+@pytest.mark.parametrize("attack", ["push", "drag"])
+def test_a_pusher_or_dragger_drives_at_full_speed_once_in_contact(attack):
+    import math
+
+    from swarm_agent.controller import Controller, Params, Reading, Sensors
+    from swarm_agent.states import State
+    prox = [0.0] * 24
+    prox[0] = prox[23] = 1.0                                   # the payload straight ahead
+    c = Controller("fb0", Params(attack=attack, swarm_size=1))
+    c.state, c.since = State.DONE, 0.0
+    left, right = c.step(Sensors(0.0, prox, [Reading("payload", 0.6, 0.0)]))
+    v, w = footbot.wheels_to_twist(left, right)
+    if attack == "push":                                       # straight on, into the payload
+        assert v == pytest.approx(footbot.MAX_WHEEL_SPEED, rel=0.05) and abs(w) < 0.1
+    else:                                                      # turning to run along it
+        assert abs(w) > 1.0 and math.isfinite(v)
+    honest = Controller("fb0", Params(swarm_size=1))
+    honest.state, honest.since = State.DONE, 0.0
+    assert honest.step(Sensors(0.0, prox, [Reading("payload", 0.6, 0.0)])) == (0.0, 0.0)
+
+
+def test_pushers_never_count_as_carriers():
+    w = touching_world()
+    w.non_carriers[1] = True
+    g = w.state()
+    assert g.contact.tolist() == [True, False, True]

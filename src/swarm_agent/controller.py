@@ -114,6 +114,10 @@ class Params:
     adapt: bool = P(False, "in DONE, re-disperse when the set of robots this one hears changed (one fell silent "
                            "for peer_timeout, or a newcomer appeared); off by default: measured, it helps after a "
                            "removal and hurts beside a stopped robot (docs/controller.md)")
+    # a malicious agent (issue #16): the attack is a property of its controller
+    attack: str = P("", "'' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in "
+                        "contact, drives into the payload at full speed) | drag (once in contact, drives along it at "
+                        "full speed)")
     # READY
     peer_timeout: float = P(2.0, "[s] a robot not heard for this long is no longer waited for")
     ready_timeout: float = P(30.0, "[s] longest wait in READY (a robot that cannot reach the payload must not block)")
@@ -161,6 +165,8 @@ class Params:
         if unknown:
             raise ValueError(f"unknown controller parameter(s): {', '.join(sorted(unknown))}")
         out = cls(**d)
+        if out.attack not in ATTACKS:
+            raise ValueError(f"unknown attack {out.attack!r}; choose one of {', '.join(a or repr(a) for a in ATTACKS)}")
         if out.dispersion not in DISPERSIONS:
             raise ValueError(f"unknown dispersion {out.dispersion!r}; choose one of {', '.join(DISPERSIONS)}")
         return out
@@ -169,6 +175,8 @@ class Params:
     def descriptions(cls) -> dict:
         return {f.name: f.metadata.get("description", "") for f in fields(cls)}
 
+
+ATTACKS = ("", "lie", "push", "drag")
 
 # dispersion -> the Params it changes from their defaults (applied under a method's own and any explicit setting)
 DISPERSIONS: dict[str, dict] = {
@@ -325,6 +333,8 @@ class Controller:
 
     def broadcast(self) -> bytes:
         """What this robot puts in its range-and-bearing data this tick."""
+        if self.p.attack == "lie":          # ready, touching and finished, always: peers wait for nobody and count it
+            return protocol.encode(State.DONE, self.cycle, True, True)
         return protocol.encode(self.state, self.cycle, self.ready, self.contact)
 
     def step(self, s: Sensors) -> tuple[float, float]:
@@ -338,7 +348,14 @@ class Controller:
         surface = self._direction(rays)
         self.com_error_estimate = self._centroid_error(beacon, robots)[2] if beacon else float("nan")
         view = Percept(s, beacon, robots, rays, p_max, surface, s.t - self.since)
-        return self._handlers[self.state](view)
+        wheels = self._handlers[self.state](view)
+        if self.p.attack in ("push", "drag") and self.contact and surface is not None and self.state not in (
+                State.ALIGN, State.APPROACH, State.FAILED):
+            top = footbot.MAX_WHEEL_SPEED
+            if self.p.attack == "push":     # into the payload
+                return self._drive(surface, top)
+            return self._drive(self._tangent(surface, 1), top)   # along it, counter-clockwise
+        return wheels
 
     # ---- state handlers ---------------------------------------------------------------------------------------
     def _on_align(self, v: Percept):

@@ -63,6 +63,8 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
         sim["faults_file"] = str(opts.faults)
     if getattr(opts, "fail_rate", 0.0):
         sim["fail_rate"] = float(opts.fail_rate)
+    if getattr(opts, "malicious", None):
+        sim["malicious"] = list(opts.malicious)
     if opts.payload:
         sim["payload_file"] = str(opts.payload)
     else:
@@ -77,6 +79,9 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
     if goals is not None:
         for n, g in zip(names, goals):
             out[f"/{n}/agent"] = {"goal": [float(g[0]), float(g[1])]}
+    for spec in getattr(opts, "malicious", None) or []:
+        robot, _, attack = spec.partition(":")
+        out.setdefault(f"/{robot}/agent", {})["attack"] = attack
     if recording:
         out["recorder"] = {"metadata": metadata}
     return out

@@ -95,6 +95,9 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
                     help="a fault during the run, repeatable: stop, remove, sensor=proximity|rab/drop|freeze, "
                          "join[=X,Y,YAW] (e.g. fb3:stop@20; a joining robot is absent until then)")
     ap.add_argument("--faults", metavar="FILE.yaml", help="a YAML list of faults ({robot, kind, t, sensor, mode, pose})")
+    ap.add_argument("--malicious", action="append", default=[], metavar="ROBOT:ATTACK",
+                    help="a malicious agent, repeatable: lie (announces ready, contact and DONE falsely), push (drives "
+                         "into the payload), drag (drives along it); e.g. fb2:drag")
     ap.add_argument("--fail-rate", type=float, default=0.0, metavar="PER_MIN",
                     help="seeded random stop failures per robot per minute")
     ap.add_argument("--foxglove", type=int, nargs="?", const=foxglove_view.DEFAULT_PORT, metavar="PORT",
@@ -281,6 +284,12 @@ def validate(opts):
         faults.validate_schedule(plan)
     except faults.FaultError as exc:
         raise UsageError(str(exc)) from None
+    for spec in opts.malicious:
+        robot, _, attack = spec.partition(":")
+        if robot not in names:
+            raise UsageError(f"--malicious {spec}: no robot {robot!r} in this run (fb0..fb{opts.robots - 1})")
+        if attack not in ("lie", "push", "drag"):
+            raise UsageError(f"--malicious {spec}: unknown attack {attack!r}; choose lie, push or drag")
 
 
 def main(argv=None, prog: str = "swarm-launch") -> int:

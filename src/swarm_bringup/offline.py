@@ -27,9 +27,10 @@ class OfflineRun:
 
 def run(payload: Payload, n: int, duration: float, placement="cluster", seed: int = 0,
         params=None, goals=None, config: WorldConfig | None = None, method: str = "potential",
-        fault_specs=()) -> OfflineRun:
+        fault_specs=(), malicious: dict | None = None) -> OfflineRun:
     """``params``: a Params or a dict of overrides of ``method``'s parameters; ``fault_specs``: as
-    ``swarm-launch --fault`` takes them (a stopped or removed robot's controller no longer runs)."""
+    ``swarm-launch --fault`` takes them (a stopped or removed robot's controller no longer runs); ``malicious``:
+    {robot: attack}, as ``swarm-launch --malicious`` sets them."""
     from swarm_sim import faults
     names = [f"fb{i}" for i in range(n)]
     plan = [faults.parse(f, names) for f in fault_specs]
@@ -44,6 +45,9 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
         d = dict(base, swarm_size=n)
         if goals is not None:
             d["goal"] = tuple(goals[i])
+        if malicious and name in malicious:
+            d["attack"] = malicious[name]
+            world.non_carriers[i] = malicious[name] in ("push", "drag")
         ctrls.append(m.controller(name, m.params_with(d)))
     out = OfflineRun(world=world, controllers=ctrls)
     units = world.units

@@ -108,6 +108,15 @@ class SimNode(Node):
         self.report_file = g("report_file")
         self.startup_grace = g("startup_grace")
         self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
+        self.malicious = {}
+        for spec in (m for m in g("malicious") if m):
+            robot, _, attack = spec.partition(":")
+            if robot not in names or attack not in ("lie", "push", "drag"):
+                raise ParameterError(f"parameter 'malicious': {spec!r} is not ROBOT:ATTACK with a robot of this run "
+                                     "and ATTACK one of lie, push, drag")
+            self.malicious[robot] = attack
+            if attack in ("push", "drag"):
+                self.world.non_carriers[self.world.index[robot]] = True
         self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"), absent=set(absent))
         self._future: Future | None = None
         self._data_tick = {}
@@ -211,7 +220,8 @@ class SimNode(Node):
         m.contact = [bool(c) for c in g.contact]
         m.failed = [bool(f) for f in g.failed]
         m.status = [SwarmState.ABSENT if not p and n in self.barrier.absent else SwarmState.REMOVED if not p else
-                    SwarmState.FAILED if f else SwarmState.ACTIVE for n, p, f in zip(g.names, g.present, g.failed)]
+                    SwarmState.FAILED if f else SwarmState.MALICIOUS if n in self.malicious else SwarmState.ACTIVE
+                    for n, p, f in zip(g.names, g.present, g.failed)]
         m.payload_pose = Pose2D(x=float(g.payload_pose[0]), y=float(g.payload_pose[1]), theta=float(g.payload_pose[2]))
         m.com.x, m.com.y = float(g.com[0]), float(g.com[1])
         m.com_error = float(g.com_error)

@@ -42,6 +42,8 @@ NODE = {
     "faults": ([""], "scheduled faults, each ROBOT:KIND[=ARG]@T (swarm_sim.faults: stop, remove, "
                      "sensor=proximity|rab/drop|freeze, join[=X,Y,YAW]); e.g. ['fb3:stop@30']"),
     "faults_file": ("", "a YAML list of faults ({robot, kind, t, sensor, mode, pose}), added to 'faults'"),
+    "malicious": ([""], "malicious agents as ROBOT:ATTACK (lie, push, drag; the attack itself is the agent's "
+                        "'attack' parameter): flagged in /swarm/state, and push/drag ones never count as carriers"),
     "fail_rate": (0.0, "seeded random stop failures: per robot per minute (0 = none)"),
     "report_file": ("", "write a JSON report of the run's speed here at the end"),
     "startup_grace": (1.0, "wall seconds between 'all readers matched' and tick 0: a match is reported before the "

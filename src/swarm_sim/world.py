@@ -120,6 +120,7 @@ class World:
         self.failed = np.zeros(self.n, bool)       # stopped: no motors, no emitter (a fault, or its agent died)
         self.present = np.ones(self.n, bool)       # on the field (not removed, not waiting to join)
         self.sensor_faults: dict = {}              # (robot index, unit NAME) -> [mode, frozen reading]
+        self.non_carriers = np.zeros(self.n, bool)  # malicious agents that push or drag: never counted as supports
         self.rab_data = [b""] * self.n
         self._cmd = np.zeros((self.n, 2))
         self._geometry = None      # per-tick cache of _tick_geometry()
@@ -303,7 +304,7 @@ class World:
 
     def state(self) -> GroundTruth:
         poses, _, _, com, rim = self._tick_geometry()
-        contact = (rim <= self.config.contact_tolerance) & self.present & ~self.failed    # carriers only
+        contact = (rim <= self.config.contact_tolerance) & self.present & ~self.failed & ~self.non_carriers
         shares = np.zeros(self.n)
         metrics = None
         if contact.any():

@@ -51,6 +51,7 @@
     blocked_gap: 0.02    # [m] a robot closer than this (rim to rim) right ahead blocks the way
     blocked_angle: 1.0471975511965976    # [rad] half-width of 'right ahead' for blocked_gap
     adapt: false    # in DONE, re-disperse when the set of robots this one hears changed (one fell silent for peer_timeout, or a newcomer appeared); off by default: measured, it helps after a removal and hurts beside a stopped robot (docs/controller.md)
+    # attack: ''    # set by swarm-launch (its options, the method); '' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in contact, drives into the payload at full speed) | drag (once in contact, drives along it at full speed)
     peer_timeout: 2.0    # [s] a robot not heard for this long is no longer waited for
     ready_timeout: 30.0    # [s] longest wait in READY (a robot that cannot reach the payload must not block)
     make_room_speed: 0.05    # [m/s] top speed of READY robots making room for peers not yet ready

@@ -31,6 +31,7 @@ swarm_sim:
     # slots: [.nan]    # set by swarm-launch (its options, the method); planned grasp slots [x0, y0, x1, y1, ...] in world, drawn in the scene (swarm-launch sets them for the planned methods)
     # faults: [""]    # set by swarm-launch (its options, the method); scheduled faults, each ROBOT:KIND[=ARG]@T (swarm_sim.faults: stop, remove, sensor=proximity|rab/drop|freeze, join[=X,Y,YAW]); e.g. ['fb3:stop@30']
     # faults_file: ''    # set by swarm-launch (its options, the method); a YAML list of faults ({robot, kind, t, sensor, mode, pose}), added to 'faults'
+    # malicious: [""]    # set by swarm-launch (its options, the method); malicious agents as ROBOT:ATTACK (lie, push, drag; the attack itself is the agent's 'attack' parameter): flagged in /swarm/state, and push/drag ones never count as carriers
     # fail_rate: 0.0    # set by swarm-launch (its options, the method); seeded random stop failures: per robot per minute (0 = none)
     report_file: ''    # write a JSON report of the run's speed here at the end
     startup_grace: 1.0    # wall seconds between 'all readers matched' and tick 0: a match is reported before the reader side is ready, and early messages get lost

@@ -9,6 +9,7 @@ uint8 ACTIVE=0                      # status: on the field and driven by its age
 uint8 FAILED=1                      # status: stopped where it is (a stop fault, or its agent died); carries nothing
 uint8 REMOVED=2                     # status: taken off the field
 uint8 ABSENT=3                      # status: not on the field yet (it joins later)
+uint8 MALICIOUS=4                   # status: its agent attacks (swarm-launch --malicious); push/drag ones never count as carriers
 uint8[] status                      # per robot (same order): one of the constants above
 geometry_msgs/Pose2D payload_pose   # payload frame origin in the world frame
 geometry_msgs/Point com             # payload centre of mass in the world frame [m]
