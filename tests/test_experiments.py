@@ -42,3 +42,14 @@ def test_acceptance_marks_each_criterion_and_gives_eq1s_bound(tmp_path, monkeypa
     assert "| step | near | 1 of 1 |" in text and "| slide | cluster | 0 of 2 |" in text
     assert "| square | 3 | 0.2 ✓ |" in text                           # potential-refine's 5 mm
     assert "This project's criteria: 5 of 7 met." in text
+
+
+def test_viable_again_counts_from_the_event_to_viability_for_good():
+    import numpy as np
+
+    from swarm_bringup.resilience import viable_again
+    t = np.arange(0, 10.0, 1.0)
+    v = np.array([0, 1, 1, 0, 0, 1, 0, 1, 1, 1], bool)
+    assert viable_again(t, v, 2.0) == 5.0                  # not viable at 3, 4 and 6; for good from 7
+    assert viable_again(t, np.ones(10, bool), 2.0) == 0.0
+    assert viable_again(t, np.r_[np.ones(9, bool), False], 2.0) is None

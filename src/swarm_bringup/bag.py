@@ -132,7 +132,7 @@ def _first(t, mask):
     return float(t[idx[0]]) if len(idx) else None
 
 
-def _at(t, values, when):
+def value_at(t, values, when):
     """The value at the last tick at or before ``when`` (None if the run is shorter or the value is undefined)."""
     if not len(t) or t[-1] < when - 1e-9:
         return None
@@ -190,7 +190,7 @@ def summary(path) -> dict:
         "time_to_viable_s": tv,
         "viable_after_dispersion_s": None if tv is None or not math.isfinite(d.disperse_t)
         else max(0.0, tv - d.disperse_t),
-        "com_error_30s_m": _at(d.t, d.com_error, PAPER_CHECK_S),
+        "com_error_30s_m": value_at(d.t, d.com_error, PAPER_CHECK_S),
         "time_to_1cm_s": _first(d.t, err <= 0.01),
         "settled_1cm_s": _settled(d.t, err <= 0.01),
         "final_com_error_m": None if not math.isfinite(f.com_error) else float(f.com_error),

@@ -326,6 +326,9 @@ def main(argv=None) -> int:
                     help="start placements (default: both for potential, cluster for the others)")
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
+    ap.add_argument("--resilience", action="store_true",
+                    help="the resilience study instead (swarm_bringup.resilience): faults and malicious agents at 20 s, "
+                         "10 robots, 120 s; default payloads peanut and cross, one seed")
     ap.add_argument("--quick", action="store_true",
                     help="one seed, circle and cross, 3 and 10 robots, all methods (under 10 minutes here)")
     ap.add_argument("--jobs", type=int, default=1, help="runs side by side, each on its own ROS domain")
@@ -333,6 +336,11 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=None, help="output folder (default docs/results, or docs/results/quick)")
     ap.add_argument("--bags", default=None, help="bag folder (default runs/experiments[-quick])")
     o = ap.parse_args(argv)
+    if o.resilience:
+        from . import resilience
+        shapes = o.shapes if o.shapes != list(SHAPES) else ["peanut", "cross"]
+        return resilience.run(o.methods, shapes, 1 if o.seeds == 3 else o.seeds, o.jobs, Path(o.out or "docs/results"),
+                              Path(o.bags or "runs/resilience"), o.resume)
     if o.quick:
         o.methods, o.shapes, o.sizes, o.seeds = list(QUICK["methods"]), list(QUICK["shapes"]), list(QUICK["sizes"]), 1
     out = Path(o.out or ("docs/results/quick" if o.quick else "docs/results"))
