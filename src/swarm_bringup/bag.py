@@ -163,6 +163,18 @@ def _run_info(meta: dict) -> dict:
     return run if isinstance(run, dict) else {}
 
 
+def _expected_last_tick(run: dict, meta: dict):
+    """The last tick of a run that completed its duration (from the launcher's options and the simulator's recorded
+    tick rate); None when unknown (no launcher, no duration)."""
+    try:
+        duration = float(run.get("duration") or 0)
+        params = json.loads(meta.get("parameters") or "{}")
+        rate = float(params.get("/swarm_sim", {}).get("tick_rate", 10.0))
+    except (TypeError, ValueError):
+        return None
+    return round(duration * rate) if duration > 0 and meta.get("end_reason") == "completed" else None
+
+
 def summary(path) -> dict:
     """The run's metrics from the bag alone: one flat JSON-ready object (provenance at the top level)."""
     d = load_run(path)
@@ -180,6 +192,7 @@ def summary(path) -> dict:
     run = _run_info(meta)
     failed = [r for r, x in zip(f.robots, f.failed) if x]
     gaps, repeats = tick_continuity(d.ticks)
+    expected = _expected_last_tick(run, meta)
     end_reason = meta.get("end_reason", "unknown (no end recorded: the recorder was killed, or an older bag)")
     return {
         "bag": str(path),
@@ -209,7 +222,9 @@ def summary(path) -> dict:
         "end_reason": end_reason,
         "tick_gaps": gaps,
         "tick_repeats": repeats,
-        "complete": end_reason == "completed" and gaps == 0 and repeats == 0 and d.ticks[:1] == [0],
+        "complete": end_reason == "completed" and gaps == 0 and repeats == 0 and d.ticks[:1] == [0]
+        and (expected is None or (d.ticks and max(d.ticks) == expected)),
+        "missing_end_ticks": None if expected is None or not d.ticks else max(0, expected - max(d.ticks)),
         "method": run.get("method"),
         "dispersion": run.get("dispersion"),
         "placement": run.get("placement"),
@@ -246,7 +261,8 @@ def format_summary(s: dict) -> str:
         lines.append(f"  event            t {e['t']:.1f} s: {e['robot']} {e['kind']}"
                      + (f" ({e['detail']})" if e["kind"] == "agent_failure" else ""))
     lines.append(f"  ended            {s['end_reason']}" + ("" if s["complete"] else
-                 f" (INCOMPLETE run: {s['tick_gaps']} ticks missing, {s['tick_repeats']} repeated)"))
+                 f" (INCOMPLETE run: {s['tick_gaps']} ticks missing, {s['tick_repeats']} repeated"
+                 + (f", the last {s['missing_end_ticks']} not recorded" if s.get("missing_end_ticks") else "") + ")"))
     lines += [f"  real-time factor {'-' if rtf is None else f'{rtf:.1f}x'}; payload drift "
               f"{s['payload_drift_m'] * 1000:.1f} mm",
               f"  bag              {s['bag']}"]

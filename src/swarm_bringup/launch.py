@@ -17,6 +17,7 @@ import argparse
 import math
 import os
 import signal
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -232,6 +233,14 @@ class Launcher:
                                     any(c.name == "recorder" and c.proc.poll() is None for c in self.sup.children))
         # agents and planner first, the recorder last so it sees the end of the run
         self.sup.stop([c.name for c in self.sup.children if c.name != "recorder"])
+        # the recorder finishes by itself once the simulator has left and its backlog is written: let it
+        from .recorder import DRAIN_MAX
+        for c in self.sup.children:
+            if c.name == "recorder" and c.proc.poll() is None and self.stop_signal is None:
+                try:
+                    c.proc.wait(timeout=DRAIN_MAX + 5.0)
+                except subprocess.TimeoutExpired:
+                    pass
         self.sup.stop(["recorder"], timeout=15.0)
         if self.node is not None:
             import rclpy

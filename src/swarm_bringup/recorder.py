@@ -62,6 +62,8 @@ def qos_yaml(profiles) -> str:
 
 STATE_TOPIC = "/swarm/state"
 SIM_GONE_GRACE = 2.0                   # [s] after the simulator left: wait this long for the run's end, then finish
+QUIET = 0.5                            # [s] ... but only once nothing has arrived for this long (the backlog is in)
+DRAIN_MAX = 60.0                       # [s] longest drain of a backlog after the simulator left
 
 
 class Recorder(Node):
@@ -94,6 +96,7 @@ class Recorder(Node):
         self.stop_requested = False
         self._last_tick = None
         self._sim_seen = False
+        self._last_msg = time.monotonic()
         self._sim_gone = None
         self._scan()
         # graph scans run on the wall clock: with use_sim_time there is no /clock before the simulator starts
@@ -111,7 +114,10 @@ class Recorder(Node):
         elif self._sim_seen:
             now = time.monotonic()
             self._sim_gone = self._sim_gone or now
-            if now - self._sim_gone >= SIM_GONE_GRACE or (self.run_end is not None and now - self._sim_gone >= 0.3):
+            gone, quiet = now - self._sim_gone, now - self._last_msg
+            # a recorder behind the run (a loaded machine) still has messages queued: record them all first
+            if (quiet >= QUIET and (gone >= SIM_GONE_GRACE or (self.run_end is not None and gone >= 0.3))) or \
+                    gone >= DRAIN_MAX:
                 self.stop_reason = self.stop_reason or "the simulator left the graph"
                 self.stop_requested = True
 
@@ -152,6 +158,7 @@ class Recorder(Node):
     def _on(self, cid, topic, data: bytes, info):
         if self._closed or self.stop_requested:
             return
+        self._last_msg = time.monotonic()
         if topic == STATE_TOPIC and self.stop_with_simulator:
             from swarm_msgs.msg import SwarmState
             tick = deserialize_message(data, SwarmState).tick
