@@ -1,22 +1,19 @@
-"""The run in the Foxglove app, live or from a bag, over Foxglove's WebSocket protocol (the official foxglove-sdk).
+"""The run in the Foxglove app over Foxglove's WebSocket protocol (the official foxglove-sdk); pure: no rclpy.
 
 Foxglove (app or browser) -> "Open connection" -> "Foxglove WebSocket" -> ``ws://localhost:8765``. The channels are the
 ROS topics a viewer needs (:data:`VIEW_TOPICS`: the scene, the transforms, ground truth, the agents' status, the
 events, the payload and every robot's proximity scan), each with its ROS 2 schema (``ros2msg``) and its messages as
 they are on the wire (CDR), so Foxglove decodes them exactly as it decodes a bag.
 
-* live (``swarm-launch --foxglove [PORT]``): this module's node, started by the launcher beside the recorder,
-  subscribes to those topics as serialized messages and forwards the bytes. With ``--wait-viewer`` (the launcher's
-  ``--wait-subscribers``) it subscribes to ``/swarm/state`` only once a viewer subscribes to a channel, and the
-  simulator (which waits for that many readers of ``/swarm/state`` before tick 0) waits for the viewer.
+* live (``swarm-launch --foxglove [PORT]``): the ROS node of :mod:`swarm_bringup.foxglove_bridge` forwards the
+  topics through the server and channels made here.
 * bag (``swarm-replay BAG --foxglove [PORT]``): :func:`serve_bag` reads the bag with the mcap library (no ROS) and
   plays it once a viewer subscribes, at the run's pace times ``rate``, with the recorded log times.
+* :func:`layout`: the layout file users import.
 """
 from __future__ import annotations
 
-import argparse
 import re
-import sys
 import threading
 import time
 
@@ -112,74 +109,6 @@ def serve_bag(path, port: int = DEFAULT_PORT, rate: float = 1.0, wait: float | N
             return sent
     finally:
         server.stop()
-
-
-# ---- live: a ROS node that forwards the view topics ---------------------------------------------------------------
-def run_live(port: int, wait_viewer: bool) -> int:
-    import rclpy
-    from rclpy.node import Node
-
-    from swarm_ros_util import LATCHED, RELIABLE, message_class
-
-    from .msgdefs import SchemaError, message_definition
-
-    class LiveView(Node):
-        def __init__(self, server, viewers):
-            super().__init__("foxglove_view")
-            self.viewers, self.wait_viewer = viewers, wait_viewer
-            self.channels, self.subs, self.deferred = {}, [], set()
-            # on the wall clock: with use_sim_time there is no /clock before the simulator's tick 0
-            from rclpy.clock import Clock, ClockType
-            self.create_timer(0.2, self._scan, clock=Clock(clock_type=ClockType.STEADY_TIME))
-            self._scan()
-
-        def _scan(self):
-            for topic, types in self.get_topic_names_and_types():
-                if topic in self.channels or not selected(topic) or not types:
-                    continue
-                if topic == "/swarm/state" and self.wait_viewer and not self.viewers.first.is_set():
-                    continue                  # the simulator waits for this reader: it comes with the viewer
-                try:
-                    schema = message_definition(types[0]).encode()
-                    cls = message_class(types[0])
-                except (SchemaError, ImportError, AttributeError, ValueError) as exc:
-                    self.get_logger().warning(f"not serving {topic} ({types[0]}): {exc}")
-                    self.channels[topic] = None
-                    continue
-                ch = channel(topic, types[0], schema)
-                self.channels[topic] = ch
-                qos = LATCHED if topic in LATCHED_TOPICS else RELIABLE
-                self.subs.append(self.create_subscription(
-                    cls, topic, lambda data, c=ch: c.log(data, log_time=time.time_ns()), qos, raw=True))
-
-    rclpy.init()
-    server, viewers = start_server(port, "swarm-launch")
-    print(f"Foxglove: open ws://127.0.0.1:{server.port} in the Foxglove app", flush=True)
-    node = LiveView(server, viewers)
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-        pass
-    finally:
-        server.stop()
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
-
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="swarm-foxglove", description="Serve the running graph's view topics to the "
-                                 "Foxglove app (started by swarm-launch --foxglove).")
-    ap.add_argument("--port", type=int, default=DEFAULT_PORT)
-    ap.add_argument("--wait-viewer", action="store_true",
-                    help="subscribe to /swarm/state only once a viewer has subscribed (the simulator then waits)")
-    import rclpy.utilities
-    o = ap.parse_args(rclpy.utilities.remove_ros_args(sys.argv if argv is None else argv)[1:])
-    return run_live(o.port, o.wait_viewer)
-
-
-if __name__ == "__main__":
-    sys.exit(main())
 
 
 # ---- the layout users import ------------------------------------------------------------------------------------------

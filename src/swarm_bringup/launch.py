@@ -191,7 +191,7 @@ class Launcher:
         if recording:
             self.sup.spawn("recorder", "swarm_bringup.recorder", [str(self.bag)])
         if o.foxglove is not None:
-            self.sup.spawn("foxglove", "swarm_bringup.foxglove_view",
+            self.sup.spawn("foxglove", "swarm_bringup.foxglove_bridge",
                            ["--port", str(o.foxglove)] + (["--wait-viewer"] if o.wait_subscribers > 0 else []),
                            essential=False)
             print(f"Foxglove: open ws://127.0.0.1:{o.foxglove} in the Foxglove app (Open connection -> Foxglove "
