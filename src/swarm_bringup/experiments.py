@@ -90,19 +90,51 @@ def run_name(c: Case) -> str:
     return f"{label(c.method, c.dispersion, c.placement)}-{c.shape}-n{c.robots}-s{c.seed}"
 
 
-def one_run(c: Case, bags: Path, duration: float, domain: int, log_dir: Path) -> dict:
-    bag = bags / f"{run_name(c)}.mcap"
-    cmd = [sys.executable, "-m", "swarm_bringup.launch", "--method", c.method, "--shape", c.shape,
-           "--robots", str(c.robots), "--seed", str(c.seed), "--duration", str(duration), "--placement", c.placement,
-           "--record", str(bag), "--quiet", "--domain-id", str(domain)]
-    if c.dispersion != NO_DISPERSION:
-        cmd += ["--dispersion", c.dispersion]
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
+def launch_run(args: list, bag: Path, domain: int, duration: float, log_dir: Path) -> None:
+    """One run through the real launcher on its own ROS domain, recorded to ``bag``; its output in the log folder.
+    A launcher that fails (exit status other than 0 or 1: viable or not) raises RuntimeError."""
+    cmd = [sys.executable, "-m", "swarm_bringup.launch", *args, "--duration", str(duration), "--record", str(bag),
+           "--quiet", "--domain-id", str(domain)]
     log = log_dir / f"{bag.stem}.log"
     with open(log, "w") as f:
-        proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, env=env, timeout=duration * 20 + 300)
+        proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, env=dict(os.environ, ROS_DOMAIN_ID=str(domain)),
+                              timeout=duration * 20 + 300)
     if proc.returncode not in (0, 1):
         raise RuntimeError(f"{bag.stem}: the launcher exited with {proc.returncode} (see {log})")
+
+
+def reusable(bag: Path) -> bool:
+    """``--resume``: the bag exists and holds a complete run."""
+    try:
+        return bag.exists() and summary(bag)["complete"]
+    except (BagError, OSError, ValueError):
+        return False                                   # unreadable or unfinished: run it again
+
+
+def run_cases(pending, run_one, jobs: int, done: int, total: int, desc: str, domain_base: int, label=str) -> tuple:
+    """``run_one(case, domain)`` for every pending case, ``jobs`` side by side, each on a ROS domain of its own;
+    a progress bar over ``total`` cases of which ``done`` are already in. -> (rows, error messages)."""
+    from tqdm import tqdm
+    rows, errors = [], []
+    with tqdm(total=total, initial=done, unit="run", desc=desc, dynamic_ncols=True) as bar, \
+            ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futs = {pool.submit(run_one, c, (domain_base + 7 * k) % 100 + 1): c for k, c in enumerate(pending)}
+        for fut in as_completed(futs):
+            try:
+                rows.append(fut.result())
+            except (RuntimeError, BagError, subprocess.TimeoutExpired) as exc:
+                errors.append(str(exc))
+                tqdm.write(f"error: {exc}")
+            bar.set_postfix_str(label(futs[fut]))
+            bar.update(1)
+    return rows, errors
+
+
+def one_run(c: Case, bags: Path, duration: float, domain: int, log_dir: Path) -> dict:
+    bag = bags / f"{run_name(c)}.mcap"
+    args = ["--method", c.method, "--shape", c.shape, "--robots", str(c.robots), "--seed", str(c.seed),
+            "--placement", c.placement] + (["--dispersion", c.dispersion] if c.dispersion != NO_DISPERSION else [])
+    launch_run(args, bag, domain, duration, log_dir)
     return row_from_bag(c, bag)
 
 
@@ -354,29 +386,13 @@ def main(argv=None) -> int:
     rows, pending = [], []
     for t in todo:
         bag = bags / f"{run_name(t)}.mcap"
-        if o.resume and bag.exists():
-            try:
-                if summary(bag)["complete"]:
-                    rows.append(row_from_bag(t, bag))     # a complete bag: reuse it
-                    continue
-            except (BagError, OSError, ValueError):
-                pass                                       # unreadable or unfinished: run it again
-        pending.append(t)
-    from tqdm import tqdm
-    errors = []
-    base = 20 + os.getpid() % 30
-    with tqdm(total=len(todo), initial=len(rows), unit="run", desc="sweep", dynamic_ncols=True) as bar, \
-            ThreadPoolExecutor(max_workers=max(1, o.jobs)) as pool:
-        futs = {pool.submit(one_run, t, bags, o.duration, (base + 7 * k) % 100 + 1, logs): t
-                for k, t in enumerate(pending)}
-        for fut in as_completed(futs):
-            try:
-                rows.append(fut.result())
-            except (RuntimeError, BagError, subprocess.TimeoutExpired) as exc:
-                errors.append(str(exc))
-                tqdm.write(f"error: {exc}")
-            bar.set_postfix_str(run_name(futs[fut]))
-            bar.update(1)
+        if o.resume and reusable(bag):
+            rows.append(row_from_bag(t, bag))          # a complete bag: reuse it
+        else:
+            pending.append(t)
+    new, errors = run_cases(pending, lambda t, domain: one_run(t, bags, o.duration, domain, logs), o.jobs, len(rows),
+                            len(todo), "sweep", 20 + os.getpid() % 30, run_name)
+    rows += new
     with open(out / "runs.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()

@@ -11,14 +11,12 @@ from __future__ import annotations
 import csv
 import math
 import os
-import subprocess
-import sys
-from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
 
-from .bag import BagError, load_run, summary, value_at
+from .bag import load_run, summary, value_at
+from .experiments import launch_run, reusable, run_cases
 
 EVENT_T = 20.0
 DURATION = 120.0
@@ -61,17 +59,16 @@ def row(method, scenario, shape, seed, bag: Path) -> dict:
             "live_robots": s["live_robots"], "bag": str(bag)}
 
 
+def bag_path(bags: Path, case) -> Path:
+    method, scenario, shape, seed = case
+    return bags / f"resilience-{method}-{slug(scenario)}-{shape}-s{seed}.mcap"
+
+
 def one_run(case, bags: Path, domain: int, logs: Path) -> dict:
     method, scenario, shape, seed = case
-    bag = bags / f"resilience-{method}-{slug(scenario)}-{shape}-s{seed}.mcap"
-    cmd = [sys.executable, "-m", "swarm_bringup.launch", "--method", method, "--shape", shape, "--robots", str(ROBOTS),
-           "--seed", str(seed), "--duration", str(DURATION), "--record", str(bag), "--quiet", "--domain-id",
-           str(domain), *SCENARIOS[scenario]]
-    with open(logs / f"{bag.stem}.log", "w") as f:
-        proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, env=dict(os.environ, ROS_DOMAIN_ID=str(domain)),
-                              timeout=DURATION * 20 + 300)
-    if proc.returncode not in (0, 1):
-        raise RuntimeError(f"{bag.stem}: the launcher exited with {proc.returncode}")
+    bag = bag_path(bags, case)
+    launch_run(["--method", method, "--shape", shape, "--robots", str(ROBOTS), "--seed", str(seed),
+                *SCENARIOS[scenario]], bag, domain, DURATION, logs)
     return row(method, scenario, shape, seed, bag)
 
 
@@ -132,34 +129,19 @@ def figures(rows, out: Path, methods, shapes):
 
 
 def run(methods, shapes, seeds: int, jobs: int, out: Path, bags: Path, resume: bool) -> int:
-    from tqdm import tqdm
     out.mkdir(parents=True, exist_ok=True)
     logs = bags / "logs"
     logs.mkdir(parents=True, exist_ok=True)
     todo = [(m, sc, s, seed) for m in methods for sc in SCENARIOS for s in shapes for seed in range(seeds)]
     rows, pending = [], []
     for c in todo:
-        bag = bags / f"resilience-{c[0]}-{slug(c[1])}-{c[2]}-s{c[3]}.mcap"
-        if resume and bag.exists():
-            try:
-                if summary(bag)["complete"]:
-                    rows.append(row(*c, bag))
-                    continue
-            except (BagError, OSError, ValueError):
-                pass
-        pending.append(c)
-    errors = []
-    base = 40 + os.getpid() % 30
-    with tqdm(total=len(todo), initial=len(rows), unit="run", desc="resilience", dynamic_ncols=True) as bar, \
-            ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futs = {pool.submit(one_run, c, bags, (base + 7 * k) % 100 + 1, logs): c for k, c in enumerate(pending)}
-        for fut in as_completed(futs):
-            try:
-                rows.append(fut.result())
-            except (RuntimeError, BagError, subprocess.TimeoutExpired) as exc:
-                errors.append(str(exc))
-                tqdm.write(f"error: {exc}")
-            bar.update(1)
+        if resume and reusable(bag_path(bags, c)):
+            rows.append(row(*c, bag_path(bags, c)))
+        else:
+            pending.append(c)
+    new, errors = run_cases(pending, lambda c, domain: one_run(c, bags, domain, logs), jobs, len(rows), len(todo),
+                            "resilience", 40 + os.getpid() % 30, lambda c: bag_path(bags, c).stem)
+    rows += new
     order = {m: i for i, m in enumerate(methods)}
     rows.sort(key=lambda r: (order[r["method"]], list(SCENARIOS).index(r["scenario"]), r["shape"], r["seed"]))
     with open(out / "resilience.csv", "w", newline="") as f:
