@@ -76,6 +76,25 @@ def connect(port, proc, timeout=60.0):
     return box.get("v")
 
 
+def watch(cmd, topics, env=None, end_timeout=120.0):
+    """Start ``cmd`` (a process that serves Foxglove on the port it is given), connect a Viewer, subscribe to
+    ``topics`` and take the first message of each; then let the process end. -> ({topic: CDR bytes}, output, exit)."""
+    port = int(cmd[cmd.index("--foxglove") + 1])
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        viewer = connect(port, proc)
+        assert viewer is not None, proc.stdout.read() if proc.poll() is not None else "no server"
+        viewer.subscribe(*topics)
+        got = {t: viewer.first(t)[1] for t in topics}
+        viewer.close()
+        out, _ = proc.communicate(timeout=end_timeout)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return got, out, proc.returncode
+
+
 def decode(topic_type, data):
     from rclpy.serialization import deserialize_message
     return deserialize_message(data, topic_type)
@@ -123,26 +142,14 @@ def test_the_transforms_put_every_robot_and_the_payload_in_world():
 def test_launch_serves_the_scene_live_to_a_foxglove_client(tmp_path):
     from visualization_msgs.msg import MarkerArray
     domain, port = fresh_domain(), free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "--shape", "circle",
-                             "-n", "3", "--duration", "8", "--no-record", "--quiet", "--foxglove", str(port),
-                             "--wait-subscribers", "1"], env=env_for(domain), stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
-    try:
-        viewer = connect(port, proc)
-        assert viewer is not None, proc.stdout.read() if proc.poll() is not None else "no server"
-        viewer.subscribe("/swarm/markers", "/tf")
-        _, data = viewer.first("/swarm/markers")
-        arr = decode(MarkerArray, data)
-        names = sorted(m.text for m in arr.markers if m.ns == "names")
-        assert names == ["fb0", "fb1", "fb2"]
-        assert {m.header.frame_id for m in arr.markers} == {"world"}
-        viewer.close()
-        out, _ = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode in (0, 1), out            # the run ended normally (1: not viable after 8 s)
+    got, out, code = watch([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "--shape", "circle",
+                            "-n", "3", "--duration", "8", "--no-record", "--quiet", "--foxglove", str(port),
+                            "--wait-subscribers", "1"], ["/swarm/markers", "/tf"], env=env_for(domain))
+    arr = decode(MarkerArray, got["/swarm/markers"])
+    names = sorted(m.text for m in arr.markers if m.ns == "names")
+    assert names == ["fb0", "fb1", "fb2"]
+    assert {m.header.frame_id for m in arr.markers} == {"world"}
+    assert code in (0, 1), out                       # the run ended normally (1: not viable after 8 s)
     assert "tick 0 waits for the viewer" in out and "summary (live, not recorded): t 8.0 s" in out
 
 
@@ -161,27 +168,14 @@ def small_bag(tmp_path_factory):
 def test_replay_serves_a_bag_to_a_foxglove_client(small_bag):
     from tf2_msgs.msg import TFMessage
     from visualization_msgs.msg import MarkerArray
-    port = free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "swarm_bringup.replay", str(small_bag), "--foxglove", str(port),
-                             "--wait", "60", "--rate", "5"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True)
-    try:
-        viewer = connect(port, proc)
-        assert viewer is not None
-        viewer.subscribe("/swarm/markers", "/tf")
-        _, data = viewer.first("/tf")
-        frames = {t.child_frame_id for t in decode(TFMessage, data).transforms}
-        assert frames == {"fb0/base_link", "fb1/base_link", "fb2/base_link", "payload"}
-        _, data = viewer.first("/swarm/markers")
-        arr = decode(MarkerArray, data)
-        assert sorted(m.text for m in arr.markers if m.ns == "names") == ["fb0", "fb1", "fb2"]
-        viewer.close()
-        out, _ = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 0, out
+    got, out, code = watch([sys.executable, "-m", "swarm_bringup.replay", str(small_bag), "--foxglove",
+                            str(free_port()), "--wait", "60", "--rate", "5"], ["/tf", "/swarm/markers"],
+                           end_timeout=60)
+    frames = {t.child_frame_id for t in decode(TFMessage, got["/tf"]).transforms}
+    assert frames == {"fb0/base_link", "fb1/base_link", "fb2/base_link", "payload"}
+    arr = decode(MarkerArray, got["/swarm/markers"])
+    assert sorted(m.text for m in arr.markers if m.ns == "names") == ["fb0", "fb1", "fb2"]
+    assert code == 0, out
     assert "played" in out
 
 
