@@ -170,3 +170,70 @@ def test_pushers_never_count_as_carriers():
     w.non_carriers[1] = True
     g = w.state()
     assert g.contact.tolist() == [True, False, True]
+
+
+# ---- ghosts: a silent peer's body, remembered (controller, pure) -----------------------------------------------------
+def side_by_side_world():
+    """fb0 and fb1 touching the square's right side, 2 mm apart, facing it; the positioning sensor on."""
+    p = preset("square")
+    r = p.vertices[:, 0].max() + footbot.RADIUS + 0.005
+    poses = [[r, 0.0, np.pi], [r, 2 * footbot.RADIUS + 0.002, np.pi]]
+    return World(p, ["fb0", "fb1"], poses, WorldConfig(seed=0, publish_odom=True))
+
+
+def ghost_after(kind, ghosts=True):
+    """fb0's controller hears fb1, fb1 suffers ``kind`` and stays silent past peer_timeout. -> (controller, world)"""
+    from swarm_agent.controller import Controller, Params, Sensors
+    w = side_by_side_world()
+    c = Controller("fb0", Params(ghosts=ghosts, swarm_size=2))
+
+    def tick():
+        sensed = w.sense()
+        c.step(Sensors(sensed.t, **{u.FIELD: u.value(sensed.readings[u.NAME][0]) for u in w.units}))
+        w.step({"fb0": (0.0, 0.0)})
+
+    tick()
+    w.apply_fault(faults.parse(f"fb1:{kind}@0", ["fb0", "fb1"]))
+    while w.t <= c.p.peer_timeout + 0.2:
+        tick()
+    return c, w
+
+
+def _toward_fb1(w):
+    (x0, y0, yaw0), (x1, y1, _) = w.poses()[0], w.poses()[1]
+    return float(np.arctan2(y1 - y0, x1 - x0) - yaw0)
+
+
+def test_a_stopped_peer_becomes_a_ghost_that_is_not_payload_and_blocks_the_way():
+    from swarm_agent.controller import wrap
+    c, w = ghost_after("stop")
+    assert np.hypot(*(np.array(c.ghosts["fb1"]) - w.poses()[1][:2])) < 0.01      # where its body is
+    toward = _toward_fb1(w)
+    assert c._blocked([], toward)
+    rays = c._payload_rays(w.sense().readings["proximity"][0].intensities, list(c._ghost_now))
+    assert rays and all(abs(wrap(a - toward)) > 0.5 for a, _ in rays)             # its rays are not the payload
+
+
+def test_without_ghosts_a_stopped_peer_looks_like_payload():
+    from swarm_agent.controller import wrap
+    c, w = ghost_after("stop", ghosts=False)
+    toward = _toward_fb1(w)
+    rays = c._payload_rays(w.sense().readings["proximity"][0].intensities, [])
+    assert not c.ghosts and any(abs(wrap(a - toward)) < 0.3 for a, _ in rays)
+
+
+def test_a_removed_peer_leaves_no_ghost():
+    c, _ = ghost_after("remove")
+    assert "fb1" not in c.ghosts and not c._ghost_now
+
+
+@pytest.mark.parametrize("specs", [["fb3:stop@20"], ["fb1:stop@20", "fb4:stop@20", "fb7:stop@20"]],
+                         ids=["stop 1", "stop 3"])
+def test_refinement_rebalances_beside_stopped_robots(specs):
+    """The closed loop without ROS: the survivors remember the dead bodies (ghosts), do not take them for the
+    payload and re-balance among the ones that carry (within 5 mm; with three dead, two survivors stay wedged behind
+    dead bodies, off the payload, and know it)."""
+    from swarm_bringup import offline
+    r = offline.run(preset("peanut"), 10, 60.0, seed=0, method="potential-refine", fault_specs=specs)
+    g = r.world.state()
+    assert g.viable and g.com_error <= 0.005

@@ -345,3 +345,19 @@ def test_a_fault_is_in_the_bag_and_a_bad_one_is_refused(tmp_path):
         assert (m.status[1] == SwarmState.FAILED) == failed and bool(m.failed[1]) == failed
         assert not (failed and m.contact[1])
     assert "failed robots    fb1" in out
+
+
+def test_the_survivors_of_a_stopped_robot_rebalance_over_dds(tmp_path):
+    """Issue #16's first 'done when', on the real graph: peanut, 10 robots, potential-refine, fb3 stopped at 20 s.
+    The nine survivors remember its body (ghosts), do not take it for the payload and end within 5 mm among
+    themselves; the bag has the event and fb3 failed."""
+    domain = fresh_domain()
+    bag = tmp_path / "stop.mcap"
+    proc = launch(domain, "--shape", "peanut", "-n", "10", "--method", "potential-refine", "--duration", "60",
+                  "--record", str(bag), "--quiet", "--fault", "fb3:stop@20")
+    out, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, out
+    s = json.loads((tmp_path / "stop.summary.json").read_text())
+    assert s["failed_robots"] == ["fb3"] and s["complete"]
+    assert [(e["robot"], e["kind"]) for e in s["events"]] == [("fb3", "stop")]
+    assert s["final_com_error_m"] <= 0.005

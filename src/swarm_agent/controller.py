@@ -114,6 +114,14 @@ class Params:
     adapt: bool = P(False, "in DONE, re-disperse when the set of robots this one hears changed (one fell silent "
                            "for peer_timeout, or a newcomer appeared); off by default: measured, it helps after a "
                            "removal and hurts beside a stopped robot (docs/controller.md)")
+    ghosts: bool = P(False, "remember where each peer was last heard (world frame, from the positioning sensor); a "
+                            "peer silent for peer_timeout whose body the proximity ring still sees there is a dead "
+                            "weight: its rays are not payload and it blocks the way; one no longer seen is "
+                            "forgotten (needs the positioning sensor; docs/controller.md)")
+    ghost_tolerance: float = P(0.02, "[m] a ray that should hit a ghost's body but reads this much further (or "
+                                     "nothing) means the body is gone (the robot was taken away): it is forgotten")
+    ghost_track: float = P(0.05, "[m] a ghost whose rays read up to this much further is moved out by that much (a "
+                                 "dead body pushed away), not forgotten")
     # a malicious agent (issue #16): the attack is a property of its controller
     attack: str = P("", "'' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in "
                         "contact, drives into the payload at full speed) | drag (once in contact, drives along it at "
@@ -202,6 +210,7 @@ class Percept(NamedTuple):
     p_max: float                  # highest of those readings (0 = none)
     surface: float | None         # direction of the payload surface in base_link [rad]
     elapsed: float                # seconds in the current state
+    ghosts: tuple = ()            # readings of the remembered silent bodies (``ghosts``), in base_link
 
     @property
     def t(self) -> float:
@@ -272,6 +281,9 @@ class Controller:
         self._explore_from = 0.0    # REFINE: estimated error when the current exploration began
         self._phase = "face"       # step dispersion: "face" F, "go" (the step), "back" to the payload
         self._go_until = 0.0       # step dispersion: sim time the current step ends
+        self.ghosts: dict[str, tuple] = {}     # ``ghosts``: silent peers' bodies (world x, y) still seen there
+        self._last_seen: dict[str, tuple] = {}  # ``ghosts``: where each peer was last heard (world x, y)
+        self._ghost_now: tuple = ()            # this tick's readings of self.ghosts (for _blocked)
         self.roster: frozenset | None = None   # DONE: the live peers when it began (adaptation)
         self.transitions: list[tuple[float, str]] = []
         table = {**self.HANDLERS, **(self.STEP_HANDLERS if self.p.dispersion == "step" else {})}
@@ -311,6 +323,69 @@ class Controller:
                 self.peers[r.sender] = Peer(s.t, r.range, r.bearing, protocol.decode(bytes(r.data)))
         return beacon, robots
 
+    def _track_ghosts(self, s: Sensors, robots) -> tuple:
+        """``ghosts``: remember where every peer was last heard; a peer silent for ``peer_timeout`` becomes a ghost
+        at that place, kept while the proximity ring agrees with a body there (a stopped robot) and forgotten as
+        soon as a ray that should hit it sees further (a removed robot; :meth:`_ghost_fit`). -> this tick's
+        readings of the ghosts (sender ``~name``, no data)."""
+        if s.pose is None:
+            return ()
+        x, y, yaw = s.pose
+        for r in robots:
+            a = yaw + r.bearing
+            self._last_seen[r.sender] = (x + r.range * math.cos(a), y + r.range * math.sin(a))
+            self.ghosts.pop(r.sender, None)
+        for name, peer in self.peers.items():
+            if name not in self.ghosts and name in self._last_seen and s.t - peer.heard > self.p.peer_timeout:
+                self.ghosts[name] = self._last_seen[name]
+        out = []
+        for name, (gx, gy) in list(self.ghosts.items()):
+            d = math.hypot(gx - x, gy - y)
+            b = wrap(math.atan2(gy - y, gx - x) - yaw)
+            d = self._ghost_fit(d, b, s.proximity)
+            if d is None:
+                del self.ghosts[name], self._last_seen[name]
+                continue
+            self.ghosts[name] = (x + d * math.cos(yaw + b), y + d * math.sin(yaw + b))
+            out.append(Reading("~" + name, d, b))
+        return tuple(out)
+
+    def _ghost_rays(self, d: float, b: float, proximity) -> list[tuple[float, float]]:
+        """(expected, measured) rim distances of the rays that should hit a body of radius R at range ``d``,
+        bearing ``b`` well within their range (measured: inf if the ray sees nothing)."""
+        cx, cy = d * math.cos(b), d * math.sin(b)
+        out = []
+        for a, v in zip(footbot.PROXIMITY_ANGLES, proximity):
+            ux, uy = math.cos(a), math.sin(a)
+            ox, oy = cx - footbot.RADIUS * ux, cy - footbot.RADIUS * uy       # body centre from the ray's origin
+            along = ox * ux + oy * uy
+            off2 = ox * ox + oy * oy - along * along
+            if along <= 0.0 or off2 >= footbot.RADIUS ** 2:
+                continue
+            hit = max(0.0, along - math.sqrt(footbot.RADIUS ** 2 - off2))
+            if hit + self.p.ghost_tolerance < footbot.PROXIMITY_RANGE:
+                out.append((hit, footbot.proximity_distance(v)))
+        return out
+
+    def _ghost_fit(self, d: float, b: float, proximity) -> float | None:
+        """A ghost's range checked against the proximity ring: None if the ring says the body is not there (it
+        would overlap this robot, or more than half of the rays that should hit it read ``ghost_tolerance``
+        further or nothing: the robot was taken away); else the range, moved out by what the rays say (up to
+        ``ghost_track``: a dead body pushed away). A body out of the ring's reach is kept as it is."""
+        if d < 2 * footbot.RADIUS - 2 * self.p.ghost_tolerance:
+            return None
+        rays = self._ghost_rays(d, b, proximity)
+        if not rays:
+            return d
+        seen = sorted(m - hit for hit, m in rays if math.isfinite(m))
+        if seen:
+            shift = seen[len(seen) // 2]
+            if 0.0 < shift <= self.p.ghost_track:
+                d += shift
+                rays = self._ghost_rays(d, b, proximity)
+        farther = sum(m > hit + self.p.ghost_tolerance for hit, m in rays)
+        return d if 2 * farther <= len(rays) else None
+
     def live_peers(self, t: float) -> dict[str, Peer]:
         return {n: p for n, p in self.peers.items() if t - p.heard <= self.p.peer_timeout}
 
@@ -342,12 +417,13 @@ class Controller:
         if self.since is None:
             self._enter(self.state, s.t)
         beacon, robots = self._update_peers(s)
-        rays = self._payload_rays(s.proximity, s.rab)
+        self._ghost_now = self._track_ghosts(s, robots) if self.p.ghosts else ()
+        rays = self._payload_rays(s.proximity, list(s.rab) + list(self._ghost_now))
         p_max = max((v for _, v in rays), default=0.0)
         self.contact = p_max >= (self.p.contact_release if self.contact else self.p.contact_threshold)
         surface = self._direction(rays)
         self.com_error_estimate = self._centroid_error(beacon, robots)[2] if beacon else float("nan")
-        view = Percept(s, beacon, robots, rays, p_max, surface, s.t - self.since)
+        view = Percept(s, beacon, robots, rays, p_max, surface, s.t - self.since, self._ghost_now)
         wheels = self._handlers[self.state](view)
         if self.p.attack in ("push", "drag") and self.contact and surface is not None and self.state not in (
                 State.ALIGN, State.APPROACH, State.FAILED):
@@ -533,10 +609,12 @@ class Controller:
         return gx, gy
 
     def _approach(self, beacon, robots) -> tuple[float, float]:
-        """Head for the beacon; a robot closer than ``avoid_range`` (rim to rim) pushes this one away and round it."""
+        """Head for the beacon; a robot (or a ghost) closer than ``avoid_range`` (rim to rim) pushes this one away and
+        round it."""
         if beacon is None:
             return self._turn(self.p.search_turn)
-        gx, gy = self._avoid(math.cos(beacon.bearing), math.sin(beacon.bearing), robots, self.p.avoid_range,
+        gx, gy = self._avoid(math.cos(beacon.bearing), math.sin(beacon.bearing), (*robots, *self._ghost_now),
+                             self.p.avoid_range,
                              self.p.avoid_weight, self.p.avoid_push, ahead=beacon.bearing)
         return self._drive(math.atan2(gy, gx), self.p.approach_speed)
 
@@ -565,7 +643,7 @@ class Controller:
     def _blocked(self, robots, heading: float) -> bool:
         """Another robot right ahead along ``heading`` (closer than ``blocked_gap`` rim to rim)."""
         return any(r.range < 2 * footbot.RADIUS + self.p.blocked_gap
-                   and abs(wrap(r.bearing - heading)) < self.p.blocked_angle for r in robots)
+                   and abs(wrap(r.bearing - heading)) < self.p.blocked_angle for r in (*robots, *self._ghost_now))
 
     def _disperse(self, beacon, robots, rays, surface, t) -> tuple[float, float]:
         """Eq. 1 projected on the payload's tangent: slide the way the repulsion pushes, staying in contact."""
