@@ -1,4 +1,6 @@
 """swarm_sim.faults and their effect on the world (pure: no ROS)."""
+import math
+
 import numpy as np
 import pytest
 
@@ -237,3 +239,73 @@ def test_refinement_rebalances_beside_stopped_robots(specs):
     r = offline.run(preset("peanut"), 10, 60.0, seed=0, method="potential-refine", fault_specs=specs)
     g = r.world.state()
     assert g.viable and g.com_error <= 0.005
+
+
+# ---- the defence: claims checked against what a robot senses (controller, pure) -------------------------------------
+def watch_peer(path, state, t_end=3.0, **params):
+    """fb0 standing at the origin (pose known) hears fb1 announcing ``state`` (and contact) while fb1 is at
+    ``path(t)``, for ``t_end`` s of 0.1 s ticks. -> fb0's controller."""
+    from swarm_agent import protocol
+    from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
+    c = Controller("fb0", Params(swarm_size=2, **params))
+    data = protocol.encode(state, 0, True, True)
+    for k in range(int(round(t_end / 0.1)) + 1):
+        t = 0.1 * k
+        x, y = path(t)
+        rab = [Reading(BEACON, 0.5, 0.0), Reading("fb1", float(np.hypot(x, y)), float(np.arctan2(y, x)), data)]
+        c.step(Sensors(t, [0.0] * 24, rab, pose=(0.0, 0.0, 0.0)))
+    return c
+
+
+def test_an_honest_still_peer_is_trusted():
+    from swarm_agent.states import State
+    c = watch_peer(lambda t: (0.0, 0.4), State.DONE)
+    assert not c.distrusted and not c.rogue and "fb1" in c.trusted_peers(3.0)
+
+
+def test_a_peer_announcing_done_while_it_drives_is_distrusted_but_counted_once_still():
+    from swarm_agent.states import State
+    c = watch_peer(lambda t: (0.1 * t, 0.4), State.DONE)                  # 10 cm/s: honest speed, but "DONE"
+    assert c.distrusted == {"fb1"} and not c.rogue and "fb1" not in c.trusted_peers(3.0)
+    assert math.isnan(c._centroid_error(*c._update_peers(_sensors_at((0.3, 0.4))))[2])  # moving: not counted
+    still = watch_peer(lambda t: (min(0.1 * t, 0.2), 0.4), State.DONE, t_end=5.0)   # drives 2 s, then stands
+    assert still.distrusted == {"fb1"} and not still._moving["fb1"]
+    assert not math.isnan(still._centroid_error(*still._update_peers(_sensors_at((0.2, 0.4))))[2])
+
+
+def test_a_peer_faster_than_any_honest_agent_is_never_counted():
+    from swarm_agent.states import State
+    c = watch_peer(lambda t: (min(0.3 * t, 0.6), 0.4), State.REFINE, t_end=5.0)   # 30 cm/s, then stands
+    assert c.rogue == {"fb1"} and "fb1" in c.distrusted
+    assert math.isnan(c._centroid_error(*c._update_peers(_sensors_at((0.6, 0.4))))[2])
+
+
+def test_without_the_defence_every_claim_is_believed():
+    from swarm_agent.states import State
+    c = watch_peer(lambda t: (min(0.3 * t, 0.6), 0.4), State.DONE, t_end=5.0, distrust=False)
+    assert not c.distrusted and not c.rogue and "fb1" in c.trusted_peers(5.0)
+
+
+def _sensors_at(xy, t=10.0):
+    from swarm_agent import protocol
+    from swarm_agent.controller import BEACON, Reading, Sensors
+    from swarm_agent.states import State
+    data = protocol.encode(State.DONE, 0, True, True)
+    return Sensors(t, [0.0] * 24, [Reading(BEACON, 0.5, 0.0), Reading("fb1", float(np.hypot(*xy)),
+                                                                        float(np.arctan2(xy[1], xy[0])), data)],
+                   pose=(0.0, 0.0, 0.0))
+
+
+def test_hold_waits_for_the_others_at_most_hold_timeout():
+    from swarm_agent import protocol
+    from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
+    from swarm_agent.states import State
+    c = Controller("fb0", Params(swarm_size=2, goal=(0.0, 0.0), hold_then_refine=True, hold_timeout=5.0))
+    c._enter(State.HOLD, 0.0)
+    late = protocol.encode(State.GOTO_SLOT, 0, False, False)                # a peer that never gets to its slot
+    states = []
+    for k in range(61):
+        c.step(Sensors(0.1 * k, [0.0] * 24, [Reading(BEACON, 0.5, 0.0), Reading("fb1", 0.4, 1.0, late)],
+                       pose=(0.0, 0.0, 0.0)))
+        states.append((round(0.1 * k, 1), c.state))
+    assert [t for t, s in states if s != State.HOLD][0] == 5.0

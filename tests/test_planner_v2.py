@@ -143,7 +143,9 @@ L_SHAPE = np.array([[0, 0], [1.2, 0], [1.2, 0.4], [0.4, 0.4], [0.4, 1.0], [0, 1.
 def test_exact_is_never_worse_than_fifty_restarts_of_a_plain_local_search(outline, com, spacing, n):
     v = make_payload(outline, com).outline_points(spacing)
     assert 100 <= len(v) <= 300
-    r = plan(v, com, n, "exact", grasp="vertices", time_limit=2.0)
+    # 6 s, not 2: within 2 s a machine three times slower (seen) makes ~90 restarts and the jittered hexagon's
+    # answer is 2 % worse than the plain search's 50; with 6 s it is better on that machine too
+    r = plan(v, com, n, "exact", grasp="vertices", time_limit=6.0)
     heuristic = plain_local_search(v, com, n, 50, seed=1)
     assert r.success and r.cost <= heuristic + 1e-12, (r.cost, heuristic, r.message)
     assert r.lower_bound <= r.cost and r.gap == pytest.approx(r.cost - r.lower_bound)

@@ -301,16 +301,17 @@ def _branch_and_bound(prob: Problem, sums: _Sums, incumbent: list, deadline: flo
     T = sums.target @ U.T
     best = list(incumbent)
     best_val = float(sums.cost(np.array([best]))[0]) * n
-    # suffix-sorted projections for fast bounds: for each start i and direction d, sorted Q[i:, d]
-    sorted_suffix = [np.sort(Q[i:], axis=0) for i in range(k + 1)]
+    # suffix-sorted projections for fast bounds: for each start i and direction d, the running sums of sorted Q[i:, d]
+    # (row m: the m smallest; row L - m subtracted from row L: the m largest)
+    sorted_suffix = [np.vstack([np.zeros((1, len(ang))), np.cumsum(np.sort(Q[i:], axis=0), axis=0)])
+                     for i in range(k + 1)]
     nodes = 0
     stack = [(0, (), np.zeros(2))]
     unexplored_lb = math.inf
     while stack:
         if time.perf_counter() > deadline:
             # the open nodes' bounds: the optimum is at least the smallest of them (and of the best value)
-            unexplored_lb = min(unexplored_lb, min(_bound(sorted_suffix, Q, T, s, i, n - len(ch))
-                                                   for i, ch, s in stack))
+            unexplored_lb = min(unexplored_lb, _open_bound(sorted_suffix, U, T, stack, n))
             break
         i0, chosen, s = stack.pop()
         nodes += 1
@@ -322,7 +323,7 @@ def _branch_and_bound(prob: Problem, sums: _Sums, incumbent: list, deadline: flo
             continue
         if k - i0 < m:
             continue
-        if _bound(sorted_suffix, Q, T, s, i0, m) >= best_val - 1e-12:
+        if _bound(sorted_suffix, U, T, s, i0, m) >= best_val - 1e-12:
             continue
         for i in range(k - m, i0 - 1, -1):   # push in reverse so the smallest index is explored first
             if sums.dist is not None and any(sums.dist[i, j] < sums.s - 1e-12 for j in chosen):
@@ -332,15 +333,36 @@ def _branch_and_bound(prob: Problem, sums: _Sums, incumbent: list, deadline: flo
     return best, lower, nodes
 
 
-def _bound(sorted_suffix, Q, T, s, i0, m) -> float:
-    srt = sorted_suffix[i0]
-    if len(srt) < m:
+def _bound(sorted_suffix, U, T, s, i0, m) -> float:
+    """Lower bound (times n) of the best completion of a partial set with sum ``s`` by ``m`` more vertices from
+    index ``i0`` on: in each of the 8 directions, the target's projection minus the reachable range of sums."""
+    cs = sorted_suffix[i0]
+    length = len(cs) - 1
+    if length < m:
         return math.inf
-    lo = srt[:m].sum(axis=0)
-    hi = srt[-m:].sum(axis=0)
-    need = T - s @ np.c_[np.cos(np.arange(8) * np.pi / 8), np.sin(np.arange(8) * np.pi / 8)].T
+    lo, hi = cs[m], cs[length] - cs[length - m]
+    need = T - s @ U.T
     gap = np.maximum(lo - need, 0) + np.maximum(need - hi, 0)
     return float(gap.max())
+
+
+def _open_bound(sorted_suffix, U, T, stack, n) -> float:
+    """The smallest :func:`_bound` over the open nodes ``stack`` [(i0, chosen, sum)], vectorised per start index
+    (a deadline can leave thousands open: one call each overran the time limit by half a second)."""
+    i0 = np.array([e[0] for e in stack])
+    m = n - np.array([len(e[1]) for e in stack])
+    need = T[None, :] - np.array([e[2] for e in stack]) @ U.T          # N x 8
+    best = math.inf
+    for start in np.unique(i0):
+        rows = np.flatnonzero((i0 == start) & (m <= len(sorted_suffix[start]) - 1))
+        if not len(rows):
+            continue
+        cs = sorted_suffix[start]
+        length = len(cs) - 1
+        lo, hi = cs[m[rows]], cs[length] - cs[length - m[rows]]
+        gap = np.maximum(lo - need[rows], 0) + np.maximum(need[rows] - hi, 0)
+        best = min(best, float(gap.max(axis=1).min()))
+    return best
 
 
 def exact(prob: Problem, opts: Options) -> ExactResult:

@@ -22,9 +22,13 @@ def request_fields(payload: Payload, num_robots: int, algorithm: str, seed: int)
     """The fields of the ``/plan_grasp`` request for a swarm of ``num_robots`` foot-bots round ``payload``: the
     service's foot-bot grasp (128 candidates round the grown outline), with the slots ``CLEARANCE`` off the payload
     and ``SLOT_SPACING`` apart."""
-    return dict(vertices=payload.vertices, com=payload.com, num_robots=num_robots, algorithm=algorithm, seed=seed,
-                time_limit=TIME_LIMIT, grasp="footbot", robot_radius=grasp.DEFAULT_RADIUS, clearance=CLEARANCE,
-                min_spacing=SLOT_SPACING)
+    return _fields(payload.vertices, payload.com, num_robots, algorithm, seed)
+
+
+def _fields(vertices, com, num_robots: int, algorithm: str, seed: int) -> dict:
+    return dict(vertices=np.asarray(vertices, float), com=np.asarray(com, float), num_robots=num_robots,
+                algorithm=algorithm, seed=seed, time_limit=TIME_LIMIT, grasp="footbot",
+                robot_radius=grasp.DEFAULT_RADIUS, clearance=CLEARANCE, min_spacing=SLOT_SPACING)
 
 
 def assign(poses: np.ndarray, slots: np.ndarray) -> np.ndarray:
@@ -36,3 +40,28 @@ def assign(poses: np.ndarray, slots: np.ndarray) -> np.ndarray:
     goals = np.zeros_like(slots)
     goals[rows] = slots[cols]
     return goals
+
+
+# ---- re-planning (issue #16): the agents of the planned methods ask again for the robots they still hear ----------
+def plan_description(payload: Payload, names, goals, algorithm: str, seed: int) -> dict:
+    """What an agent needs to re-plan (its ``plan`` parameter, as JSON): the payload, the request's options and every
+    robot's slot in the launch plan."""
+    return {"vertices": np.asarray(payload.vertices, float).tolist(), "com": [float(c) for c in payload.com],
+            "algorithm": algorithm, "seed": int(seed),
+            "goals": {n: [float(g[0]), float(g[1])] for n, g in zip(names, goals)}}
+
+
+def replan_fields(description: dict, survivors) -> dict:
+    """The ``/plan_grasp`` request fields of a re-plan for ``survivors`` (names)."""
+    d = description
+    return _fields(d["vertices"], d["com"], len(survivors), d["algorithm"], d["seed"])
+
+
+def reassign(description: dict, survivors, slot_positions) -> dict:
+    """The re-plan's assignment, the same in every robot that computes it: the survivors' slots of the launch plan
+    matched to the new slots (Hungarian, :func:`assign`). -> {name: (x, y)}. A survivor without a launch slot (a
+    foreign robot) is matched from the CoM."""
+    names = sorted(survivors)
+    start = np.array([description["goals"].get(n, description["com"]) for n in names], float)
+    goals = assign(start, np.asarray(slot_positions, float))
+    return {n: (float(g[0]), float(g[1])) for n, g in zip(names, goals)}

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from typing import NamedTuple
 
 from swarm_core import footbot
@@ -122,6 +122,26 @@ class Params:
                                      "nothing) means the body is gone (the robot was taken away): it is forgotten")
     ghost_track: float = P(0.05, "[m] a ghost whose rays read up to this much further is moved out by that much (a "
                                  "dead body pushed away), not forgotten")
+    # the defence against malicious agents (issue #16): claims checked against what this robot senses
+    distrust: bool = P(True, "distrust a peer whose motion, seen through this robot's own sensors (range-and-bearing "
+                             "and the positioning sensor), no honest agent would show: faster than honest_speed, "
+                             "or faster than still_speed while announcing DONE or HOLD; it is no longer waited "
+                             "for, and no longer counted in the centroid estimate (after the first kind) or only "
+                             "while it stands still (after the second) (needs the positioning sensor)")
+    honest_speed: float = P(0.15, "[m/s] no honest agent drives faster than this (its fastest: 0.10) over a "
+                                  "distrust_window")
+    still_speed: float = P(0.05, "[m/s] a peer announcing DONE or HOLD moves slower than this over a "
+                                 "distrust_window")
+    distrust_window: float = P(1.0, "[s] the window over which a peer's speed is measured")
+    replan: bool = P(False, "planned methods: when the robots heard change (a peer of the plan silent for "
+                            "peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to "
+                            "the new slot (the agent node asks /plan_grasp; every survivor computes the same "
+                            "assignment)")
+    replan_delay: float = P(3.0, "[s] a re-plan's slots take effect this long after the robots heard changed: the "
+                                 "same tick for every survivor however long the planner takes (that tick waits for "
+                                 "a late answer), so a run stays deterministic")
+    hold_timeout: float = P(30.0, "[s] hybrid: longest wait in HOLD for the others to hold their slots (a robot "
+                                  "that never gets there must not block the rest)")
     # a malicious agent (issue #16): the attack is a property of its controller
     attack: str = P("", "'' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in "
                         "contact, drives into the payload at full speed) | drag (once in contact, drives along it at "
@@ -284,6 +304,13 @@ class Controller:
         self.ghosts: dict[str, tuple] = {}     # ``ghosts``: silent peers' bodies (world x, y) still seen there
         self._last_seen: dict[str, tuple] = {}  # ``ghosts``: where each peer was last heard (world x, y)
         self._ghost_now: tuple = ()            # this tick's readings of self.ghosts (for _blocked)
+        self.distrusted: set[str] = set()      # ``distrust``: peers whose motion no honest agent would show
+        self._anchor: dict[str, tuple] = {}     # ``distrust``: name -> (t, x, y, still all along) of the window
+        self.rogue: set[str] = set()           # ``distrust``: peers seen driving faster than any honest agent
+        self._moving: dict[str, bool] = {}      # ``distrust``: faster than still_speed over the last window
+        self.plan_roster: frozenset | None = None   # ``replan``: the robots the current plan is for
+        self.replan_request: tuple | None = None    # ``replan``: the robots heard, once they differ from the plan's
+        self.replan_at = math.inf                    # ``replan``: sim time the requested plan takes effect
         self.roster: frozenset | None = None   # DONE: the live peers when it began (adaptation)
         self.transitions: list[tuple[float, str]] = []
         table = {**self.HANDLERS, **(self.STEP_HANDLERS if self.p.dispersion == "step" else {})}
@@ -386,6 +413,64 @@ class Controller:
         farther = sum(m > hit + self.p.ghost_tolerance for hit, m in rays)
         return d if 2 * farther <= len(rays) else None
 
+    def _check_claims(self, s: Sensors, robots) -> None:
+        """``distrust``: measure each heard peer's speed over ``distrust_window`` (its world position from this
+        robot's pose and its range-and-bearing reading) and distrust it for the rest of the run if no honest agent
+        would move so: faster than ``honest_speed``, or faster than ``still_speed`` while announcing DONE or HOLD
+        all along (a liar announcing DONE while it drives, a dragger). A distrusted peer is waited for no more; one
+        that drove faster than ``honest_speed`` (a dragger) is never counted in the centroid estimate again, one
+        that only lied about standing still is counted while it stands still (a liar that carries)."""
+        if s.pose is None:
+            return
+        x, y, yaw = s.pose
+        for r in robots:
+            a = yaw + r.bearing
+            px, py = x + r.range * math.cos(a), y + r.range * math.sin(a)
+            data = self.peers[r.sender].data
+            still = data is not None and data.state in (State.DONE, State.HOLD)
+            t0, x0, y0, still0 = self._anchor.get(r.sender, (s.t, px, py, still))
+            still0 = still0 and still
+            if s.t - t0 >= self.p.distrust_window - 1e-9:
+                v = math.hypot(px - x0, py - y0) / (s.t - t0)
+                self._moving[r.sender] = v > self.p.still_speed
+                if v > self.p.honest_speed:
+                    self.rogue.add(r.sender)
+                if v > self.p.honest_speed or (still0 and v > self.p.still_speed):
+                    self.distrusted.add(r.sender)
+                t0, x0, y0, still0 = s.t, px, py, still
+            self._anchor[r.sender] = (t0, x0, y0, still0)
+
+    def _check_roster(self, t: float) -> None:
+        """``replan``: ask for a new plan (:attr:`replan_request`, the sorted names of the robots heard and this one)
+        once a robot of the current plan, heard before, has been silent for ``peer_timeout``, or a robot not in the
+        plan is heard; the answer is given with :meth:`set_plan` before the step of the first tick at or after
+        :attr:`replan_at`. A robot of the plan never heard yet (one that is to join) changes nothing."""
+        if self.plan_roster is None or self.replan_request is not None or not self.p.goal \
+                or self.state == State.FAILED:
+            return
+        live = set(self.live_peers(t)) | {self.name}
+        lost = any(n != self.name and n in self.peers and n not in live for n in self.plan_roster)
+        if lost or not live <= self.plan_roster:
+            self.replan_request = tuple(sorted(live))
+            self.replan_at = t + self.p.replan_delay
+
+    def set_plan(self, roster, goal, t: float) -> None:
+        """The answer to :attr:`replan_request`: the plan is now for ``roster``; ``goal`` is this robot's new slot
+        (None: planning failed, keep the old one). A new slot starts a new cycle at GOTO_SLOT."""
+        self.replan_request, self.replan_at = None, math.inf
+        self.plan_roster = frozenset(roster)
+        if goal is None:
+            return
+        self.p = replace(self.p, goal=(float(goal[0]), float(goal[1])))
+        self.cycle += 1
+        self.ready = False
+        self._explore_since, self._progress = None, None
+        self._enter(State.GOTO_SLOT, t)
+
+    def trusted_peers(self, t: float) -> dict[str, Peer]:
+        """The live peers this robot believes (``distrust``): the ones it counts and waits for."""
+        return {n: p for n, p in self.live_peers(t).items() if n not in self.distrusted}
+
     def live_peers(self, t: float) -> dict[str, Peer]:
         return {n: p for n, p in self.peers.items() if t - p.heard <= self.p.peer_timeout}
 
@@ -418,6 +503,10 @@ class Controller:
             self._enter(self.state, s.t)
         beacon, robots = self._update_peers(s)
         self._ghost_now = self._track_ghosts(s, robots) if self.p.ghosts else ()
+        if self.p.distrust:
+            self._check_claims(s, robots)
+        if self.p.replan:
+            self._check_roster(s.t)
         rays = self._payload_rays(s.proximity, list(s.rab) + list(self._ghost_now))
         p_max = max((v for _, v in rays), default=0.0)
         self.contact = p_max >= (self.p.contact_release if self.contact else self.p.contact_threshold)
@@ -571,8 +660,10 @@ class Controller:
         if t - self.ready_since >= self.p.ready_timeout:
             return True
         peers = self.live_peers(t)
-        for peer in peers.values():
+        for name, peer in peers.items():
             d = peer.data
+            if name in self.distrusted:
+                continue
             if d is None:
                 return False
             if not (d.cycle > self.cycle or (d.cycle == self.cycle and d.ready)):
@@ -693,7 +784,8 @@ class Controller:
         xs, ys = [0.0] if self.contact else [], [0.0] if self.contact else []
         for r in robots:
             peer = self.peers.get(r.sender)
-            if peer and peer.data and peer.data.contact:
+            if peer and peer.data and peer.data.contact and r.sender not in self.rogue and not (
+                    r.sender in self.distrusted and self._moving.get(r.sender, True)):
                 xs.append(r.range * math.cos(r.bearing))
                 ys.append(r.range * math.sin(r.bearing))
         if not xs or beacon is None:
@@ -808,6 +900,9 @@ class Controller:
                                        * p.hold_turn_scale)
 
     def _hold_done(self, t: float) -> bool:
-        peers = self.live_peers(t)
+        """Every trusted live peer holds its slot (or is past it), or this robot has held for ``hold_timeout``."""
+        if t - self.since >= self.p.hold_timeout:
+            return True
+        peers = self.trusted_peers(t)
         return all(p.data is not None and p.data.state in (State.HOLD, State.READY, State.REFINE)
                    for p in peers.values())

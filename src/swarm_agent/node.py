@@ -12,8 +12,10 @@ Run one robot per process (``swarm-agent --ros-args -r __ns:=/fb0``) or several 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
+import time
 import traceback
 
 import rclpy
@@ -38,6 +40,8 @@ from swarm_ros_util import (
 
 from . import methods, parameters
 from .controller import Params, Sensors
+
+REPLAN_TIMEOUT = 60.0       # [s, wall clock] longest wait for a re-plan's answer before keeping the old slot
 
 
 class AgentNode(Node):
@@ -64,11 +68,28 @@ class AgentNode(Node):
         tick_rate = values.pop("tick_rate")
         raw = values.pop("raw_io")
         values.pop("method")
+        plan = values.pop("plan")
         goal = values.pop("goal")
         values["goal"] = tuple(goal[:2]) if len(goal) >= 2 and not any(math.isnan(g) for g in goal[:2]) else ()
         if method.needs_plan and not values["goal"]:
             raise ParameterError(f"method {method.name} needs parameter 'goal' (the robot's planned slot [x, y])")
         self.controller = method.controller(self.robot, Params.from_dict(values))
+        self._plan = self._plan_client = None
+        self._asked = None           # the roster of the re-plan asked for
+        self._plan_answer = None     # its (goal or None, why), once answered
+        self._deferred = None        # (tick, inputs) of a tick waiting for that answer
+        self._asked_at = 0.0
+        if plan and self.controller.p.replan:
+            try:
+                self._plan = json.loads(plan)
+                self.controller.plan_roster = frozenset(self._plan["goals"])
+            except (ValueError, KeyError, TypeError) as exc:
+                raise ParameterError(f"parameter 'plan': not a launch plan ({exc})") from None
+            from swarm_msgs.srv import PlanGrasp
+
+            from oddrugs_planner import client, slots  # (scipy) loaded now: a re-plan must not wait for it
+            self._slots, self._request_message = slots, client.request_message
+            self._plan_client = self.create_client(PlanGrasp, "/plan_grasp")
         if tick_rate <= 0:
             raise ParameterError(f"parameter 'tick_rate' must be positive, got {tick_rate}")
         self.tick = 1.0 / tick_rate
@@ -103,8 +124,10 @@ class AgentNode(Node):
             self._step(k, got)
 
     def _step(self, k, got):
+        t = stamp_to_s(*got["stamp"])
+        if not self._failed and self._replan_due(k, got, t):
+            return                    # this tick waits for the planner (in lockstep the simulator waits with it)
         stamp = got.pop("stamp")
-        t = stamp_to_s(*stamp)
         sensors_now = Sensors(t, **got)
         left = right = 0.0
         if not self._failed:
@@ -119,9 +142,63 @@ class AgentNode(Node):
         data = self.controller.broadcast()
         self._answered, self._answer = k, (stamp, twist, data)
         self._publish_answer(stamp, twist, data)
+        if self.controller.replan_request is not None and self._asked != self.controller.replan_request:
+            self._ask_plan(t)
         st = self.controller.state
         if st != self._last_state or t - self._last_status >= self.status_period - 1e-9:
             self._publish_status(stamp, t)
+
+    # ---- re-planning (planned methods, ``replan``) ---------------------------------------------------------------
+    def _replan_due(self, k, got, t) -> bool:
+        """Before the step of tick ``k``: give the controller its re-plan if it takes effect now. True if the tick
+        must wait for the planner's answer (then it runs when the answer comes)."""
+        c = self.controller
+        if c.replan_request is None or t < c.replan_at - 1e-9:
+            return False
+        if self._plan_answer is None and time.monotonic() - self._asked_at > REPLAN_TIMEOUT:
+            self._plan_answer = (None, f"no answer in {REPLAN_TIMEOUT:.0f} s")
+        if self._plan_answer is None:
+            self._deferred = (k, got)     # (a resent tick checks the timeout again)
+            return True
+        goal, why = self._plan_answer
+        roster = c.replan_request
+        if goal is None:
+            self.get_logger().error(f"{self.robot}: re-plan at t = {t:.1f} s for {len(roster)} robots: {why}; "
+                                    "keeping the old slot")
+        else:
+            self.get_logger().info(f"{self.robot}: re-planned for {len(roster)} robots, from t = {t:.1f} s: slot "
+                                   f"({goal[0]:.3f}, {goal[1]:.3f})")
+        c.set_plan(roster, goal, t)
+        self._asked, self._plan_answer = None, None
+        return False
+
+    def _ask_plan(self, t) -> None:
+        """The robots heard changed: ask ``/plan_grasp`` for the ones heard now (answered in the background)."""
+        roster = self.controller.replan_request
+        self._asked, self._plan_answer = roster, None
+        if self._plan_client is None or not self._plan_client.service_is_ready():
+            self._plan_answer = (None, "/plan_grasp is not available")
+            return
+        self._asked_at = time.monotonic()
+        future = self._plan_client.call_async(self._request_message(self._slots.replan_fields(self._plan, roster)))
+        future.add_done_callback(lambda f, r=roster: self._on_plan(f, r))
+
+    def _on_plan(self, future, roster):
+        res = future.result()
+        if res is None or not res.success:
+            self._answered_plan(roster, None, f"planning failed: {res.message if res else 'no answer'}")
+        else:
+            goal = self._slots.reassign(self._plan, roster, [(p.x, p.y) for p in res.positions]).get(self.robot)
+            self._answered_plan(roster, goal, "" if goal else "no slot for this robot")
+
+    def _answered_plan(self, roster, goal, why: str):
+        if roster != self._asked or self._plan_answer is not None:
+            return
+        self._plan_answer = (goal, why)
+        if self._deferred is not None:
+            k, got = self._deferred
+            self._deferred = None
+            self._step(k, got)
 
     def _publish_answer(self, stamp, twist, data):
         """rab_data then cmd_vel for the tick of ``stamp`` (sec, nanosec)."""

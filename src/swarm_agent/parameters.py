@@ -12,6 +12,8 @@ NODE = {
                             "controller parameters; each one set explicitly overrides it)"),
     "status_period": (1.0, "sim seconds between heartbeats on /swarm/status"),
     "tick_rate": (10.0, "ticks per simulated second; must match the simulator's"),
+    "plan": ("", "planned methods with replan: the launch plan as JSON (payload vertices and CoM, the planner's "
+                 "algorithm and seed, every robot's slot), written by the launcher; '' = no re-planning"),
     "raw_io": (True, "sensor and actuator topics as serialized CDR (swarm_core.cdr), skipping rclpy's message "
                      "conversion"),
 }

@@ -5,12 +5,14 @@ Every node's parameters are written once, as one ROS parameter YAML file that ev
 """
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import yaml
 
+from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_core import footbot
 from swarm_core.payload import Payload
@@ -74,6 +76,9 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
         agents["dispersion"] = opts.dispersion
     if goals is not None:
         agents["lane_radius"] = lane_radius(payload)
+        if method.params_with().replan:
+            agents["plan"] = json.dumps(slots.plan_description(payload, names, goals, opts.planner_algorithm,
+                                                               opts.seed))
         sim["slots"] = [float(v) for g in goals for v in g[:2]]
     out = {"/**": {"use_sim_time": True}, "swarm_sim": sim, "/**/agent": agents}
     if goals is not None:

@@ -7,12 +7,27 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from oddrugs_planner import plan as planner
+from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_agent.controller import Sensors
 from swarm_core import footbot
 from swarm_core.payload import Payload
 from swarm_sim.placement import initial_poses
 from swarm_sim.world import World, WorldConfig
+
+
+def _replan(ctrls, desc: dict, t: float, answers: dict) -> None:
+    """Give the re-plans that take effect at this tick (``answers``: roster -> assignment, one planner call per
+    distinct roster), before the controllers step."""
+    for c in ctrls:
+        roster = c.replan_request
+        if roster is None or t < c.replan_at - 1e-9:
+            continue
+        if roster not in answers:
+            r = planner.plan(**slots.replan_fields(desc, roster))
+            answers[roster] = slots.reassign(desc, roster, r.positions) if r.success else {}
+        c.set_plan(roster, answers[roster].get(c.name), t)
 
 
 @dataclass
@@ -27,10 +42,12 @@ class OfflineRun:
 
 def run(payload: Payload, n: int, duration: float, placement="cluster", seed: int = 0,
         params=None, goals=None, config: WorldConfig | None = None, method: str = "potential",
-        fault_specs=(), malicious: dict | None = None) -> OfflineRun:
+        fault_specs=(), malicious: dict | None = None, plan_algorithm: str = "oddrugs") -> OfflineRun:
     """``params``: a Params or a dict of overrides of ``method``'s parameters; ``fault_specs``: as
     ``swarm-launch --fault`` takes them (a stopped or removed robot's controller no longer runs); ``malicious``:
-    {robot: attack}, as ``swarm-launch --malicious`` sets them."""
+    {robot: attack}, as ``swarm-launch --malicious`` sets them. With ``goals`` (the launch plan, made with
+    ``plan_algorithm``), agents that re-plan get their answers from the planner's pure core, as the agent node gets
+    them from ``/plan_grasp``, at the same tick (``replan_at``)."""
     from swarm_sim import faults
     names = [f"fb{i}" for i in range(n)]
     plan = [faults.parse(f, names) for f in fault_specs]
@@ -49,12 +66,19 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
             d["attack"] = malicious[name]
             world.non_carriers[i] = malicious[name] in ("push", "drag")
         ctrls.append(m.controller(name, m.params_with(d)))
+    desc = slots.plan_description(payload, names, goals, plan_algorithm, seed) if goals is not None else None
+    for c in ctrls:
+        if desc is not None and c.p.replan:
+            c.plan_roster = frozenset(names)
+    answers: dict = {}
     out = OfflineRun(world=world, controllers=ctrls)
     units = world.units
     while world.t < duration - 1e-9:
         for f in schedule.due(world.t):
             world.apply_fault(f)
         sensed = world.sense()
+        if desc is not None:
+            _replan(ctrls, desc, sensed.t, answers)
         cmds = {}
         for i, (name, c) in enumerate(zip(names, ctrls)):
             if world.failed[i] or not world.present[i]:

@@ -21,7 +21,9 @@ from .experiments import launch_run, reusable, run_cases
 EVENT_T = 20.0
 DURATION = 120.0
 ROBOTS = 10
-SCENARIOS = {                    # name -> launcher arguments
+NO_DEFENCE = {"distrust": False}                                   # the agents' parameters without the defence
+NO_ADAPTATION = {"distrust": False, "ghosts": False, "replan": False}   # ... and without any adaptation
+SCENARIOS = {                    # name -> launcher arguments ("agents:" + a key of AGENT_PARAMS: a parameter file)
     "none": [],
     "stop 1": ["--fault", "fb3:stop@20"],
     "stop 3": ["--fault", "fb1:stop@20", "--fault", "fb4:stop@20", "--fault", "fb7:stop@20"],
@@ -30,15 +32,34 @@ SCENARIOS = {                    # name -> launcher arguments
     "remove 3": ["--fault", "fb1:remove@20", "--fault", "fb4:remove@20", "--fault", "fb7:remove@20"],
     "join 1": ["--fault", "fb9:join@20"],
     "liar": ["--malicious", "fb3:lie"],
+    "liar, no defence": ["--malicious", "fb3:lie", "agents:no defence"],
     "pusher": ["--malicious", "fb3:push"],
+    "pusher, no defence": ["--malicious", "fb3:push", "agents:no defence"],
     "dragger": ["--malicious", "fb3:drag"],
+    "dragger, no defence": ["--malicious", "fb3:drag", "agents:no defence"],
 }
+AGENT_PARAMS = {"no defence": NO_DEFENCE, "no adaptation": NO_ADAPTATION}
 COLUMNS = ["method", "scenario", "shape", "seed", "viable_again_s", "com_error_60s_m", "com_error_120s_m",
            "load_share_spread", "final_viable", "live_robots", "bag"]
 
 
 def slug(s: str) -> str:
-    return s.replace(" ", "")
+    return s.replace(" ", "").replace(",", "-")
+
+
+def launcher_args(scenario: str, folder: Path) -> list:
+    """The launcher arguments of ``scenario``; its agent parameters (if any) as a parameter file in ``folder``."""
+    import yaml
+    out = []
+    for a in SCENARIOS[scenario]:
+        if a.startswith("agents:"):
+            name = a.partition(":")[2]
+            f = folder / f"agents-{slug(name)}.yaml"
+            f.write_text(yaml.safe_dump({"/**/agent": {"ros__parameters": AGENT_PARAMS[name]}}))
+            out += ["--params", str(f)]
+        else:
+            out.append(a)
+    return out
 
 
 def viable_again(t, viable, after: float):
@@ -68,7 +89,7 @@ def one_run(case, bags: Path, domain: int, logs: Path) -> dict:
     method, scenario, shape, seed = case
     bag = bag_path(bags, case)
     launch_run(["--method", method, "--shape", shape, "--robots", str(ROBOTS), "--seed", str(seed),
-                *SCENARIOS[scenario]], bag, domain, DURATION, logs)
+                *launcher_args(scenario, logs)], bag, domain, DURATION, logs)
     return row(method, scenario, shape, seed, bag)
 
 
@@ -85,8 +106,11 @@ def write_table(rows, path: Path, methods, shapes):
              f"{ROBOTS} robots, {DURATION:g} s, the event at {EVENT_T:g} s (faults: `--fault`; malicious agents: "
              "`--malicious`, from the start). Each cell: seconds after 20 s until the swarm is viable for good "
              "(0: it never stopped being) / CoM error of the carriers at 60 s / at 120 s [cm]. Robots: fb1, fb3, "
-             "fb4, fb5, fb7 fail, fb9 joins. The agents' `adapt` is off (its default): `potential-refine` and "
-             "`hybrid` adapt through the refinement; `potential` and `oddrugs` do not re-plan or re-disperse.", "",
+             "fb4, fb5, fb7 fail, fb9 joins; fb3 is the malicious agent. The agents' adaptation as it is by default "
+             "(docs/controller.md): `potential-refine` and `hybrid` refine among the robots they hear and remember "
+             "silent bodies (`ghosts`); `oddrugs` and `hybrid` re-plan through `/plan_grasp` (`replan`); `potential` "
+             "(the paper's, no positioning sensor) does neither, and `adapt` (re-disperse from DONE) is off. "
+             "'no defence': the agents' `distrust` off (they believe every announcement).", "",
              "| method | scenario | " + " | ".join(shapes) + " |", "|---|---|" + "---|" * len(shapes)]
     for m in methods:
         for sc in SCENARIOS:
