@@ -53,3 +53,18 @@ def test_viable_again_counts_from_the_event_to_viability_for_good():
     assert viable_again(t, v, 2.0) == 5.0                  # not viable at 3, 4 and 6; for good from 7
     assert viable_again(t, np.ones(10, bool), 2.0) == 0.0
     assert viable_again(t, np.r_[np.ones(9, bool), False], 2.0) is None
+
+
+def test_the_offline_resilience_study_writes_both_variants_of_every_case(tmp_path, monkeypatch):
+    """``swarm-experiments --resilience --offline`` on a cut-down grid (one method, payload and fault, 40 s): a row
+    with the adaptation on and one with it off, and the table's cell from them."""
+    import csv
+
+    from swarm_bringup import resilience
+    monkeypatch.setattr(resilience, "OFFLINE_SCENARIOS", ("remove 1",))
+    monkeypatch.setattr(resilience, "DURATION", 40.0)
+    assert resilience.run_offline(["potential-refine"], ["circle"], 1, 1, tmp_path) == 0
+    rows = list(csv.DictReader(open(tmp_path / "resilience-offline.csv")))
+    assert [(r["scenario"], r["adaptation"]) for r in rows] == [("remove 1", "on"), ("remove 1", "off")]
+    on, off = (100 * float(r["com_error_120s_m"]) for r in rows)
+    assert f"| potential-refine | remove 1 | {on:.2f} / {off:.2f} |" in (tmp_path / "resilience-offline.md").read_text()

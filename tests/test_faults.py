@@ -309,3 +309,75 @@ def test_hold_waits_for_the_others_at_most_hold_timeout():
                        pose=(0.0, 0.0, 0.0)))
         states.append((round(0.1 * k, 1), c.state))
     assert [t for t, s in states if s != State.HOLD][0] == 5.0
+
+
+# ---- re-planning (planned methods; controller and slots, pure) ------------------------------------------------------
+def hear(c, t, names):
+    from swarm_agent import protocol
+    from swarm_agent.controller import BEACON, Reading, Sensors
+    from swarm_agent.states import State
+    data = protocol.encode(State.HOLD, 0, False, True)
+    rab = [Reading(BEACON, 0.5, 0.0)] + [Reading(n, 0.4, 0.3 * i, data) for i, n in enumerate(names)]
+    c.step(Sensors(t, [0.0] * 24, rab, pose=(0.6, 0.0, 0.0)))
+
+
+def planned(roster):
+    from swarm_agent.controller import Controller, Params
+    c = Controller("fb0", Params(goal=(0.6, 0.0), replan=True, swarm_size=len(roster)))
+    c.plan_roster = frozenset(roster)
+    return c
+
+
+def test_a_planned_robot_asks_for_a_new_plan_once_a_peer_has_been_silent_for_peer_timeout():
+    c = planned({"fb0", "fb1", "fb2", "fb3"})          # fb3 never heard (it is to join): no reason to re-plan
+    asked = []
+    for k in range(41):
+        t = 0.1 * k
+        hear(c, t, ["fb1", "fb2"] if t < 1.0 else ["fb1"])
+        if c.replan_request and not asked:
+            asked = [t, c.replan_request, c.replan_at]
+    assert asked[1] == ("fb0", "fb1") and asked[0] == pytest.approx(0.9 + c.p.peer_timeout, abs=0.11)
+    assert asked[2] == pytest.approx(asked[0] + c.p.replan_delay)
+
+
+def test_a_newcomer_heard_asks_for_a_new_plan():
+    c = planned({"fb0", "fb1"})
+    hear(c, 0.0, ["fb1"])
+    assert c.replan_request is None
+    hear(c, 0.1, ["fb1", "fb9"])
+    assert c.replan_request == ("fb0", "fb1", "fb9")
+
+
+def test_a_new_slot_starts_a_new_cycle_at_goto_slot():
+    from swarm_agent.states import State
+    c = planned({"fb0", "fb1", "fb2"})
+    c._enter(State.HOLD, 0.0)
+    c.set_plan(("fb0", "fb1"), (0.1, -0.4), 5.0)
+    assert c.p.goal == (0.1, -0.4) and c.state == State.GOTO_SLOT and c.cycle == 1 and not c.replan_request
+    c.set_plan(("fb0",), None, 6.0)                     # planning failed: keep the slot
+    assert c.p.goal == (0.1, -0.4) and c.plan_roster == {"fb0"}
+
+
+def test_every_survivor_computes_the_same_assignment():
+    from oddrugs_planner import slots
+    p = preset("cross")
+    names = [f"fb{i}" for i in range(6)]
+    goals = np.array([[np.cos(a), np.sin(a)] for a in np.linspace(0, 2 * np.pi, 6, endpoint=False)]) * 0.6
+    desc = slots.plan_description(p, names, goals, "oddrugs", 0)
+    new = goals[[0, 2, 4, 5]] * 0.9
+    a = slots.reassign(desc, ["fb5", "fb0", "fb4", "fb2"], new)
+    b = slots.reassign(desc, ["fb0", "fb2", "fb4", "fb5"], new[::-1])
+    assert a == b and sorted(map(tuple, new.round(12))) == sorted(tuple(np.round(g, 12)) for g in a.values())
+    assert a["fb0"] == pytest.approx(tuple(new[0]))      # each keeps the slot nearest its old one here
+
+
+def test_oddrugs_replans_for_the_survivors_of_a_removal():
+    """The closed loop without ROS: 10 robots holding OddRuGS slots on the peanut, fb3 taken off at 20 s; the
+    nine re-plan and end within 1 cm (without re-planning: 6.4 cm on the graph, docs/results/resilience.md)."""
+    from swarm_bringup import offline
+    p = preset("peanut")
+    r = offline.run(p, 10, 60.0, seed=0, method="oddrugs", goals=offline.plan_goals(p, 10, seed=0),
+                    fault_specs=["fb3:remove@20"])
+    assert all(c.plan_roster == frozenset(f"fb{i}" for i in range(10) if i != 3) for c in r.controllers if
+               c.name != "fb3")
+    assert r.world.state().com_error <= 0.01

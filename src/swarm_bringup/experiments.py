@@ -361,6 +361,9 @@ def main(argv=None) -> int:
     ap.add_argument("--resilience", action="store_true",
                     help="the resilience study instead (swarm_bringup.resilience): faults and malicious agents at 20 s, "
                          "10 robots, 120 s; default payloads peanut and cross, one seed")
+    ap.add_argument("--offline", action="store_true",
+                    help="with --resilience: the adaptation on and off on every payload, in the pure closed loop "
+                         "(swarm_bringup.offline), not the graph")
     ap.add_argument("--quick", action="store_true",
                     help="one seed, circle and cross, 3 and 10 robots, all methods (under 10 minutes here)")
     ap.add_argument("--jobs", type=int, default=1, help="runs side by side, each on its own ROS domain")
@@ -370,6 +373,9 @@ def main(argv=None) -> int:
     o = ap.parse_args(argv)
     if o.resilience:
         from . import resilience
+        if o.offline:
+            return resilience.run_offline(o.methods, o.shapes, 1 if o.seeds == 3 else o.seeds, o.jobs,
+                                          Path(o.out or "docs/results"))
         shapes = o.shapes if o.shapes != list(SHAPES) else ["peanut", "cross"]
         return resilience.run(o.methods, shapes, 1 if o.seeds == 3 else o.seeds, o.jobs, Path(o.out or "docs/results"),
                               Path(o.bags or "runs/resilience"), o.resume)

@@ -17,6 +17,15 @@ from swarm_sim.placement import initial_poses
 from swarm_sim.world import World, WorldConfig
 
 
+def plan_goals(payload: Payload, n: int, placement="cluster", seed: int = 0, algorithm: str = "oddrugs"):
+    """The launch plan of the planned methods without ROS: the launcher's request (:func:`slots.request_fields`)
+    solved by the planner's pure core, one slot per robot (Hungarian). -> n x 2 goals."""
+    r = planner.plan(**slots.request_fields(payload, n, algorithm, seed))
+    if not r.success:
+        raise ValueError(f"planning failed: {r.message}")
+    return slots.assign(initial_poses(payload, n, placement, seed), r.positions)
+
+
 def _replan(ctrls, desc: dict, t: float, answers: dict) -> None:
     """Give the re-plans that take effect at this tick (``answers``: roster -> assignment, one planner call per
     distinct roster), before the controllers step."""
