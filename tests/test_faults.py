@@ -268,7 +268,7 @@ def test_a_peer_announcing_done_while_it_drives_is_distrusted_but_counted_once_s
     c = watch_peer(lambda t: (0.1 * t, 0.4), State.DONE)                  # 10 cm/s: honest speed, but "DONE"
     assert c.distrusted == {"fb1"} and not c.rogue and "fb1" not in c.trusted_peers(3.0)
     assert math.isnan(c._centroid_error(*c._update_peers(_sensors_at((0.3, 0.4))))[2])  # moving: not counted
-    still = watch_peer(lambda t: (min(0.1 * t, 0.2), 0.4), State.DONE, t_end=5.0)   # drives 2 s, then stands
+    still = watch_peer(lambda t: (min(0.1 * t, 0.2), 0.4), State.DONE, t_end=6.5)   # drives 2 s, then stands
     assert still.distrusted == {"fb1"} and not still._moving["fb1"]
     assert not math.isnan(still._centroid_error(*still._update_peers(_sensors_at((0.2, 0.4))))[2])
 

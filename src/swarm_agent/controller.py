@@ -132,7 +132,8 @@ class Params:
                                   "distrust_window")
     still_speed: float = P(0.05, "[m/s] a peer announcing DONE or HOLD moves slower than this over a "
                                  "distrust_window")
-    distrust_window: float = P(1.0, "[s] the window over which a peer's speed is measured")
+    distrust_window: float = P(3.0, "[s] the window over which a peer's speed is measured (long enough that "
+                                     "noisy readings do not make a still peer look fast: 1 s did, docs/controller.md)")
     replan: bool = P(False, "planned methods: when the robots heard change (a peer of the plan silent for "
                             "peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to "
                             "the new slot (the agent node asks /plan_grasp; every survivor computes the same "
