@@ -111,7 +111,7 @@ LAUNCHER_SETS = {
                   "initial_poses", "publish_odom", "min_subscribers", "state_subscribers", "wait_for_readers",
                   "payload_file", "payload_shape", "slots", "faults", "faults_file", "fail_rate", "malicious"},
     "agent": {"method", "swarm_size", "lane_radius", "goal", "refine", "loops", "hold_then_refine", "dispersion", "b",
-              "attack"},
+              "attack", "ghosts", "replan", "plan"},
 }
 
 

@@ -6,6 +6,7 @@
     # method: potential    # set by swarm-launch (its options, the method); the method this agent runs: potential, potential-refine, oddrugs, hybrid (it sets the defaults of the controller parameters; each one set explicitly overrides it)
     status_period: 1.0    # sim seconds between heartbeats on /swarm/status
     tick_rate: 10.0    # ticks per simulated second; must match the simulator's
+    # plan: ''    # set by swarm-launch (its options, the method); planned methods with replan: the launch plan as JSON (payload vertices and CoM, the planner's algorithm and seed, every robot's slot), written by the launcher; '' = no re-planning
     raw_io: true    # sensor and actuator topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion
     # swarm_size: 0    # set by swarm-launch (its options, the method); robots to wait for in READY (0 = every robot heard)
     # loops: 2    # set by swarm-launch (its options, the method); N: wall-follow excursions; the (N+1)-th dispersion ends in DONE (or REFINE)
@@ -51,6 +52,16 @@
     blocked_gap: 0.02    # [m] a robot closer than this (rim to rim) right ahead blocks the way
     blocked_angle: 1.0471975511965976    # [rad] half-width of 'right ahead' for blocked_gap
     adapt: false    # in DONE, re-disperse when the set of robots this one hears changed (one fell silent for peer_timeout, or a newcomer appeared); off by default: measured, it helps after a removal and hurts beside a stopped robot (docs/controller.md)
+    # ghosts: false    # set by swarm-launch (its options, the method); remember where each peer was last heard (world frame, from the positioning sensor); a peer silent for peer_timeout whose body the proximity ring still sees there is a dead weight: its rays are not payload and it blocks the way; one no longer seen is forgotten (needs the positioning sensor; docs/controller.md)
+    ghost_tolerance: 0.02    # [m] a ray that should hit a ghost's body but reads this much further (or nothing) means the body is gone (the robot was taken away): it is forgotten
+    ghost_track: 0.05    # [m] a ghost whose rays read up to this much further is moved out by that much (a dead body pushed away), not forgotten
+    distrust: true    # distrust a peer whose motion, seen through this robot's own sensors (range-and-bearing and the positioning sensor), no honest agent would show: faster than honest_speed, or faster than still_speed while announcing DONE or HOLD; it is no longer waited for, and no longer counted in the centroid estimate (after the first kind) or only while it stands still (after the second) (needs the positioning sensor)
+    honest_speed: 0.15    # [m/s] no honest agent drives faster than this (its fastest: 0.10) over a distrust_window
+    still_speed: 0.05    # [m/s] a peer announcing DONE or HOLD moves slower than this over a distrust_window
+    distrust_window: 3.0    # [s] the window over which a peer's speed is measured (long enough that noisy readings do not make a still peer look fast: 1 s did, docs/controller.md)
+    # replan: false    # set by swarm-launch (its options, the method); planned methods: when the robots heard change (a peer of the plan silent for peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to the new slot (the agent node asks /plan_grasp; every survivor computes the same assignment)
+    replan_delay: 3.0    # [s] a re-plan's slots take effect this long after the robots heard changed: the same tick for every survivor however long the planner takes (that tick waits for a late answer), so a run stays deterministic
+    hold_timeout: 30.0    # [s] hybrid: longest wait in HOLD for the others to hold their slots (a robot that never gets there must not block the rest)
     # attack: ''    # set by swarm-launch (its options, the method); '' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in contact, drives into the payload at full speed) | drag (once in contact, drives along it at full speed)
     peer_timeout: 2.0    # [s] a robot not heard for this long is no longer waited for
     ready_timeout: 30.0    # [s] longest wait in READY (a robot that cannot reach the payload must not block)
