@@ -364,6 +364,10 @@ def main(argv=None) -> int:
     ap.add_argument("--offline", action="store_true",
                     help="with --resilience: the adaptation on and off on every payload, in the pure closed loop "
                          "(swarm_bringup.offline), not the graph")
+    ap.add_argument("--scenarios", nargs="+", default=None,
+                    help="with --resilience: only these scenarios (names as in the table, e.g. 'stop 3')")
+    ap.add_argument("--report-only", action="store_true",
+                    help="with --resilience: no runs; the tables and figures from the complete bags there are")
     ap.add_argument("--quick", action="store_true",
                     help="one seed, circle and cross, 3 and 10 robots, all methods (under 10 minutes here)")
     ap.add_argument("--jobs", type=int, default=1, help="runs side by side, each on its own ROS domain")
@@ -378,7 +382,7 @@ def main(argv=None) -> int:
                                           Path(o.out or "docs/results"))
         shapes = o.shapes if o.shapes != list(SHAPES) else ["peanut", "cross"]
         return resilience.run(o.methods, shapes, 1 if o.seeds == 3 else o.seeds, o.jobs, Path(o.out or "docs/results"),
-                              Path(o.bags or "runs/resilience"), o.resume)
+                              Path(o.bags or "runs/resilience"), o.resume, o.scenarios, o.report_only)
     if o.quick:
         o.methods, o.shapes, o.sizes, o.seeds = list(QUICK["methods"]), list(QUICK["shapes"]), list(QUICK["sizes"]), 1
     out = Path(o.out or ("docs/results/quick" if o.quick else "docs/results"))

@@ -164,18 +164,23 @@ def figures(rows, out: Path, methods, shapes):
         plt.close(fig)
 
 
-def run(methods, shapes, seeds: int, jobs: int, out: Path, bags: Path, resume: bool) -> int:
+def run(methods, shapes, seeds: int, jobs: int, out: Path, bags: Path, resume: bool, scenarios=None,
+        report_only: bool = False) -> int:
+    """The study (``scenarios``: a subset of SCENARIOS' names); ``report_only``: no runs, the tables and figures
+    from the complete bags there are (the missing cells '-')."""
     out.mkdir(parents=True, exist_ok=True)
     logs = bags / "logs"
     logs.mkdir(parents=True, exist_ok=True)
-    todo = [(m, sc, s, seed) for m in methods for sc in SCENARIOS if applies(m, sc) for s in shapes
-            for seed in range(seeds)]
+    todo = [(m, sc, s, seed) for m in methods for sc in SCENARIOS if applies(m, sc) and sc in (scenarios or SCENARIOS)
+            for s in shapes for seed in range(seeds)]
     rows, pending = [], []
     for c in todo:
-        if resume and reusable(bag_path(bags, c)):
+        if (resume or report_only) and reusable(bag_path(bags, c)):
             rows.append(row(*c, bag_path(bags, c)))
         else:
             pending.append(c)
+    if report_only:
+        pending = []
     new, errors = run_cases(pending, lambda c, domain: one_run(c, bags, domain, logs), jobs, len(rows), len(todo),
                             "resilience", 40 + os.getpid() % 30, lambda c: bag_path(bags, c).stem)
     rows += new
