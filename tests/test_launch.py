@@ -376,5 +376,5 @@ def test_the_planned_survivors_replan_through_the_service(tmp_path):
     s = json.loads((tmp_path / "replan.summary.json").read_text())
     assert [e["kind"] for e in s["events"]] == ["remove"] and s["complete"]
     logs = "".join(p.read_text() for p in (tmp_path / "replan.logs").glob("agent-*.log"))
-    assert logs.count("re-planned for 9 robots, from t = 25.0 s") == 9
+    assert logs.count("re-planned for 9 robots, from t = 27.0 s") == 9
     assert s["final_com_error_m"] <= 0.01

@@ -42,6 +42,7 @@ from . import methods, parameters
 from .controller import Params, Sensors
 
 REPLAN_TIMEOUT = 60.0       # [s, wall clock] longest wait for a re-plan's answer before keeping the old slot
+REPLAN_HOLD = 3.0           # [s, wall clock] longest a tick waits for it (the simulator's agent_timeout is 5 s)
 
 
 class AgentNode(Node):
@@ -79,6 +80,8 @@ class AgentNode(Node):
         self._plan_answer = None     # its (goal or None, why), once answered
         self._deferred = None        # (tick, inputs) of a tick waiting for that answer
         self._asked_at = 0.0
+        self._deferred_since = 0.0
+        self._late = False           # the re-plan's answer came after REPLAN_HOLD: take it when it comes
         if plan and self.controller.p.replan:
             try:
                 self._plan = json.loads(plan)
@@ -151,15 +154,29 @@ class AgentNode(Node):
     # ---- re-planning (planned methods, ``replan``) ---------------------------------------------------------------
     def _replan_due(self, k, got, t) -> bool:
         """Before the step of tick ``k``: give the controller its re-plan if it takes effect now. True if the tick
-        must wait for the planner's answer (then it runs when the answer comes)."""
+        must wait for the planner's answer (then it runs when the answer comes). The wait is at most REPLAN_HOLD
+        wall seconds, below the simulator's agent_timeout: a planner slower than that (a loaded machine) makes this
+        robot go on with its old slot and take the new one at the first tick after the answer (logged: such a run
+        is no longer reproducible tick for tick)."""
         c = self.controller
         if c.replan_request is None or t < c.replan_at - 1e-9:
             return False
         if self._plan_answer is None and time.monotonic() - self._asked_at > REPLAN_TIMEOUT:
             self._plan_answer = (None, f"no answer in {REPLAN_TIMEOUT:.0f} s")
         if self._plan_answer is None:
-            self._deferred = (k, got)     # (a resent tick checks the timeout again)
-            return True
+            if self._late:
+                return False
+            now = time.monotonic()
+            if self._deferred is None or self._deferred[0] != k:
+                self._deferred_since = now
+            if now - self._deferred_since <= REPLAN_HOLD:
+                self._deferred = (k, got)     # (a resent tick checks the time again)
+                return True
+            self._deferred, self._late = None, True
+            self.get_logger().warning(f"{self.robot}: the re-plan due at t = {c.replan_at:.1f} s is {REPLAN_HOLD:g} s "
+                                      "late; going on with the old slot until it comes (this run will not repeat "
+                                      "tick for tick)")
+            return False
         goal, why = self._plan_answer
         roster = c.replan_request
         if goal is None:
@@ -169,7 +186,7 @@ class AgentNode(Node):
             self.get_logger().info(f"{self.robot}: re-planned for {len(roster)} robots, from t = {t:.1f} s: slot "
                                    f"({goal[0]:.3f}, {goal[1]:.3f})")
         c.set_plan(roster, goal, t)
-        self._asked, self._plan_answer = None, None
+        self._asked, self._plan_answer, self._late = None, None, False
         return False
 
     def _ask_plan(self, t) -> None:
