@@ -138,7 +138,7 @@ class Params:
                             "peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to "
                             "the new slot (the agent node asks /plan_grasp; every survivor computes the same "
                             "assignment)")
-    replan_delay: float = P(5.0, "[s] a re-plan's slots take effect this long after the robots heard changed: the "
+    replan_delay: float = P(10.0, "[s] a re-plan's slots take effect this long after the robots heard changed: the "
                                  "same tick for every survivor however long the planner takes (that tick waits up "
                                  "to 3 s wall for a late answer), so a run stays deterministic")
     hold_timeout: float = P(30.0, "[s] hybrid: longest wait in HOLD for the others to hold their slots (a robot "

@@ -60,7 +60,7 @@
     still_speed: 0.05    # [m/s] a peer announcing DONE or HOLD moves slower than this over a distrust_window
     distrust_window: 3.0    # [s] the window over which a peer's speed is measured (long enough that noisy readings do not make a still peer look fast: 1 s did, docs/controller.md)
     # replan: false    # set by swarm-launch (its options, the method); planned methods: when the robots heard change (a peer of the plan silent for peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to the new slot (the agent node asks /plan_grasp; every survivor computes the same assignment)
-    replan_delay: 3.0    # [s] a re-plan's slots take effect this long after the robots heard changed: the same tick for every survivor however long the planner takes (that tick waits for a late answer), so a run stays deterministic
+    replan_delay: 10.0    # [s] a re-plan's slots take effect this long after the robots heard changed: the same tick for every survivor however long the planner takes (that tick waits up to 3 s wall for a late answer), so a run stays deterministic
     hold_timeout: 30.0    # [s] hybrid: longest wait in HOLD for the others to hold their slots (a robot that never gets there must not block the rest)
     # attack: ''    # set by swarm-launch (its options, the method); '' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in contact, drives into the payload at full speed) | drag (once in contact, drives along it at full speed)
     peer_timeout: 2.0    # [s] a robot not heard for this long is no longer waited for
