@@ -242,6 +242,12 @@ def wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
+def world_position(pose, r: Reading) -> tuple[float, float]:
+    """Where the emitter of range-and-bearing reading ``r`` is in the world, seen from ``pose`` (x, y, yaw)."""
+    x, y, yaw = pose
+    return x + r.range * math.cos(yaw + r.bearing), y + r.range * math.sin(yaw + r.bearing)
+
+
 def repulsion(rab: Sequence[Reading], a: float, b: float) -> tuple[float, float]:
     """Eq. 1 in the robot's frame: b/d_ip^2 away from the beacon plus a/d_ij^2 away from every robot heard."""
     fx = fy = 0.0
@@ -360,8 +366,7 @@ class Controller:
             return ()
         x, y, yaw = s.pose
         for r in robots:
-            a = yaw + r.bearing
-            self._last_seen[r.sender] = (x + r.range * math.cos(a), y + r.range * math.sin(a))
+            self._last_seen[r.sender] = world_position(s.pose, r)
             self.ghosts.pop(r.sender, None)
         for name, peer in self.peers.items():
             if name not in self.ghosts and name in self._last_seen and s.t - peer.heard > self.p.peer_timeout:
@@ -423,10 +428,8 @@ class Controller:
         that only lied about standing still is counted while it stands still (a liar that carries)."""
         if s.pose is None:
             return
-        x, y, yaw = s.pose
         for r in robots:
-            a = yaw + r.bearing
-            px, py = x + r.range * math.cos(a), y + r.range * math.sin(a)
+            px, py = world_position(s.pose, r)
             data = self.peers[r.sender].data
             still = data is not None and data.state in (State.DONE, State.HOLD)
             t0, x0, y0, still0 = self._anchor.get(r.sender, (s.t, px, py, still))
