@@ -10,7 +10,7 @@ from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import LaserScan
-from swarm_msgs.msg import RabData, RabReading, RangeAndBearing
+from swarm_msgs.msg import Actuation, RabData, RabReading, RangeAndBearing
 
 from swarm_core import cdr
 
@@ -74,6 +74,19 @@ def test_twist_stamped_matches_rclpy(frame):
 
 
 @pytest.mark.parametrize("frame", FRAMES)
+@pytest.mark.parametrize("data", [b"", b"S", b"S\x03\x01\x03", b"abcde", bytes(range(64))])
+def test_actuation_matches_rclpy(frame, data):
+    """The agents' one message per tick: header, twist (8-byte aligned after a header of any length), bytes."""
+    m = header(Actuation(), frame)
+    m.twist.linear.x, m.twist.angular.z = 0.0987654321, -0.75
+    m.rab_data = data
+    ours = cdr.encode_actuation(STAMP, frame, (0.0987654321, 0.0, 0.0), (0.0, 0.0, -0.75), data)
+    theirs = same_wire(ours, m)
+    assert cdr.decode_actuation(ours) == cdr.decode_actuation(theirs) == \
+        (STAMP, frame, (0.0987654321, 0.0, 0.0), (0.0, 0.0, -0.75), data)
+
+
+@pytest.mark.parametrize("frame", FRAMES)
 @pytest.mark.parametrize("data", [b"", b"S", b"S\x03\x01\x03", bytes(range(64))])
 def test_rab_data_matches_rclpy(frame, data):
     m = header(RabData(), frame)
@@ -99,7 +112,7 @@ def test_odometry_matches_rclpy(frame, child):
 @pytest.mark.parametrize("bad", [b"", b"\x01\x00\x00\x00" + bytes(40), b"\x00\x01\x00\x00\x01"])
 def test_garbage_is_a_clear_error(bad):
     for decode in (cdr.decode_laser_scan, cdr.decode_range_and_bearing, cdr.decode_twist_stamped,
-                   cdr.decode_rab_data, cdr.decode_odometry):
+                   cdr.decode_rab_data, cdr.decode_actuation, cdr.decode_odometry):
         with pytest.raises(cdr.CdrError):
             decode(bad)
 

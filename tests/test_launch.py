@@ -135,12 +135,12 @@ def test_bag_opens_in_rosbags_with_expected_topics_and_counts(recorded):
     for t in ["/clock", "/swarm/state"] + [f"/fb{i}/{s}" for i in range(3) for s in ("proximity", "rab")]:
         assert counts[t] == ticks, (t, counts[t])
     for i in range(3):                                            # the answer to the last tick is not awaited
-        assert counts[f"/fb{i}/cmd_vel"] in (ticks - 1, ticks)
-        assert counts[f"/fb{i}/rab_data"] in (ticks - 1, ticks)
+        assert counts[f"/fb{i}/actuation"] in (ticks - 1, ticks)
+        assert f"/fb{i}/cmd_vel" not in counts and f"/fb{i}/rab_data" not in counts   # one answer per tick
     assert counts["/payload/polygon"] == 1 and counts["/payload/com"] == 1
     assert counts["/swarm/status"] >= 3 * 25
     assert types["/fb0/proximity"] == "sensor_msgs/msg/LaserScan"
-    assert types["/fb0/cmd_vel"] == "geometry_msgs/msg/TwistStamped"
+    assert types["/fb0/actuation"] == "swarm_msgs/msg/Actuation"
     assert types["/swarm/state"] == "swarm_msgs/msg/SwarmState"
     assert last.tick == 250 and len(last.robots) == 3
 
@@ -293,7 +293,7 @@ def test_several_agents_in_one_process_with_a_params_file(tmp_path):
     logs = sorted(p.name for p in Path(str(bag.with_suffix("")) + ".logs").glob("agent*.log"))
     assert logs == ["agent-fb0-fb1-fb2-fb3.log"]              # one process ran all four
     assert s["robots"] == 4 and not s["failed_robots"]
-    assert s["message_counts"]["/fb3/cmd_vel"] >= 200          # every agent answered every tick
+    assert s["message_counts"]["/fb3/actuation"] >= 200          # every agent answered every tick
     assert leftovers(domain) == []
 
 

@@ -189,23 +189,23 @@ def test_state_metrics_come_from_swarm_core():
     assert g.load_shares[3] == 0 and g.load_shares[:3].sum() == pytest.approx(1.0)
 
 
-def test_barrier_waits_for_both_answers_and_fails_the_silent():
-    b = Barrier(["fb0", "fb1"], timeout=1.0, startup_timeout=2.0)
+def test_barrier_waits_for_one_answer_per_robot_and_fails_the_silent():
+    b = Barrier(["fb0", "fb1", "fb2"], timeout=1.0, startup_timeout=2.0, external={"fb2"})
     b.begin(0, now=0.0)
-    assert b.answer("fb0", "cmd", 0, 0.1) and not b.answer("fb0", "cmd", 0, 0.1)   # duplicate ignored
-    assert not b.answer("fb0", "data", 5, 0.1)                                     # wrong tick ignored
-    b.answer("fb0", "data", 0, 0.1)
-    b.answer("fb1", "cmd", 0, 0.1)
-    assert b.waiting() == ["fb1"] and not b.complete()
-    b.answer("fb1", "data", 0, 0.2)
+    assert b.answer("fb0", "act", 0, 0.1) and not b.answer("fb0", "act", 0, 0.1)   # duplicate ignored
+    assert not b.answer("fb1", "act", 5, 0.1)                                      # wrong tick ignored
+    assert not b.answer("fb1", "cmd", 0, 0.1)            # an agent's robot answers with its actuation, not cmd_vel
+    assert not b.answer("fb2", "act", 0, 0.1)            # an external robot answers with cmd_vel
+    assert b.waiting() == ["fb1", "fb2"] and not b.complete()
+    assert b.answer("fb1", "act", 0, 0.2) and b.answer("fb2", "cmd", 0, 0.2)
     assert b.complete()
     b.begin(1, now=0.3)
-    b.answer("fb0", "cmd", 1, 0.4)
-    b.answer("fb0", "data", 1, 0.4)
+    b.answer("fb0", "act", 1, 0.4)
+    b.answer("fb2", "cmd", 1, 0.4)
     assert b.expire(1.0) == []
     failed = b.expire(1.4)
     assert [n for n, _ in failed] == ["fb1"] and "no answer to tick 1" in failed[0][1]
-    assert b.complete() and b.live() == ["fb0"]
+    assert b.complete() and b.live() == ["fb0", "fb2"]
 
 
 def test_barrier_startup_timeout_for_agents_never_seen():

@@ -37,6 +37,50 @@ def test_lockstep_with_fake_agents_and_a_silent_one(raw_io):
     assert "failed=[False, True]" in state and "tick=40" in state
 
 
+def _sim_with_fake(domain, fake_args, *params, timeout=120):
+    agent = subprocess.Popen([sys.executable, FAKE, *fake_args], env=env_for(domain), stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+    try:
+        cmd = [sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", "startup_timeout:=30.0"]
+        for p in params:
+            cmd += ["-p", p]
+        sim = subprocess.run(cmd, env=env_for(domain), capture_output=True, text=True, timeout=timeout)
+    finally:
+        out = stop(agent)
+    ticks = {m[0]: list(map(int, m[1:])) for m in (ln.split()[1:] for ln in out.splitlines() if ln.startswith("TICKS"))}
+    state = next((ln for ln in out.splitlines() if ln.startswith("STATE")), "")
+    return sim, ticks, state
+
+
+def test_an_external_robot_answers_lockstep_with_a_foreign_cmd_vel():
+    """fb1 is driven by a foreign controller (TwistStamped on cmd_vel, as a nav stack on use_sim_time would stamp
+    it): the simulator waits for it every tick like for fb0's agent (Actuation), and neither is failed."""
+    sim, ticks, state = _sim_with_fake(fresh_domain(), ["fb0", "fb1+cmd"], "robots:=[fb0, fb1]", "duration:=3.0",
+                                       "payload_shape:=square", "placement:=ring", "external:=[fb1]")
+    assert sim.returncode == 0, sim.stdout + sim.stderr
+    for name in ("fb0", "fb1"):
+        first, last, count, consecutive = ticks[name]
+        assert (first, last, count, consecutive) == (0, 30, 31, 1), (name, ticks[name])
+    assert "failed=[False, False]" in state and "tick=30" in state
+
+
+def test_realtime_mode_takes_cmd_vel_for_any_robot():
+    """Teleop in realtime mode: a TwistStamped on /fb0/cmd_vel drives fb0 (no agent, no external list)."""
+    sim, _, state = _sim_with_fake(fresh_domain(), ["fb0+cmd"], "num_robots:=1", "duration:=2.0", "mode:=realtime",
+                                   "rate_factor:=2.0", "payload_shape:=square", "placement:=ring")
+    assert sim.returncode == 0, sim.stdout + sim.stderr
+    x = dict(kv.split("=") for kv in state.split()[1:] if kv.startswith(("x0", "first_x0")))
+    assert abs(float(x["x0"]) - float(x["first_x0"])) > 0.01, state      # 0.05 m/s for about 2 s of sim time
+
+
+def test_external_names_a_robot_of_the_run():
+    sim = subprocess.run([sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", "num_robots:=2",
+                          "-p", "external:=[fb7]"], env=env_for(fresh_domain()), capture_output=True, text=True,
+                         timeout=60)
+    assert sim.returncode == 2 and "parameter 'external': no robot fb7 in this run (fb0, fb1)" in sim.stderr, \
+        sim.stderr
+
+
 def test_agent_that_never_appears_is_failed_and_the_run_goes_on():
     domain = fresh_domain()
     agent = subprocess.Popen([sys.executable, FAKE, "fb0"], env=env_for(domain), stdout=subprocess.PIPE,

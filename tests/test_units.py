@@ -44,7 +44,9 @@ def test_sensor_unit_gives_the_controller_the_same_value_on_both_wire_paths(unit
             assert raw == obj == expected
 
 
-@pytest.mark.parametrize("unit, value", [(actuators.wheels, (0.07, -0.4)), (actuators.rab_emitter, b"S\x03\x00\x01")],
+@pytest.mark.parametrize("unit, value", [(actuators.wheels, (0.07, -0.4)), (actuators.rab_emitter, b"S\x03\x00\x01"),
+                                         (actuators.actuation, (0.07, -0.4, b"S\x03\x00\x01")),
+                                         (actuators.actuation, (0.0, 0.0, b""))],
                          ids=lambda x: getattr(x, "NAME", ""))
 def test_actuator_unit_round_trips_on_both_wire_paths(unit, value):
     assert unit.decode(unit.encode(STAMP, "fb3", value)) == (STAMP, value)
@@ -119,7 +121,7 @@ def test_agent_topics_are_relative_so_remapping_works(ros_context):
     finally:
         node.destroy_node()
     assert subs == {"/fb4/ring", "/fb4/rab"}
-    assert {"/fb4/cmd_vel", "/fb4/rab_data", "/swarm/status"} <= pubs
+    assert {"/fb4/actuation", "/swarm/status"} <= pubs and "/fb4/cmd_vel" not in pubs
 
 
 def test_agent_method_parameter_sets_its_defaults(ros_context):

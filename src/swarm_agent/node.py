@@ -3,8 +3,13 @@
 All topics but ``/swarm/status`` are relative to the node's namespace (the robot), so ``--ros-args -r`` remaps them:
 it subscribes the sensor units of :mod:`swarm_core.sensors` (``proximity``: LaserScan, ``rab``: RangeAndBearing and,
 for methods that need it, ``odom``: nav_msgs/Odometry) and publishes the actuator units of
-:mod:`swarm_core.actuators` (``cmd_vel``: TwistStamped, ``rab_data``: RabData, both stamped with the tick they answer)
-and ``/swarm/status`` (AgentStatus).
+:mod:`swarm_core.actuators`: ``actuation`` (swarm_msgs/Actuation: the wheel command and the bytes to broadcast in one
+message, stamped with the tick it answers), and ``/swarm/status`` (AgentStatus).
+
+An agent keeps time from its inputs, not from ``/clock``: every sensor message is stamped with the tick it belongs
+to, and the agent counts time in those ticks (its heartbeat too), so it runs without ``use_sim_time`` and nobody but
+the tools reads ``/clock``. In lockstep that is exact; in realtime mode the stamps are the simulator's sim time all
+the same.
 
 Run one robot per process (``swarm-agent --ros-args -r __ns:=/fb0``) or several in one process
 (``swarm-agent --robots fb0,fb1,fb2``), which is the way past about 50 robots.
@@ -103,7 +108,7 @@ class AgentNode(Node):
         self._last_state = None
         self._failed = False
 
-        self.outlets = {u.NAME: Outlet(self, u, u.NAME, raw) for u in actuators.UNITS}
+        self.outlet = Outlet(self, actuators.actuation, actuators.actuation.NAME, raw)
         self.status_pub = self.create_publisher(AgentStatus, "/swarm/status", RELIABLE)
         use_pose = method.needs_odometry or bool(values["goal"])
         self.inputs = [u for u in sensors.UNITS if u is not sensors.positioning or use_pose]
@@ -218,9 +223,8 @@ class AgentNode(Node):
             self._step(k, got)
 
     def _publish_answer(self, stamp, twist, data):
-        """rab_data then cmd_vel for the tick of ``stamp`` (sec, nanosec)."""
-        self.outlets[actuators.rab_emitter.NAME].publish(stamp, self.robot, data)
-        self.outlets[actuators.wheels.NAME].publish(stamp, self.robot, twist)
+        """The actuation of the tick of ``stamp`` (sec, nanosec): wheels and broadcast in one message."""
+        self.outlet.publish(stamp, self.robot, (twist[0], twist[1], data))
 
     def _publish_status(self, stamp, t):
         c = self.controller

@@ -67,11 +67,14 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
         sim["fail_rate"] = float(opts.fail_rate)
     if getattr(opts, "malicious", None):
         sim["malicious"] = list(opts.malicious)
+    if getattr(opts, "external", None):
+        sim["external"] = list(opts.external)
     if opts.payload:
         sim["payload_file"] = str(opts.payload)
     else:
         sim["payload_shape"] = opts.shape
-    agents = {"method": method.name, "swarm_size": opts.robots}
+    # agents keep time from their input stamps (swarm_agent.node): no /clock subscription for them
+    agents = {"use_sim_time": False, "method": method.name, "swarm_size": opts.robots}
     if getattr(opts, "dispersion", None):
         agents["dispersion"] = opts.dispersion
     if goals is not None:
@@ -80,6 +83,7 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
             agents["plan"] = json.dumps(slots.plan_description(payload, names, goals, opts.planner_algorithm,
                                                                opts.seed))
         sim["slots"] = [float(v) for g in goals for v in g[:2]]
+    # (a later entry of a parameter file overrides an earlier one: "/**" first)
     out = {"/**": {"use_sim_time": True}, "swarm_sim": sim, "/**/agent": agents}
     if goals is not None:
         for n, g in zip(names, goals):

@@ -99,6 +99,10 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
     ap.add_argument("--malicious", action="append", default=[], metavar="ROBOT:ATTACK",
                     help="a malicious agent, repeatable: lie (announces ready, contact and DONE falsely), push (drives "
                          "into the payload), drag (drives along it); e.g. fb2:drag")
+    ap.add_argument("--external", action="append", default=[], metavar="ROBOT",
+                    help="a robot driven by your own controller, repeatable: no agent is started for it; the "
+                         "simulator takes geometry_msgs/TwistStamped on /ROBOT/cmd_vel (in lockstep, the one "
+                         "stamped with each tick: run your controller with use_sim_time)")
     ap.add_argument("--fail-rate", type=float, default=0.0, metavar="PER_MIN",
                     help="seeded random stop failures per robot per minute")
     ap.add_argument("--foxglove", type=int, nargs="?", const=foxglove_view.DEFAULT_PORT, metavar="PORT",
@@ -218,7 +222,7 @@ class Launcher:
             raise UsageError(f"ROS_DOMAIN_ID={self.domain} has another run's simulator (/swarm/state is published); "
                              "pass another --domain-id")
         self.sim = self.sup.spawn("sim", "swarm_sim.node")
-        for p in composition.agent_groups(self.names, k):
+        for p in composition.agent_groups([n for n in self.names if n not in o.external], k):
             self.sup.spawn(p.name, p.module, p.args + ["--executor", o.executor], p.ros_args, p.essential)
         code, self.live = live.watch(self.node, self.sup, self.sim, o, lambda: self.stop_signal)
         self.end_reason = self.live.end_reason
@@ -293,6 +297,9 @@ def validate(opts):
         faults.validate_schedule(plan)
     except faults.FaultError as exc:
         raise UsageError(str(exc)) from None
+    for robot in opts.external:
+        if robot not in names:
+            raise UsageError(f"--external {robot}: no robot {robot!r} in this run (fb0..fb{opts.robots - 1})")
     for spec in opts.malicious:
         robot, _, attack = spec.partition(":")
         if robot not in names:

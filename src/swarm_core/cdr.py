@@ -212,6 +212,25 @@ def decode_rab_data(r: _Reader):
     return stamp, frame, r.octets()
 
 
+# ---- swarm_msgs/Actuation -----------------------------------------------------------------------------------------
+def encode_actuation(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0), data: bytes = b"") -> bytes:
+    w = _Writer()
+    w.header(stamp, frame_id)
+    w.align(8)
+    w.b += _TWIST.pack(*linear, *angular)
+    w.octets(bytes(data))
+    return bytes(w.b)
+
+
+@_decoder("Actuation")
+def decode_actuation(r: _Reader):
+    """-> (stamp, frame_id, (vx, vy, vz), (wx, wy, wz), rab_data)."""
+    stamp, frame = r.header()
+    r.align(8)
+    v = r.unpack(_TWIST)
+    return stamp, frame, v[:3], v[3:], r.octets()
+
+
 # ---- nav_msgs/Odometry --------------------------------------------------------------------------------------------
 _ODOM = struct.Struct("<7d36d6d36d")
 

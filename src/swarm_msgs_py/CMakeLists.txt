@@ -34,6 +34,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/RabReading.msg"
   "msg/RangeAndBearing.msg"
   "msg/RabData.msg"
+  "msg/Actuation.msg"
   "msg/AgentStatus.msg"
   "msg/SwarmState.msg"
   "msg/SwarmEvent.msg"

@@ -1,14 +1,15 @@
 """Lockstep bookkeeping (pure): which robots have answered tick k, who went silent, who is failed.
 
-A robot answers tick k with two messages stamped with tick k's time: its ``cmd_vel`` and its ``rab_data``. The
-simulator steps once every live robot has sent both. A robot silent for longer than the timeout (wall clock) is
+A robot answers tick k with one message stamped with tick k's time: its agent's ``actuation`` (kind "act"), or, for a
+robot driven by a foreign controller (``external``), its ``cmd_vel`` (kind "cmd"). The simulator steps once every
+live robot has answered. A robot silent for longer than the timeout (wall clock) is
 marked failed: its robot stops and the run goes on without it.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-KINDS = ("cmd", "data")
+AGENT, EXTERNAL = "act", "cmd"     # the answer awaited of a robot: its agent's actuation, a foreign cmd_vel
 
 
 @dataclass
@@ -23,6 +24,7 @@ class Barrier:
     _since: float = 0.0
     _last: dict = field(default_factory=dict)       # name -> wall time of its last useful message
     absent: set = field(default_factory=set)        # robots not on the field yet: not waited for until they join
+    external: set = field(default_factory=set)      # robots whose answer is a foreign cmd_vel, not an actuation
 
     def begin(self, tick: int, now: float) -> None:
         self.tick = tick
@@ -32,22 +34,24 @@ class Barrier:
             self._last.setdefault(n, now)
 
     def answer(self, name: str, kind: str, tick: int, now: float) -> bool:
-        """Record a message; True if it was the one awaited (right robot, right tick, first of its kind)."""
+        """Record a message; True if it was the one awaited (right robot, right kind, right tick, the first)."""
         got = self._got.get(name)
-        if got is None or tick != self.tick or kind in got:
+        if got is None or tick != self.tick or got or kind != self.kind(name):
             return False
         got.add(kind)
         self._last[name] = now
-        if len(got) == len(KINDS):
-            self.started.add(name)
+        self.started.add(name)
         return True
+
+    def kind(self, name: str) -> str:
+        return EXTERNAL if name in self.external else AGENT
 
     def live(self) -> list:
         return [n for n in self.names if n not in self.failed and n not in self.absent]
 
     def waiting(self) -> list:
-        """Live robots that have not yet sent both answers for the current tick."""
-        return [n for n, got in self._got.items() if n not in self.failed and len(got) < len(KINDS)]
+        """Live robots that have not yet answered the current tick."""
+        return [n for n, got in self._got.items() if n not in self.failed and not got]
 
     def complete(self) -> bool:
         return not self.waiting()

@@ -2,8 +2,10 @@
 
 Per robot (namespace ``/<robot>``): publishes every enabled sensor unit of :mod:`swarm_core.sensors` (``proximity``:
 sensor_msgs/LaserScan, ``rab``: swarm_msgs/RangeAndBearing, ``odom``: nav_msgs/Odometry with ``publish_odom``);
-subscribes the actuator units of :mod:`swarm_core.actuators` (``cmd_vel``: geometry_msgs/TwistStamped,
-``rab_data``: swarm_msgs/RabData). Global: ``/clock``, ``/swarm/state`` (swarm_msgs/SwarmState), and the latched
+subscribes the actuator units of :mod:`swarm_core.actuators`: ``actuation`` (swarm_msgs/Actuation, what an agent
+sends once per tick) and, for a foreign controller, ``cmd_vel`` (geometry_msgs/TwistStamped, with an optional
+``rab_data``: swarm_msgs/RabData) in realtime mode and for the robots listed in ``external``. Global: ``/clock``,
+``/swarm/state`` (swarm_msgs/SwarmState), and the latched
 ``/payload/polygon`` (geometry_msgs/PolygonStamped) and ``/payload/com`` (geometry_msgs/PointStamped). For viewers:
 ``/tf`` (tf2_msgs/TFMessage: world -> <robot>/base_link and world -> payload, every tick), the latched ``/tf_static``
 (payload -> payload/com) and ``/swarm/markers`` (visualization_msgs/MarkerArray, the scene of :mod:`swarm_sim.scene`,
@@ -45,7 +47,7 @@ from swarm_ros_util import (
 )
 
 from . import faults, parameters, scene
-from .lockstep import Barrier
+from .lockstep import AGENT, EXTERNAL, Barrier
 from .placement import PlacementError, initial_poses
 from .world import ConfigError, World, WorldConfig
 
@@ -117,7 +119,11 @@ class SimNode(Node):
             self.malicious[robot] = attack
             if attack in ("push", "drag"):
                 self.world.non_carriers[self.world.index[robot]] = True
-        self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"), absent=set(absent))
+        external = {n for n in g("external") if n}
+        if external - set(names):
+            raise ParameterError(f"parameter 'external': no robot {', '.join(sorted(external - set(names)))} in this "
+                                 f"run ({', '.join(names)})")
+        self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"), absent=set(absent), external=external)
         self._future: Future | None = None
         self._data_tick = {}
 
@@ -129,10 +135,14 @@ class SimNode(Node):
         self.units = self.world.units
         self.outlets = {(u.NAME, n): Outlet(self, u, f"/{n}/{u.NAME}", raw) for n in names for u in self.units}
         for name in names:
-            subscribe(self, actuators.wheels, f"/{name}/{actuators.wheels.NAME}",
-                      lambda stamp, value, n=name: self._on_cmd(n, stamp, value), raw)
-            subscribe(self, actuators.rab_emitter, f"/{name}/{actuators.rab_emitter.NAME}",
-                      lambda stamp, value, n=name: self._on_data(n, stamp, value), raw)
+            if name not in external:
+                subscribe(self, actuators.actuation, f"/{name}/{actuators.actuation.NAME}",
+                          lambda stamp, value, n=name: self._on_actuation(n, stamp, value), raw)
+            if name in external or self.mode == "realtime":
+                subscribe(self, actuators.wheels, f"/{name}/{actuators.wheels.NAME}",
+                          lambda stamp, value, n=name: self._on_cmd(n, stamp, value), raw)
+                subscribe(self, actuators.rab_emitter, f"/{name}/{actuators.rab_emitter.NAME}",
+                          lambda stamp, value, n=name: self._on_data(n, stamp, value), raw)
         # for viewers: transforms, the scene, the agents' states (colours)
         self.publish_tf = g("publish_tf")
         self.markers_period = g("markers_period")
@@ -155,25 +165,38 @@ class SimNode(Node):
             f"{len(names)} robots around '{payload.name}' ({self.mode}, {1 / cfg.tick:g} Hz, seed {cfg.seed})")
 
     # ---- inputs -----------------------------------------------------------------------------------------------
+    def _on_actuation(self, name, stamp, value):
+        """An agent's answer: wheels and broadcast of one tick."""
+        v, w, data = value
+        if self.mode == "realtime":
+            self.world.set_command(name, v, w)
+            self.world.set_rab_data(name, data)
+            return
+        k = tick_of(stamp_to_s(*stamp), self.world.config.tick)
+        if self.barrier.answer(name, AGENT, k, time.monotonic()):
+            self.world.set_command(name, v, w)
+            # the bytes take effect for the next tick's readings: same for every robot, whatever the arrival order
+            self._data_tick[name] = data
+            self._check_complete()
+
     def _on_cmd(self, name, stamp, twist):
+        """A foreign controller's TwistStamped: in realtime the latest holds; in lockstep (an ``external`` robot)
+        the one stamped with the current tick is its answer."""
         v, w = twist
         if self.mode == "realtime":
             self.world.set_command(name, v, w)
             return
         k = tick_of(stamp_to_s(*stamp), self.world.config.tick)
-        if self.barrier.answer(name, "cmd", k, time.monotonic()):
+        if self.barrier.answer(name, EXTERNAL, k, time.monotonic()):
             self.world.set_command(name, v, w)
             self._check_complete()
 
     def _on_data(self, name, stamp, data):
+        """A foreign controller's broadcast (optional, never waited for): from the next tick on."""
         if self.mode == "realtime":
             self.world.set_rab_data(name, data)
-            return
-        k = tick_of(stamp_to_s(*stamp), self.world.config.tick)
-        if self.barrier.answer(name, "data", k, time.monotonic()):
-            # takes effect for the next tick's readings: same for every robot, whatever the arrival order
+        else:
             self._data_tick[name] = data
-            self._check_complete()
 
     def _on_status(self, m):
         self._agent_states[m.robot] = m.state_name
@@ -287,15 +310,19 @@ class SimNode(Node):
     def _missing(self, n) -> str:
         """What robot ``n`` still lacks before tick 0 ('' when nothing): its agent, or enough readers."""
         k = self.min_subscribers
-        acts = [f"/{n}/{u.NAME}" for u in actuators.UNITS]
-        if any(self.count_publishers(t) == 0 for t in acts):
-            return "no agent appeared"
+        acts = [self._answer_topic(n)]
+        if self.count_publishers(acts[0]) == 0:
+            return "no agent appeared" if n not in self.barrier.external else f"nobody publishes {acts[0]}"
         counts = {f"/{n}/{u.NAME}": self.outlets[(u.NAME, n)].get_subscription_count() for u in self.units}
         need = {t: k for t in counts}
         for t in acts:                          # readers of the agent's topics other than the simulator itself
             counts[t], need[t] = self.count_subscribers(t) - 1, k - 1
         short = [f"{t} has {c} of {need[t]} readers" for t, c in counts.items() if c < need[t]]
         return "; ".join(short)
+
+    def _answer_topic(self, n: str) -> str:
+        unit = actuators.wheels if n in self.barrier.external else actuators.actuation
+        return f"/{n}/{unit.NAME}"
 
     def _readers_missing(self) -> list:
         """(topic, node) pairs of ``wait_for_readers`` not yet subscribed to a topic this node publishes."""
@@ -353,8 +380,8 @@ class SimNode(Node):
                 for n, reason in self.barrier.expire(time.monotonic()):
                     self._fail(n, reason)
                 for n in self.barrier.waiting():
-                    if n in self.barrier.started and self.count_publishers(f"/{n}/cmd_vel") == 0:
-                        self._fail(n, "its agent left the graph (no cmd_vel publisher)")
+                    if n in self.barrier.started and self.count_publishers(self._answer_topic(n)) == 0:
+                        self._fail(n, f"its agent left the graph (no {self._answer_topic(n)} publisher)")
                 waiting = self.barrier.waiting()
                 if waiting:
                     self._publish_tick(sensed, only=set(waiting))

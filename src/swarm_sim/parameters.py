@@ -22,6 +22,10 @@ NODE = {
     "mode": ("lockstep", "lockstep | realtime"),
     "rate_factor": (1.0, "realtime: simulated seconds per wall second"),
     "duration": (0.0, "simulated seconds to run; 0 = until stopped"),
+    "external": ([""], "robots driven by a foreign controller (teleop, a navigation stack) on /<robot>/cmd_vel "
+                       "(geometry_msgs/TwistStamped) instead of an agent's /<robot>/actuation; in lockstep the "
+                       "simulator waits for their cmd_vel stamped with each tick (a controller on use_sim_time "
+                       "answering each sensor message); in realtime every robot accepts cmd_vel"),
     "agent_timeout": (5.0, "lockstep: wall seconds an agent may stay silent before it is failed"),
     "startup_timeout": (60.0, "lockstep: wall seconds to wait for agents to appear and first answer"),
     "resend_period": (0.5, "lockstep: wall seconds before sensors are resent to silent agents"),
