@@ -300,7 +300,8 @@ def test_several_agents_in_one_process_with_a_params_file(tmp_path):
 def test_a_crashed_agent_does_not_stop_the_run(tmp_path):
     domain = fresh_domain()
     bag = tmp_path / "crash.mcap"
-    proc = start_run(domain, "--shape", "circle", "-n", "3", "--duration", "120", "--record", str(bag), "--quiet")
+    proc = start_run(domain, "--shape", "circle", "-n", "3", "--duration", "120", "--record", str(bag), "--quiet",
+                     "--agents-per-process", "1")
     victim = None
     for p in Path("/proc").iterdir():
         try:

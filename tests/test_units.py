@@ -94,6 +94,7 @@ def test_composition_writes_every_node_parameter_once(tmp_path):
     assert f["swarm_sim"]["ros__parameters"]["initial_poses"] == poses.reshape(-1).tolist()   # exact round trip
     assert f["swarm_sim"]["ros__parameters"]["publish_odom"] is True
     assert f["/**/agent"]["ros__parameters"]["method"] == "hybrid"
+    assert f["/**/agent"]["ros__parameters"]["use_sim_time"] is False     # agents keep time from their input stamps
     assert f["/fb2/agent"]["ros__parameters"]["goal"] == [-1.0, 0.0]
     assert f["recorder"]["ros__parameters"]["metadata"] == "{}"
     groups = composition.agent_groups(["fb0", "fb1", "fb2"], 2)
@@ -110,6 +111,58 @@ def test_installed_parameter_files_are_found_by_name_and_name_real_parameters():
     for name in ("agent", "sim", "noisy"):          # each is a valid parameter file of this graph
         from swarm_bringup.parameters import validate_file
         validate_file(installed()[name])
+
+
+def test_agent_keeps_time_from_its_input_stamps(ros_context):
+    """No /clock anywhere: an agent fed sensor messages stamped 1000.0 s, 1000.1 s, ... answers every tick with that
+    tick's stamp and beats its heartbeat every status_period (1 s) of those stamps; it has no /clock subscription."""
+    import time
+
+    import rclpy
+    from rclpy.parameter import Parameter
+    from rclpy.task import Future
+
+    from swarm_agent.node import AgentNode
+    from swarm_core.units import s_to_stamp, stamp_to_s
+    from swarm_ros_util import RELIABLE, Outlet, subscribe
+    agent = AgentNode("fb6", parameter_overrides=[Parameter("use_sim_time", value=False)])
+    feeder = rclpy.create_node("feeder")
+    ex = rclpy.executors.SingleThreadedExecutor()
+    ex.add_node(agent)
+    ex.add_node(feeder)
+    world = World(preset("square"), ["fb6"], initial_poses(preset("square"), 1, "ring", 0))
+    outlets = [(u, Outlet(feeder, u, f"/fb6/{u.NAME}", raw=True)) for u in (sensors.proximity,
+                                                                             sensors.range_and_bearing)]
+    answers, beats = [], []
+    subscribe(feeder, actuators.actuation, "/fb6/actuation", lambda stamp, v: answers.append(stamp), raw=True)
+    feeder.create_subscription(AgentStatus, "/swarm/status",
+                               lambda m: beats.append(stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec)),
+                               RELIABLE)
+    try:
+        end = time.monotonic() + 10
+        while any(o.get_subscription_count() == 0 for _, o in outlets) and time.monotonic() < end:
+            ex.spin_until_future_complete(Future(), timeout_sec=0.05)
+        stamps = [s_to_stamp(1000.0 + k * 0.1) for k in range(25)]
+        for k, stamp in enumerate(stamps):
+            sensed = world.sense()
+            for u, o in outlets:
+                o.publish(stamp, "fb6", sensed.readings[u.NAME][0])
+            end = time.monotonic() + 5
+            while len(answers) <= k and time.monotonic() < end:
+                ex.spin_once(timeout_sec=0.05)
+            assert len(answers) == k + 1, f"no answer to tick {k}"
+        end = time.monotonic() + 2
+        while (not beats or beats[-1] < 1002.0 - 1e-6) and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        subs = {s.topic_name for s in agent.subscriptions}
+    finally:
+        ex.shutdown()
+        agent.destroy_node()
+        feeder.destroy_node()
+    assert answers == stamps
+    assert {1000.0, 1001.0, 1002.0} <= {round(b, 6) for b in beats}
+    assert set(beats) <= {stamp_to_s(*s) for s in stamps}
+    assert "/clock" not in subs
 
 
 def test_agent_topics_are_relative_so_remapping_works(ros_context):

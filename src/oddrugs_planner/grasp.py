@@ -89,3 +89,13 @@ def fit_count(outline, radius: float = DEFAULT_RADIUS, clearance: float = DEFAUL
     candidates, as the planner places a tight swarm)."""
     centres, _ = candidates(outline, radius, clearance, count=DENSE_CANDIDATES)
     return len(greedy_fit(centres, spacing_for(radius, clearance)))
+
+
+def scale_to_fit(vertices, robots: int, room: float = 1.25) -> float:
+    """The smallest scale (a multiple of 0.5, at least 1) at which ``robots`` foot-bots fit round the outline
+    ``vertices`` with ``room`` times the rim they need, so that they can still move between each other."""
+    v = np.asarray(vertices, float)
+    f = 1.0
+    while fit_count(v * f) < math.ceil(robots * room) and f < 100:
+        f += 0.5
+    return f

@@ -15,7 +15,7 @@ import yaml
 from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_core import footbot
-from swarm_core.payload import Payload
+from swarm_core.payload import Payload, beacon_range_for
 
 
 @dataclass
@@ -69,6 +69,12 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
         sim["malicious"] = list(opts.malicious)
     if getattr(opts, "external", None):
         sim["external"] = list(opts.external)
+    scale = getattr(opts, "scale_factor", 1.0)
+    if scale != 1.0:
+        sim["payload_scale"] = float(scale)
+    beacon = beacon_range_for(payload, footbot.RAB_RANGE)
+    if beacon > 0:
+        sim["beacon_range"] = beacon
     if opts.payload:
         sim["payload_file"] = str(opts.payload)
     else:

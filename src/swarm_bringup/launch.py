@@ -26,7 +26,7 @@ from oddrugs_planner import grasp
 from oddrugs_planner.client import PlanningError
 from swarm_agent import methods
 from swarm_agent.controller import DISPERSIONS
-from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset
+from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset, scaled
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 
 from . import composition, foxglove_view, graph, live, provenance
@@ -36,7 +36,6 @@ from .provenance import UsageError
 from .supervisor import Supervisor
 
 MAX_ROBOTS = 200             # hard limit of one run on one machine
-GROUP_ABOVE = 20             # above this many robots, agents share processes unless --agents-per-process says
 DOMAIN_CHECK = 1.5           # [s] of discovery before deciding that a domain is free
 
 
@@ -55,6 +54,9 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
     src = ap.add_mutually_exclusive_group()
     src.add_argument("--shape", choices=PRESETS, default="cross", help="payload preset")
     src.add_argument("--payload", metavar="FILE", help="payload outline file (JSON/YAML, metres); overrides --shape")
+    ap.add_argument("--scale", default="auto", metavar="S|auto",
+                    help="enlarge the payload S times (its CoM beacon's range with it); auto: 1 when the robots "
+                         "fit round it, else the smallest size with 25 %% spare rim (e.g. cross x11 for 200 robots)")
     ap.add_argument("--robots", "-n", type=int, default=10,
                     help=f"swarm size (at most as many as fit round the payload, and {MAX_ROBOTS})")
     ap.add_argument("--method", choices=methods.NAMES, default="potential",
@@ -86,7 +88,7 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
     ap.add_argument("--discovery", choices=("LOCALHOST", "SUBNET"), default="LOCALHOST",
                     help="ROS_AUTOMATIC_DISCOVERY_RANGE for every node")
     ap.add_argument("--agents-per-process", default="auto", metavar="K|auto",
-                    help=f"agent nodes per OS process; auto: 1 up to {GROUP_ABOVE} robots, then shared")
+                    help="agent nodes per OS process; auto: one process per CPU core (1: full process isolation)")
     ap.add_argument("--executor", choices=("single", "events"), default="events", help="rclpy executor of sim/agents")
     ap.add_argument("--planner-algorithm", choices=("oddrugs", "exact"), default="oddrugs",
                     help="oddrugs/hybrid methods: the planner that places the robots")
@@ -127,13 +129,14 @@ def run_paths(opts) -> tuple[Path, Path | None, Path]:
     return d, (None if opts.no_record else d / "run.mcap"), d / "logs"
 
 
-def agents_per_process(opts) -> int:
+def agents_per_process(opts, cores: int | None = None) -> int:
+    """Agent nodes per OS process: ``--agents-per-process``, or by default one process per core (ROS 2
+    composition: a 2-core machine cannot schedule 50 Python processes every tick, and each costs about 40 MB)."""
     if opts.agents_per_process != "auto":
         return int(opts.agents_per_process)
-    if opts.robots <= GROUP_ABOVE:
-        return 1
-    processes = 4 * (os.cpu_count() or 2)
-    return math.ceil(opts.robots / processes)
+    if cores is None:
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 2)
+    return max(1, math.ceil(opts.robots / max(1, cores)))
 
 
 class Launcher:
@@ -181,7 +184,7 @@ class Launcher:
     # ---- the run ----------------------------------------------------------------------------------------------
     def run(self) -> int:
         o = self.o
-        payload = load_payload_file(o.payload) if o.payload else preset(o.shape)
+        payload = launch_payload(o)
         poses = initial_poses(payload, o.robots, o.placement, o.seed, o.near_gap)
         method = methods.get(o.method)
         recording = self.bag is not None
@@ -203,10 +206,13 @@ class Launcher:
                   + ("; tick 0 waits for the viewer" if o.wait_subscribers > 0 else ""))
         where = f"bag {self.bag}" if recording else "not recorded"
         print(f"{where}; logs in {self.logs} (ROS_DOMAIN_ID={self.domain}, {o.discovery.lower()} discovery)")
+        if o.scale == "auto" and o.scale_factor != 1.0:
+            print(f"{o.robots} robots: payload scaled x{o.scale_factor:g} to {payload.name} so that they fit round "
+                  "it (--scale to choose)")
         k = agents_per_process(o)
         if o.agents_per_process == "auto" and k > 1:
-            print(f"{o.robots} robots: {k} agent nodes per process (automatic above {GROUP_ABOVE} robots; "
-                  "--agents-per-process 1 for one process each)")
+            print(f"{o.robots} robots: {k} agent nodes per process, one process per core (--agents-per-process 1 "
+                  "for one process each)")
         self.sup.spawn("planner", "oddrugs_planner.node", essential=False)
         if method.needs_plan:
             from oddrugs_planner.client import plan_slots
@@ -253,6 +259,12 @@ class Launcher:
         return live.report(code, self.live, self.bag, self.o)
 
 
+def launch_payload(opts):
+    """The run's payload: the preset or file, scaled by ``--scale`` (resolved by :func:`validate`)."""
+    base = load_payload_file(opts.payload) if opts.payload else preset(opts.shape)
+    return scaled(base, getattr(opts, "scale_factor", 1.0))
+
+
 def validate(opts):
     """Bad arguments: one line naming the problem (exit 2), before anything starts."""
     if opts.robots < 1:
@@ -277,11 +289,22 @@ def validate(opts):
     if opts.params:
         opts.params = str(resolve_params(opts.params))
         validate_file(opts.params)
-    payload = load_payload_file(opts.payload) if opts.payload else preset(opts.shape)
+    base = load_payload_file(opts.payload) if opts.payload else preset(opts.shape)
+    if opts.scale == "auto":
+        opts.scale_factor = 1.0 if opts.robots <= grasp.fit_count(base.vertices) else \
+            grasp.scale_to_fit(base.vertices, opts.robots)
+    else:
+        try:
+            opts.scale_factor = float(opts.scale)
+        except ValueError:
+            opts.scale_factor = float("nan")
+        if not (math.isfinite(opts.scale_factor) and opts.scale_factor > 0):
+            raise UsageError(f"--scale must be a positive number or auto, got {opts.scale}")
+    payload = launch_payload(opts)
     fit = grasp.fit_count(payload.vertices)
     if opts.robots > fit:
         raise UsageError(f"--robots {opts.robots}: only {fit} foot-bots fit round the payload "
-                         f"'{payload.name}' (1 cm apart, touching it)")
+                         f"'{payload.name}' (1 cm apart, touching it); a larger --scale makes room")
     if opts.record and not opts.no_record:
         provenance.check_writable(opts.record, "--record")
     if opts.foxglove is not None:

@@ -138,8 +138,27 @@ def make_payload(vertices, com=None, name: str = "custom", com_tolerance: float 
     return Payload(name=name, vertices=v, com=com_arr, polygon=poly)
 
 
-def preset(name: str, com=None) -> Payload:
-    """The four presets, each sized so that 10 foot-bots fit around it (perimeter 2.9-4 m)."""
+def scaled(payload: Payload, factor: float) -> Payload:
+    """The payload enlarged ``factor`` times about its frame's origin (CoM with it), named e.g. ``cross-x4.5``."""
+    if not (math.isfinite(factor) and factor > 0):
+        raise PayloadError(f"payload scale must be a positive number, got {factor}")
+    if factor == 1.0:
+        return payload
+    return make_payload(payload.vertices * factor, payload.com * factor, name=f"{payload.name}-x{factor:g}")
+
+
+def beacon_range_for(payload: Payload, rab_range: float) -> float:
+    """The CoM beacon's range [m] that every foot-bot near the payload hears (0 when ``rab_range`` already does):
+    its farthest vertex plus ``rab_range``."""
+    reach = float(np.hypot(*(payload.vertices - payload.com).T).max())
+    return 0.0 if reach + 1.0 <= rab_range else reach + rab_range
+
+
+def preset(name: str, com=None, scale: float = 1.0) -> Payload:
+    """The four presets, each sized so that 10 foot-bots fit around it (perimeter 2.9-4 m); ``scale`` enlarges it
+    (:func:`scaled`) for larger swarms."""
+    if scale != 1.0:
+        return scaled(preset(name, com), scale)
     if name == "circle":
         a = np.linspace(0, 2 * np.pi, 64, endpoint=False)
         v = 0.5 * np.c_[np.cos(a), np.sin(a)]

@@ -28,7 +28,7 @@ from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 from swarm_core import actuators, cdr
-from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset
+from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset, scaled
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
     LATCHED,
@@ -71,6 +71,7 @@ class SimNode(Node):
         payload = load_payload_file(g("payload_file")) if g("payload_file") else preset(g("payload_shape"), com)
         if com is not None and g("payload_file"):
             payload = make_payload(payload.vertices, com, payload.name)
+        payload = scaled(payload, g("payload_scale"))
         if g("tick_rate") <= 0:
             raise ParameterError("tick_rate must be positive")
         cfg = WorldConfig(tick=1.0 / g("tick_rate"), seed=g("seed"), **{k: g(k) for k in WORLD_FIELDS})

@@ -13,6 +13,8 @@ NODE = {
     "robot_prefix": ("fb", "prefix of the generated robot names"),
     "payload_shape": ("cross", "payload preset: circle | square | cross | peanut"),
     "payload_file": ("", "JSON/YAML outline; overrides payload_shape"),
+    "payload_scale": (1.0, "enlarge the payload (preset or file) this many times about its frame's origin, for "
+                           "swarms larger than the presets' 10-20 robots"),
     "com": ([float("nan")], "[x, y] CoM in the payload frame; NaN = area centroid / the file's value"),
     "placement": ("cluster", "initial placement: cluster | ring | near (the paper's set-up)"),
     "near_gap": ([0.2, 0.5], "[min, max] rim-to-payload distance [m] of the near placement"),

@@ -19,6 +19,8 @@ MSG_TYPE = "swarm_msgs/msg/RangeAndBearing"
 BEACON = "payload"
 SETTINGS = {
     "rab_range": (footbot.RAB_RANGE, "range-and-bearing range [m]"),
+    "beacon_range": (0.0, "range [m] at which the payload's CoM beacon is heard; 0 = rab_range (a large payload's "
+                          "beacon must reach its rim: swarm-launch sets it when it scales a preset up)"),
     "rab_range_noise": (0.0, "std of Gaussian range noise [m]"),
     "rab_bearing_noise": (0.0, "std of Gaussian bearing noise [rad]"),
     "rab_drop": (0.0, "probability that one range-and-bearing packet is lost"),
@@ -45,10 +47,11 @@ def wrap(a):
 
 def readings(names, poses, alive, data, beacon_xy, rng: np.random.Generator, rab_range: float,
              range_noise: float = 0.0, bearing_noise: float = 0.0, drop: float = 0.0,
-             occluder=None, beacon_name: str = BEACON) -> list[list[Reading]]:
+             occluder=None, beacon_name: str = BEACON, beacon_range: float = 0.0) -> list[list[Reading]]:
     """Per receiver: readings of every live emitter within ``rab_range`` and of the CoM beacon.
 
-    Bearings are in the receiver's frame, counter-clockwise from its front, wrapped to [-pi, pi]. ``occluder``: a
+    The beacon is heard within ``beacon_range`` (0: ``rab_range``). Bearings are in the receiver's frame,
+    counter-clockwise from its front, wrapped to [-pi, pi]. ``occluder``: a
     shapely geometry (the payload, world frame) that blocks robot-to-robot lines of sight when given. Noise and drops
     draw from ``rng`` in a fixed order, so the same seed gives the same readings.
     """
@@ -68,6 +71,7 @@ def readings(names, poses, alive, data, beacon_xy, rng: np.random.Generator, rab
     bdiff = np.asarray(beacon_xy)[None, :] - xy
     b_rng = np.hypot(bdiff[:, 0], bdiff[:, 1])
     b_bear = wrap(np.arctan2(bdiff[:, 1], bdiff[:, 0]) - poses[:, 2])
+    beacon_range = beacon_range if beacon_range > 0 else rab_range
     noisy = range_noise > 0 or bearing_noise > 0
     out: list[list[Reading]] = []
     for i in range(n):
@@ -84,7 +88,7 @@ def readings(names, poses, alive, data, beacon_xy, rng: np.random.Generator, rab
             keep = rng.random(len(js)) >= drop
             js, r, b = js[keep], r[keep], b[keep]
         row = [Reading(names[j], rr, be, data[j]) for j, rr, be in zip(js.tolist(), r.tolist(), b.tolist())]
-        if b_rng[i] <= rab_range:
+        if b_rng[i] <= beacon_range:
             row.append(Reading(beacon_name, float(rb[0]), float(bb[0]), b""))
         out.append(row)
     return out
@@ -98,7 +102,7 @@ def dropped(cfg) -> list:
 def simulate(scene, cfg, rng) -> list[list[Reading]]:
     return readings(scene.names, scene.poses, scene.alive, scene.rab_data, scene.com, rng, cfg.rab_range,
                     cfg.rab_range_noise, cfg.rab_bearing_noise, cfg.rab_drop,
-                    scene.polygon if cfg.rab_occlusion else None)
+                    scene.polygon if cfg.rab_occlusion else None, beacon_range=cfg.beacon_range)
 
 
 def value(reading: list[Reading]) -> list[Reading]:
