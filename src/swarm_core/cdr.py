@@ -150,32 +150,70 @@ def decode_laser_scan(r: _Reader):
 
 
 # ---- swarm_msgs/RangeAndBearing -----------------------------------------------------------------------------------
+_ZEROS = [b"\x00" * k for k in range(8)]
+_STRINGS: dict = {}          # sender name -> its CDR string (length, bytes, NUL): the same few names every tick
+
+
+def _cdr_string(s: str) -> bytes:
+    out = _STRINGS.get(s)
+    if out is None:
+        f = s.encode()
+        out = _U32.pack(len(f) + 1) + f + b"\x00"
+        if len(_STRINGS) < 100_000:
+            _STRINGS[s] = out
+    return out
+
+
 def encode_range_and_bearing(stamp, frame_id: str, readings) -> bytes:
-    """``readings``: (sender, range, bearing, data) tuples or objects with those attributes in that order."""
+    """``readings``: (sender, range, bearing, data) tuples or objects with those attributes in that order.
+
+    The simulator's hottest encoder (one reading per robot heard, per robot, per tick): inlined, with the senders'
+    strings cached. Offsets count from the end of the 4-byte encapsulation header."""
     w = _Writer()
     w.header(stamp, frame_id)
     w.align(4)
-    w.b += _U32.pack(len(readings))
+    b = w.b
+    b += _U32.pack(len(readings))
+    zeros, pack2, pack1, string = _ZEROS, _F64.pack, _U32.pack, _cdr_string
     for sender, rng, bearing, data in readings:
-        w.string(sender)
-        w.align(8)
-        w.b += _F64.pack(rng, bearing)
-        w.octets(data)
-    return bytes(w.b)
+        b += zeros[(4 - len(b)) % 4]            # (len(b) - 4) aligned to 4
+        b += string(sender)
+        b += zeros[(4 - len(b)) % 8]            # ... to 8
+        b += pack2(rng, bearing)
+        b += pack1(len(data))                   # 8-aligned here, so 4-aligned: no padding
+        b += data
+    return bytes(b)
 
 
 @_decoder("RangeAndBearing")
 def decode_range_and_bearing(r: _Reader):
-    """-> (stamp, frame_id, [(sender, range, bearing, data), ...])."""
+    """-> (stamp, frame_id, [(sender, range, bearing, data), ...]). Inlined like the encoder (every agent decodes
+    one reading per robot it hears, per tick)."""
     stamp, frame = r.header()
     r.align(4)
     (n,) = r.unpack(_U32)
+    m, p = r.m, r.p
+    raw = bytes(m)
+    unpack1, unpack2 = _U32.unpack_from, _F64.unpack_from
     out = []
+    names: dict = {}
     for _ in range(n):
-        sender = r.string()
-        r.align(8)
-        rng, bearing = r.unpack(_F64)
-        out.append((sender, rng, bearing, r.octets()))
+        p += (4 - p) % 4
+        (k,) = unpack1(raw, p)
+        key = raw[p + 4:p + 3 + k]
+        sender = names.get(key)
+        if sender is None:
+            sender = names[key] = key.decode()
+        p += 4 + k
+        p += (4 - p) % 8
+        rng, bearing = unpack2(raw, p)
+        (k,) = unpack1(raw, p + 16)
+        p += 20
+        out.append((sender, rng, bearing, raw[p:p + k]))
+        p += k
+    r.p = p
+    if p > len(raw):
+        raise CdrError("truncated RangeAndBearing")
     return stamp, frame, out
 
 

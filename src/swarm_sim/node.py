@@ -254,10 +254,11 @@ class SimNode(Node):
         m.load_shares = [float(s) for s in g.load_shares]
         self.state_pub.publish(m)
         self.last_state = g
-        if self.publish_tf:
+        # the viewers' topics are built only while someone reads them (a bag, Foxglove, RViz): 20 % of a tick
+        if self.publish_tf and self.tf_pub.get_subscription_count():
             self.tf_pub.publish(cdr.encode_tf_message(scene.tf_transforms((stamp.sec, stamp.nanosec), g.names,
                                                                           g.poses, g.payload_pose)))
-        if self._scene_due(g.t):
+        if self._scene_due(g.t) and self.markers_pub.get_subscription_count():
             self.markers_pub.publish(self._scene(stamp, g))
 
     def _scene_due(self, t: float) -> bool:

@@ -12,12 +12,17 @@ from dataclasses import dataclass, field, make_dataclass
 import numpy as np
 import pymunk
 import pymunk.autogeometry
+import pymunk.batch
 import shapely
 from shapely import affinity
 
 from swarm_core import footbot, support
 from swarm_core import sensors as sensor_units
 from swarm_core.payload import Payload
+
+_F = pymunk.batch.BodyFields
+_ID = _F.BODY_ID
+_ANGLE_VEL = _F.ANGLE | _F.VELOCITY | _F.ANGULAR_VELOCITY     # records [angle, vx, vy, w]
 
 
 def P(default, description: str):
@@ -126,6 +131,7 @@ class World:
         self._geometry = None      # per-tick cache of _tick_geometry()
         self.units = [u for u in sensor_units.UNITS if u.enabled(cfg)]
 
+        self._buffer = pymunk.batch.Buffer()
         self.space = space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.collision_slop = cfg.collision_slop
@@ -230,16 +236,33 @@ class World:
         dt = self.config.tick / self.config.substeps
         # The drive joints (anchors at both bodies' centres, max_bias 0) constrain velocities only, so the control
         # body's pose never matters: per substep only its velocity follows the robot's heading.
-        cmd = self._cmd.tolist()
-        for c, (_, w) in zip(self.controls, cmd):
-            c.angular_velocity = w
-        moving = [(b, c, v) for b, c, (v, _) in zip(self.bodies, self.controls, cmd)]
+        # pymunk.batch reads every body's heading and writes every body's velocity in one call per substep
+        # (per-body property access cost 2N Python calls per substep); the robots' and the payload's own
+        # velocities are written back as read.
+        ids = np.frombuffer(self._batch_get(_ID), dtype=np.uintp).tolist()
+        row = dict(zip(ids, range(len(ids))))
+        here = np.flatnonzero(self.present)
+        robot_rows = np.array([row[self.bodies[i].id] for i in here], dtype=np.intp)
+        ctrl_rows = np.array([row[self.controls[i].id] for i in here], dtype=np.intp)
+        v, w = self._cmd[here, 0], self._cmd[here, 1]
+        buf = self._buffer
         for _ in range(self.config.substeps):
-            for b, c, v in moving:
-                q = b.rotation_vector
-                c.velocity = (v * q.x, v * q.y)
+            buf.clear()
+            pymunk.batch.get_space_bodies(self.space, _ANGLE_VEL, buf)
+            rec = np.frombuffer(buf.float_buf(), dtype=float).reshape(-1, 4)   # a view: edited in place
+            a = rec[robot_rows, 0]
+            rec[ctrl_rows, 1] = v * np.cos(a)
+            rec[ctrl_rows, 2] = v * np.sin(a)
+            rec[ctrl_rows, 3] = w
+            pymunk.batch.set_space_bodies(self.space, _ANGLE_VEL, buf)
             self.space.step(dt)
         self.tick += 1
+
+    def _batch_get(self, fields, floats: bool = False):
+        buf = self._buffer
+        buf.clear()
+        pymunk.batch.get_space_bodies(self.space, fields, buf)
+        return buf.float_buf() if floats else buf.int_buf()
 
     # ---- readings ---------------------------------------------------------------------------------------------
     def poses(self) -> np.ndarray:

@@ -5,6 +5,7 @@ receiver's frame [rad], the sender's broadcast bytes. The controller gets the li
 """
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -35,6 +36,9 @@ class Reading(NamedTuple):
     range: float
     bearing: float
     data: bytes = b""
+
+
+_MAKE = functools.partial(tuple.__new__, Reading)     # Reading from a 4-tuple, in C (Reading._make is Python)
 
 
 def enabled(cfg) -> bool:
@@ -73,6 +77,9 @@ def readings(names, poses, alive, data, beacon_xy, rng: np.random.Generator, rab
     b_bear = wrap(np.arctan2(bdiff[:, 1], bdiff[:, 0]) - poses[:, 2])
     beacon_range = beacon_range if beacon_range > 0 else rab_range
     noisy = range_noise > 0 or bearing_noise > 0
+    names_arr, data_arr = np.empty(n, object), np.empty(n, object)
+    names_arr[:], data_arr[:] = names, data
+    make = _MAKE                          # (n² times per tick)
     out: list[list[Reading]] = []
     for i in range(n):
         js = np.flatnonzero(heard[i])
@@ -87,7 +94,7 @@ def readings(names, poses, alive, data, beacon_xy, rng: np.random.Generator, rab
         if drop > 0:
             keep = rng.random(len(js)) >= drop
             js, r, b = js[keep], r[keep], b[keep]
-        row = [Reading(names[j], rr, be, data[j]) for j, rr, be in zip(js.tolist(), r.tolist(), b.tolist())]
+        row = list(map(make, zip(names_arr[js].tolist(), r.tolist(), b.tolist(), data_arr[js].tolist())))
         if b_rng[i] <= beacon_range:
             row.append(Reading(beacon_name, float(rb[0]), float(bb[0]), b""))
         out.append(row)
@@ -116,7 +123,7 @@ def encode(stamp, robot: str, reading: list[Reading]) -> bytes:
 
 def decode(data: bytes):
     stamp, _, rows = cdr.decode_range_and_bearing(data)
-    return stamp, [Reading(*r) for r in rows]
+    return stamp, list(map(_MAKE, rows))
 
 
 def to_message(stamp, robot: str, reading: list[Reading]):
