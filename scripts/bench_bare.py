@@ -1,45 +1,59 @@
 #!/usr/bin/env python3
-"""The messaging floor of the lockstep graph: the simulator's and agents' exact topics, QoS and executor, with no
-physics, sensors or controller (for scripts/bench_sim.py, which runs it beside the real nodes on the same machine).
+"""The messaging floor of the lockstep graph: the simulator's and agents' exact topics, types, QoS, executor and
+process layout, with no physics, sensors or controller (for scripts/bench_sim.py, which runs it beside the real nodes
+on the same machine, like for like).
 
-Per robot and tick the "simulator" publishes ``proximity`` (LaserScan, 24 rays) and ``rab`` (RangeAndBearing, one
-reading per other robot plus the beacon), and ``/clock`` once; each "agent" (use_sim_time) answers ``rab_data`` and
-``cmd_vel`` stamped with the tick once it has both sensor messages; the simulator waits for every answer before the
-next tick. Messages are built once and only re-stamped, so the figure is DDS plus rclpy's conversions.
+Per robot and tick the "simulator" publishes ``proximity`` (LaserScan, 24 rays) and ``rab`` (RangeAndBearing with
+READINGS readings: the real run's mean), plus ``/clock`` and ``/swarm/state`` once; each "agent" node (no
+use_sim_time: agents keep time from their input stamps) answers one ``actuation`` (swarm_msgs/Actuation) stamped with
+the tick once it has both sensor messages; the simulator waits for every answer before the next tick. Every message is
+serialized once and only re-stamped (the real nodes publish serialized CDR too, ``raw_io``), so the figure is DDS and
+rclpy's callbacks: the speed no simulator with this design can exceed here.
 
-Variants, to price each message of the design: ``--no-data`` (agents answer ``cmd_vel`` only, the simulator waits
-for it only), ``--no-clock`` (agents without use_sim_time, so nobody but the recorder would read ``/clock``).
-
-Usage: bench_bare.py sim N TICKS REPORT.json [--no-data] | bench_bare.py agent NAME[,NAME...] [--no-data] [--no-clock]
+Usage: bench_bare.py sim N TICKS READINGS REPORT.json | bench_bare.py agent NAME[,NAME...]
 """
 from __future__ import annotations
 
 import json
+import struct
 import sys
 import time
 
 import rclpy
-from geometry_msgs.msg import TwistStamped
 from rclpy.node import Node
+from rclpy.serialization import serialize_message
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
-from swarm_msgs.msg import RabData, RabReading, RangeAndBearing
+from swarm_msgs.msg import Actuation, RabReading, RangeAndBearing, SwarmState
 
-from swarm_ros_util import RELIABLE, from_time_msg, make_executor, run_nodes, to_time_msg
+from swarm_core.units import s_to_stamp
+from swarm_ros_util import RELIABLE, make_executor, run_nodes
 
 TICK = 0.1
+_STAMP = struct.Struct("<iI")     # header.stamp right after the 4-byte CDR encapsulation
 
 
-NO_DATA = "--no-data" in sys.argv
+def restamp(data: bytes, stamp) -> bytes:
+    return data[:4] + _STAMP.pack(*stamp) + data[12:]
+
+
+def tick_of(data: bytes) -> int:
+    sec, nsec = _STAMP.unpack_from(data, 4)
+    return round((sec + nsec * 1e-9) / TICK)
 
 
 class BareSim(Node):
-    def __init__(self, n: int):
+    def __init__(self, n: int, readings: int):
         super().__init__("bare_sim")
-        self.kinds = 1 if NO_DATA else 2
         self.names = [f"fb{i}" for i in range(n)]
         self.clock = self.create_publisher(Clock, "/clock", RELIABLE)
+        self.state = self.create_publisher(SwarmState, "/swarm/state", RELIABLE)
+        s = SwarmState()
+        s.robots = self.names
+        s.contact = s.failed = [False] * n
+        s.status, s.load_shares = [0] * n, [0.0] * n
+        self.state_bytes = serialize_message(s)
         self.pubs = {}
         self.got = set()
         self.k = 0
@@ -51,74 +65,76 @@ class BareSim(Node):
             scan.intensities = [0.0] * 24
             rab = RangeAndBearing()
             rab.header.frame_id = scan.header.frame_id
+            others = [o for o in self.names if o != name] * (readings // max(1, n - 1) + 1)
             rab.readings = [RabReading(sender=o, range=1.0, bearing=0.5, data=b"S\x01\x00\x03")
-                            for o in self.names if o != name] + [RabReading(sender="payload", range=1.0)]
-            self.pubs[name] = (self.create_publisher(LaserScan, f"/{name}/proximity", RELIABLE), scan,
-                               self.create_publisher(RangeAndBearing, f"/{name}/rab", RELIABLE), rab)
-            self.create_subscription(TwistStamped, f"/{name}/cmd_vel", lambda m, n=name: self.on(n, "c", m), RELIABLE)
-            self.create_subscription(RabData, f"/{name}/rab_data", lambda m, n=name: self.on(n, "d", m), RELIABLE)
+                            for o in others[:max(0, readings - 1)]] + [RabReading(sender="payload", range=1.0)]
+            self.pubs[name] = (self.create_publisher(LaserScan, f"/{name}/proximity", RELIABLE),
+                               serialize_message(scan),
+                               self.create_publisher(RangeAndBearing, f"/{name}/rab", RELIABLE),
+                               serialize_message(rab))
+            self.create_subscription(Actuation, f"/{name}/actuation", lambda m, n=name: self.on(n, m), RELIABLE,
+                                     raw=True)
 
-    def on(self, name, kind, msg):
-        if round(from_time_msg(msg.header.stamp) / TICK) == self.k:
-            self.got.add((name, kind))
-            if len(self.got) == self.kinds * len(self.names) and not self.future.done():
+    def on(self, name, data):
+        if tick_of(data) == self.k:
+            self.got.add(name)
+            if len(self.got) == len(self.names) and not self.future.done():
                 self.future.set_result(True)
 
-    def publish(self):
-        stamp = to_time_msg(self.k * TICK)
-        self.clock.publish(Clock(clock=stamp))
-        for sp, scan, rp, rab in self.pubs.values():
-            scan.header.stamp = rab.header.stamp = stamp
-            sp.publish(scan)
-            rp.publish(rab)
+    def publish(self, only=None):
+        stamp = s_to_stamp(self.k * TICK)
+        if only is None:
+            self.clock.publish(restamp(serialize_message(Clock()), stamp))
+        for name, (sp, scan, rp, rab) in self.pubs.items():
+            if only is None or name in only:
+                sp.publish(restamp(scan, stamp))
+                rp.publish(restamp(rab, stamp))
+        if only is None:
+            self.state.publish(restamp(self.state_bytes, stamp))
 
     def matched(self) -> bool:
-        return all(self.count_publishers(f"/{n}/cmd_vel") and (NO_DATA or self.count_publishers(f"/{n}/rab_data"))
-                   and self.pubs[n][0].get_subscription_count() and self.pubs[n][2].get_subscription_count()
-                   for n in self.names)
+        return all(self.count_publishers(f"/{n}/actuation") and self.pubs[n][0].get_subscription_count()
+                   and self.pubs[n][2].get_subscription_count() for n in self.names)
 
 
 class BareAgent(Node):
     def __init__(self, name: str):
         super().__init__("agent", namespace=f"/{name}")
-        self.cmd = self.create_publisher(TwistStamped, f"/{name}/cmd_vel", RELIABLE)
-        self.data = self.create_publisher(RabData, f"/{name}/rab_data", RELIABLE)
-        self.c, self.d = TwistStamped(), RabData()
-        self.c.header.frame_id = f"{name}/base_link"
-        self.d.data = b"S\x01\x00\x03"
+        self.out = self.create_publisher(Actuation, "actuation", RELIABLE)
+        a = Actuation()
+        a.header.frame_id = f"{name}/base_link"
+        a.rab_data = b"S\x01\x00\x03"
+        self.answer = serialize_message(a)
         self.pending = {}
-        self.create_subscription(LaserScan, f"/{name}/proximity", lambda m: self.on("p", m), RELIABLE)
-        self.create_subscription(RangeAndBearing, f"/{name}/rab", lambda m: self.on("r", m), RELIABLE)
+        self.create_subscription(LaserScan, "proximity", lambda m: self.on("p", m), RELIABLE, raw=True)
+        self.create_subscription(RangeAndBearing, "rab", lambda m: self.on("r", m), RELIABLE, raw=True)
 
-    def on(self, kind, msg):
-        k = round(from_time_msg(msg.header.stamp) / TICK)
+    def on(self, kind, data):
+        k = tick_of(data)
         got = self.pending.setdefault(k, set())
         got.add(kind)
         if len(got) == 2:
             del self.pending[k]
-            self.c.header.stamp = self.d.header.stamp = msg.header.stamp
-            if not NO_DATA:
-                self.data.publish(self.d)
-            self.cmd.publish(self.c)
+            self.out.publish(restamp(self.answer, _STAMP.unpack_from(data, 4)))
 
 
 def main():
     role = sys.argv[1]
     if role == "agent":
-        rclpy.init(args=["--ros-args", "-p", f"use_sim_time:={'false' if '--no-clock' in sys.argv else 'true'}"])
+        rclpy.init(args=["--ros-args", "-p", "use_sim_time:=false"])
         nodes = [BareAgent(n) for n in sys.argv[2].split(",")]
         sys.exit(run_nodes(nodes, make_executor("events")))
-    n, ticks, report = int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+    n, ticks, readings, report = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
     rclpy.init()
-    sim = BareSim(n)
+    sim = BareSim(n, readings)
     ex = make_executor("events")
     ex.add_node(sim)
-    end = time.monotonic() + 120
+    end = time.monotonic() + 300
     while not sim.matched() and time.monotonic() < end:
         ex.spin_until_future_complete(Future(), timeout_sec=0.05)
     ex.spin_until_future_complete(Future(), timeout_sec=1.0)    # the same start-up grace as the simulator
     if not sim.matched():
-        sys.exit("bench_bare: not every agent was discovered within 120 s")
+        sys.exit("bench_bare: not every agent was discovered within 300 s")
     t0 = time.monotonic()
     while sim.k < ticks:
         sim.got, sim.future = set(), Future()
@@ -126,7 +142,7 @@ def main():
         while not sim.future.done():
             ex.spin_until_future_complete(sim.future, timeout_sec=0.5)
             if not sim.future.done():
-                sim.publish()          # a lost first message: resend, as the simulator does
+                sim.publish(only=set(sim.names) - sim.got)    # a lost first message: resend, as the simulator does
         sim.k += 1
     wall = time.monotonic() - t0
     with open(report, "w") as f:

@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
-"""Simulator benchmark (a script, not a test): figures are printed, never asserted.
+"""Simulator benchmark (a script, not a test): figures are printed, never asserted. ``make bench-sim``.
 
-1. The pure cost of one tick (physics, proximity rays, range-and-bearing, ground-truth metrics) for 3, 10, 50 robots.
-2. Lockstep speed on the real graph: the simulator node and the real agent nodes over DDS, one OS process per agent
-   (and, for comparison, all agents in one process), EventsExecutor and SingleThreadedExecutor.
-3. The messaging floor measured at the same time (scripts/bench_bare.py): the same topics, QoS and executor with
-   trivial nodes (no physics, sensors or controller): the speed no simulator with this topic design can exceed here.
-Medians over repeated runs; this machine (2 cores) is shared, so single runs are noisy.
+For 10, 50, 100 and 200 robots (the launcher's defaults: cross, scaled up until they fit, cluster placement, full
+sensors, lockstep, ``--no-record``):
+1. the pure tick: physics, proximity rays, range-and-bearing and ground-truth metrics in one process, no ROS;
+2. the real graph through ``swarm-launch``, with its default agent layout (one process per core) and with one process
+   per robot (``--agents-per-process 1``): the simulator's own ticks per wall second from tick 0 (start-up excluded);
+3. the messaging floor of the same design and layout (scripts/bench_bare.py: the same topics, types, QoS, executor and
+   processes with trivial nodes, as many range-and-bearing readings per message as the real run had on average).
+Median and range of repeated runs; this machine (2 cores) is shared, so single runs are noisy.
 
-Usage: scripts/bench_sim.py [--quick] [--robots 3 10 50] [--repeats 3] [--seconds 20] [--markdown]
+Usage: scripts/bench_sim.py [--robots 10 50 100 200] [--repeats 3] [--layouts default per-robot] [--markdown]
+       [--quick]
 """
 from __future__ import annotations
 
@@ -20,20 +23,33 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
+from oddrugs_planner import grasp
+from swarm_bringup import dds, launch
 from swarm_core.payload import preset
 from swarm_sim.placement import initial_poses
 from swarm_sim.world import World
 
+HERE = Path(__file__).resolve().parent
+SECONDS = {10: 40.0, 50: 20.0, 100: 15.0, 200: 10.0}     # simulated seconds per run (longer for the fast sizes)
+TARGET = {10: 30.0, 50: 5.0, 100: 2.0, 200: 1.0}          # real-time factor targets (issue #15)
 
-def pure_tick_ms(n: int, ticks: int = 100, repeats: int = 5) -> float:
-    p = preset("cross")
+
+def payload_for(n: int):
+    base = preset("cross")
+    scale = 1.0 if n <= grasp.fit_count(base.vertices) else grasp.scale_to_fit(base.vertices, n)
+    return preset("cross", scale=scale)
+
+
+def pure_tick_ms(n: int, ticks: int = 50, repeats: int = 3) -> float:
+    p = payload_for(n)
     names = [f"fb{i}" for i in range(n)]
     out = []
     for r in range(repeats):
-        w = World(p, names, initial_poses(p, n, "ring" if n <= 20 else "cluster", r))
+        w = World(p, names, initial_poses(p, n, "cluster", r))
         rng = np.random.default_rng(r)
         t0 = time.perf_counter()
         for _ in range(ticks):
@@ -44,32 +60,47 @@ def pure_tick_ms(n: int, ticks: int = 100, repeats: int = 5) -> float:
     return statistics.median(out)
 
 
-def lockstep(n: int, seconds: float, executor: str, per_process: int, domain: int) -> dict | None:
+def per_process(n: int, layout: str) -> int:
+    opts = argparse.Namespace(agents_per_process="auto" if layout == "default" else "1", robots=n)
+    return launch.agents_per_process(opts)
+
+
+def real(n: int, seconds: float, layout: str, extra=()) -> dict | None:
+    """One run through the launcher; the simulator's report (ticks/s from tick 0, readings per message, late
+    ticks in realtime mode)."""
+    with tempfile.TemporaryDirectory() as d:
+        report = Path(d) / "report.json"
+        params = Path(d) / "bench.yaml"
+        params.write_text(f"swarm_sim:\n  ros__parameters:\n    report_file: {report}\n")
+        cmd = [sys.executable, "-m", "swarm_bringup.launch", "--robots", str(n), "--shape", "cross",
+               "--duration", str(seconds), "--no-record", "--quiet", "--params", str(params),
+               "--runs-dir", d, "--startup-timeout", "600"]
+        if layout != "default":
+            cmd += ["--agents-per-process", "1"]
+        cmd += list(extra)
+        try:
+            subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=1800)
+            r = json.loads(report.read_text())
+        except (subprocess.TimeoutExpired, OSError, ValueError):
+            return None
+        return r if not r.get("failed") else None
+
+
+def floor(n: int, seconds: float, layout: str, readings: int, domain: int) -> dict | None:
+    """The messaging floor with the same layout and readings (scripts/bench_bare.py)."""
+    k = per_process(n, layout)
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    names = [f"fb{i}" for i in range(n)]
+    env.update(dds.environment(-(-n // k) + 1, "LOCALHOST", Path(tempfile.gettempdir()) / f"bench-dds-{os.getpid()}"))
+    script = str(HERE / "bench_bare.py")
     with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
         report = f.name
-    # the simulator first: in LOCALHOST discovery only the first 32 participants of a machine are announced to, so the
-    # one every agent must find has to be among them (agents need not find each other)
-    sim = subprocess.Popen([sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", f"num_robots:={n}",
-                            "-p", f"duration:={float(seconds)}", "-p", f"executor:={executor}",
-                            "-p", "payload_shape:=cross", "-p", "startup_timeout:=120.0",
-                            "-p", f"report_file:={report}"],
-                           env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    time.sleep(1.0)
-    agents = []
-    for i in range(0, n, per_process):
-        group = names[i:i + per_process]
-        cmd = [sys.executable, "-m", "swarm_agent.node", "--executor", executor]
-        cmd += ["--robots", ",".join(group), "--ros-args"] if per_process > 1 else ["--ros-args", "-r", f"__ns:=/{group[0]}"]
-        cmd += ["-p", f"swarm_size:={n}", "-p", "use_sim_time:=true"]
-        agents.append(subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-    return _finish(sim, agents, report)
-
-
-def _finish(sim, agents, report) -> dict | None:
+    sim = subprocess.Popen([sys.executable, script, "sim", str(n), str(int(round(seconds * 10))), str(readings),
+                            report], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    names = [f"fb{i}" for i in range(n)]
+    agents = [subprocess.Popen([sys.executable, script, "agent", ",".join(names[i:i + k])], env=env,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for i in range(0, n, k)]
     try:
-        if sim.wait(900) != 0:
+        if sim.wait(1800) != 0:
             return None
         with open(report) as f:
             return json.load(f)
@@ -81,77 +112,84 @@ def _finish(sim, agents, report) -> dict | None:
             a.send_signal(2)
         for a in agents:
             try:
-                a.wait(10)
+                a.wait(20)
             except subprocess.TimeoutExpired:
                 a.kill()
         os.unlink(report)
 
 
-def bare(n: int, seconds: float, domain: int, variant: tuple = ()) -> dict | None:
-    """The messaging floor (scripts/bench_bare.py): the same topics and QoS with trivial nodes; ``variant``:
-    ("--no-data",), ("--no-clock",) or both, to price those messages."""
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "bench_bare.py")
-    with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
-        report = f.name
-    sim = subprocess.Popen([sys.executable, script, "sim", str(n), str(int(round(seconds * 10))), report,
-                            *[v for v in variant if v == "--no-data"]],
-                           env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    time.sleep(1.0)
-    agents = [subprocess.Popen([sys.executable, script, "agent", f"fb{i}", *variant], env=env,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for i in range(n)]
-    return _finish(sim, agents, report)
+def realtime_limit(sizes, seconds: float) -> list:
+    """Realtime mode at 1x, the launcher's defaults: (robots, late ticks, ticks) for growing swarms, up to the first
+    that falls behind the wall clock."""
+    out = []
+    for n in sizes:
+        r = real(n, seconds, "default", ["--mode", "realtime"])
+        late = r["late_ticks"] if r else None
+        out.append((n, late, r["ticks"] if r else None))
+        print(f"  realtime 1x, {n} robots: {late if late is not None else 'failed'} late ticks of "
+              f"{r['ticks'] if r else '?'}", flush=True)
+        if late is None or late > 0:
+            break
+    return out
+
+
+def summary(values: list) -> tuple[float, str]:
+    if not values:
+        return float("nan"), "[failed]"
+    return statistics.median(values), f"[{min(values):.0f}-{max(values):.0f}]"
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--robots", type=int, nargs="+", default=[3, 10, 50])
+    ap.add_argument("--robots", type=int, nargs="+", default=[10, 50, 100, 200])
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per lockstep run")
-    ap.add_argument("--quick", action="store_true", help="1 repeat, 3 and 10 robots, no single-executor runs")
-    ap.add_argument("--markdown", action="store_true", help="print the table as Markdown (for the README)")
+    ap.add_argument("--layouts", nargs="+", default=["default", "per-robot"], choices=("default", "per-robot"))
+    ap.add_argument("--seconds", type=float, help="simulated seconds per run (default: 40 s at 10 robots to 10 s "
+                                                  "at 200)")
+    ap.add_argument("--quick", action="store_true", help="1 repeat, 10 robots, default layout")
+    ap.add_argument("--realtime", type=int, nargs="*", default=[10, 20, 30, 40, 50, 70, 100], metavar="N",
+                    help="swarm sizes tried in realtime mode at 1x, up to the first with a late tick (none: skip)")
+    ap.add_argument("--markdown", action="store_true", help="also print the table as Markdown (for the README)")
     opts = ap.parse_args()
     if opts.quick:
-        opts.robots, opts.repeats = [3, 10], 1
-    print("pure tick (physics + rays + RAB + metrics), median of 5 x 100 ticks:")
-    for n in opts.robots:
-        print(f"  {n:3d} robots: {pure_tick_ms(n):.2f} ms per tick")
-    # (what runs, agent layout): the real nodes with an executor, or the messaging floor and its variants
-    configs = [("floor", "per robot"), ("events", "per robot"), ("events", "one")]
-    if not opts.quick:
-        configs += [("single", "per robot"), ("floor --no-clock", "per robot"), ("floor --no-data", "per robot"),
-                    ("floor --no-data --no-clock", "per robot")]
-    labels = {"floor": "messaging floor: the same topics, trivial nodes",
-              "floor --no-clock": "floor, agents without use_sim_time (no /clock to them)",
-              "floor --no-data": "floor without rab_data (cmd_vel only)",
-              "floor --no-data --no-clock": "floor without rab_data and /clock to agents",
-              "events": "real nodes, EventsExecutor", "single": "real nodes, SingleThreadedExecutor"}
+        opts.robots, opts.repeats, opts.layouts = [10], 1, ["default"]
     rows = []
     domain = 40 + os.getpid() % 40
     for n in opts.robots:
-        for kind, layout in configs:
-            if n > 10 and kind not in ("floor", "events"):
-                continue            # 50 processes take 15-30 s to discover each other: only the main rows there
-            per = 1 if layout == "per robot" else n
-            runs = []
+        pure = pure_tick_ms(n)
+        print(f"{n} robots ({payload_for(n).name}): pure tick {pure:.2f} ms = at most {1000 / pure:.0f} ticks/s",
+              flush=True)
+        seconds = opts.seconds or SECONDS.get(n, 10.0)
+        for layout in opts.layouts:
+            runs = [r for r in (real(n, seconds, layout) for _ in range(opts.repeats)) if r]
+            tps = [r["ticks_per_s"] for r in runs]
+            readings = round(statistics.mean(r["rab_readings_per_robot"] for r in runs)) if runs else n
+            floors = []
             for _ in range(opts.repeats):
                 domain = domain % 100 + 1
-                r = bare(n, opts.seconds, domain, tuple(kind.split()[1:])) if kind.startswith("floor") else \
-                    lockstep(n, opts.seconds, kind, per, domain)
-                if r:
-                    runs.append(r["ticks_per_s"])
-            med = statistics.median(runs) if runs else float("nan")
-            rng = f"[{min(runs):.0f}-{max(runs):.0f}]" if runs else "[failed]"
-            rows.append((n, kind, layout, med, rng))
-            print(f"  lockstep {n:3d} robots, {labels[kind]}, agent processes: {layout}: "
-                  f"{med:.0f} ticks/s {rng} = {med / 10:.1f}x real time ({len(runs)}/{opts.repeats} runs)",
-                  flush=True)
+                f = floor(n, seconds, layout, readings, domain)
+                if f:
+                    floors.append(f["ticks_per_s"])
+            (rm, rr), (fm, fr) = summary(tps), summary(floors)
+            k = per_process(n, layout)
+            rows.append((n, layout, k, rm, rr, fm, fr, readings, pure))
+            print(f"  agents {k} per process ({layout}): real {rm:.1f} ticks/s {rr} = {rm / 10:.2f}x real time "
+                  f"({len(tps)}/{opts.repeats} runs); floor {fm:.1f} {fr} ({len(floors)}/{opts.repeats}); real/floor "
+                  f"{rm / fm:.0%}; {readings} RAB readings per message", flush=True)
+    limits = realtime_limit(opts.realtime, 30.0) if opts.realtime else []
+    held = [n for n, late, _ in limits if late == 0]
+    if limits:
+        print(f"realtime mode holds 1x with no late tick up to {max(held) if held else 'none'} of the sizes tried "
+              f"({', '.join(str(n) for n, _, _ in limits)})")
     if opts.markdown:
-        print("\n| robots | what runs | agent processes | ticks/s, median [min-max] | real-time factor |")
-        print("|---|---|---|---|---|")
-        for n, kind, layout, med, rng in rows:
-            print(f"| {n} | {labels[kind]} | {'one per robot' if layout == 'per robot' else 'one for all'} | "
-                  f"{med:.0f} {rng} | {med / 10:.1f}x |")
+        print("\n| robots | agent processes | real nodes: ticks/s, median [range] | real-time factor (target) | "
+              "messaging floor: ticks/s | real / floor | pure tick |")
+        print("|---|---|---|---|---|---|---|")
+        for n, layout, k, rm, rr, fm, fr, _, pure in rows:
+            procs = -(-n // k)
+            what = f"{procs} x {k} (default)" if layout == "default" else f"{procs} x 1"
+            print(f"| {n} | {what} | {rm:.1f} {rr} | {rm / 10:.2f}x ({TARGET.get(n, 0):g}x) | {fm:.1f} {fr} | "
+                  f"{rm / fm:.0%} | {pure:.1f} ms |")
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ from swarm_agent.controller import DISPERSIONS
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset, scaled
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 
-from . import composition, foxglove_view, graph, live, provenance
+from . import composition, dds, foxglove_view, graph, live, provenance
 from .config import ConfigFileError, resolve_params
 from .parameters import ParameterNameError, validate_file
 from .provenance import UsageError
@@ -151,6 +151,7 @@ class Launcher:
         self.node = None
         self.sup = None
         self.domain = None
+        self.dds_env = {}
 
     # ---- the domain -------------------------------------------------------------------------------------------
     def join_domain(self):
@@ -162,6 +163,7 @@ class Launcher:
             int(os.environ["ROS_DOMAIN_ID"]) if os.environ.get("ROS_DOMAIN_ID", "").isdigit() else None
         candidates = [given] if given is not None else [(os.getpid() + i * 7) % 100 + 1 for i in range(5)]
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = o.discovery
+        os.environ.update(self.dds_env)
         os.environ.pop("ROS_LOCALHOST_ONLY", None)
         for dom in candidates:
             os.environ["ROS_DOMAIN_ID"] = str(dom)
@@ -188,9 +190,14 @@ class Launcher:
         poses = initial_poses(payload, o.robots, o.placement, o.seed, o.near_gap)
         method = methods.get(o.method)
         recording = self.bag is not None
+        k = agents_per_process(o)
+        agent_procs = composition.agent_groups([n for n in self.names if n not in o.external], k)
+        # launcher, simulator, planner, recorder, viewer bridge and the agents' processes
+        self.dds_env = dds.environment(len(agent_procs) + 5, o.discovery, self.logs)
         self.join_domain()
         env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain), ROS_AUTOMATIC_DISCOVERY_RANGE=o.discovery,
                    PYTHONUNBUFFERED="1")
+        env.update(self.dds_env)
         self.sup = Supervisor(self.logs, env, [self.params_file, *([o.params] if o.params else [])])
         meta = provenance.run_metadata(o, self.domain)
         params = composition.parameters(o, self.names, payload, poses, None, recording, meta)
@@ -209,7 +216,9 @@ class Launcher:
         if o.scale == "auto" and o.scale_factor != 1.0:
             print(f"{o.robots} robots: payload scaled x{o.scale_factor:g} to {payload.name} so that they fit round "
                   "it (--scale to choose)")
-        k = agents_per_process(o)
+        if self.dds_env:
+            print(f"{len(agent_procs) + 5} DDS participants on this host: localhost discovery through the Fast DDS "
+                  f"profile {self.dds_env['FASTRTPS_DEFAULT_PROFILES_FILE']} (rmw_fastrtps' own reaches 32)")
         if o.agents_per_process == "auto" and k > 1:
             print(f"{o.robots} robots: {k} agent nodes per process, one process per core (--agents-per-process 1 "
                   "for one process each)")
@@ -228,7 +237,7 @@ class Launcher:
             raise UsageError(f"ROS_DOMAIN_ID={self.domain} has another run's simulator (/swarm/state is published); "
                              "pass another --domain-id")
         self.sim = self.sup.spawn("sim", "swarm_sim.node")
-        for p in composition.agent_groups([n for n in self.names if n not in o.external], k):
+        for p in agent_procs:
             self.sup.spawn(p.name, p.module, p.args + ["--executor", o.executor], p.ros_args, p.essential)
         code, self.live = live.watch(self.node, self.sup, self.sim, o, lambda: self.stop_signal)
         self.end_reason = self.live.end_reason

@@ -111,6 +111,8 @@ class SimNode(Node):
         self.report_file = g("report_file")
         self.startup_grace = g("startup_grace")
         self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
+        self.late_ticks = 0               # realtime: ticks that could not keep to the wall clock
+        self._rab_readings = [0, 0]       # readings published, robot-ticks (for the benchmark's messaging floor)
         self.malicious = {}
         for spec in (m for m in g("malicious") if m):
             robot, _, attack = spec.partition(":")
@@ -341,10 +343,17 @@ class SimNode(Node):
         return out
 
     def _wait_for_agents(self, executor):
-        end = time.monotonic() + self.barrier.startup_timeout
+        start = time.monotonic()
+        end = start + self.barrier.startup_timeout
         missing = {}
+        said = start
         while rclpy.ok() and time.monotonic() < end:
             missing = {n: m for n in self.names if (m := self._missing(n))}
+            if missing and time.monotonic() - said > 15.0:
+                said = time.monotonic()
+                first = ", ".join(f"{n} ({why})" for n, why in list(missing.items())[:5])
+                self.get_logger().info(f"after {said - start:.0f} s still waiting for {len(missing)} robots: {first}"
+                                       + (", ..." if len(missing) > 5 else ""))
             state_ok = (self.state_pub.get_subscription_count() >= self.state_subscribers
                         and self.clock_pub.get_subscription_count() >= min(self.state_subscribers, 1)
                         and not self._readers_missing())
@@ -370,6 +379,9 @@ class SimNode(Node):
             self._future = Future()
             c1 = time.perf_counter()
             self._publish_tick(sensed)
+            rab = [r for r in sensed.readings.get("rab", ()) if r is not None]
+            self._rab_readings[0] += sum(map(len, rab))
+            self._rab_readings[1] += len(rab)
             c2 = time.perf_counter()
             tm["physics_sensors"] += c1 - c0
             tm["publish"] += c2 - c1
@@ -423,6 +435,8 @@ class SimNode(Node):
                       "wall_time_s": wall, "ticks_per_s": self.world.tick / wall if wall > 0 else None,
                       "real_time_factor": rtf, "failed": dict(self.barrier.failed),
                       "sim_cpu_s": {k: round(v, 4) for k, v in self.timing.items()},
+                      "rab_readings_per_robot": self._rab_readings[0] / max(1, self._rab_readings[1]),
+                      "late_ticks": self.late_ticks,
                       "final_com_error_m": self.last_state.com_error, "final_viable": bool(self.last_state.viable)}
             with open(self.report_file, "w") as f:
                 json.dump(report, f, indent=2)
@@ -431,6 +445,8 @@ class SimNode(Node):
         period = self.world.config.tick / max(self.rate_factor, 1e-6)
         nxt = self.wall0 = time.monotonic()
         while rclpy.ok():
+            if time.monotonic() - nxt > 0.5 * period:
+                self.late_ticks += 1          # this tick starts more than half a period after its wall time
             self._apply_faults()
             self._publish_tick(self.world.sense())
             if self._finished():
