@@ -187,3 +187,44 @@ def test_agent_method_parameter_sets_its_defaults(ros_context):
         assert math.isclose(node.controller.p.a, Params().a)
     finally:
         node.destroy_node()
+
+
+def test_agents_are_composed_one_process_per_core_by_default():
+    import argparse
+
+    from swarm_bringup.launch import agents_per_process
+    ask = lambda n, k="auto": agents_per_process(argparse.Namespace(agents_per_process=k, robots=n), cores=2)  # noqa: E731
+    assert [ask(n) for n in (1, 3, 10, 50, 200)] == [1, 2, 5, 25, 100]
+    assert ask(50, "1") == 1 and ask(10, "4") == 4
+
+
+def test_large_swarms_get_a_scaled_payload_whose_beacon_reaches_them():
+    from oddrugs_planner import grasp
+    from swarm_core.payload import beacon_range_for, scaled
+    cross = preset("cross")
+    for n in (50, 100, 200):
+        s = grasp.scale_to_fit(cross.vertices, n)
+        assert grasp.fit_count(cross.vertices * s) >= 1.25 * n > grasp.fit_count(cross.vertices * (s - 0.5))
+        big = preset("cross", scale=s)
+        assert big.name == f"cross-x{s:g}" and np.allclose(big.com, cross.com * s)
+        reach = np.hypot(*(big.vertices - big.com).T).max()
+        assert beacon_range_for(big, 3.0) >= reach + 3.0 - 1e-9       # heard from anywhere near the rim
+    assert scaled(cross, 1.0) is cross
+    with pytest.raises(ValueError, match="positive"):
+        scaled(cross, 0.0)
+
+
+def test_past_32_participants_the_run_gets_a_loopback_discovery_profile(tmp_path):
+    import xml.etree.ElementTree as ET
+
+    from swarm_bringup import dds
+    assert dds.environment(32, "LOCALHOST", tmp_path, environ={}) == {}
+    assert dds.environment(205, "SUBNET", tmp_path, environ={}) == {}
+    assert dds.environment(205, "LOCALHOST", tmp_path, environ={"FASTRTPS_DEFAULT_PROFILES_FILE": "mine.xml"}) == {}
+    env = dds.environment(205, "LOCALHOST", tmp_path, environ={})
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SUBNET"
+    ns = {"d": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
+    root = ET.parse(env["FASTRTPS_DEFAULT_PROFILES_FILE"]).getroot()
+    assert int(root.find(".//d:maxInitialPeersRange", ns).text) >= 205
+    assert [a.text for a in root.findall(".//d:address", ns)] == ["127.0.0.1", "127.0.0.1"]   # loopback only
+    assert root.find(".//d:useBuiltinTransports", ns).text == "false"

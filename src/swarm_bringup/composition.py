@@ -70,11 +70,9 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
     if getattr(opts, "external", None):
         sim["external"] = list(opts.external)
     scale = getattr(opts, "scale_factor", 1.0)
-    if scale != 1.0:
+    if scale != 1.0:           # (the presets as they are keep the foot-bot's own range for the beacon)
         sim["payload_scale"] = float(scale)
-    beacon = beacon_range_for(payload, footbot.RAB_RANGE)
-    if beacon > 0:
-        sim["beacon_range"] = beacon
+        sim["beacon_range"] = beacon_range_for(payload, footbot.RAB_RANGE)
     if opts.payload:
         sim["payload_file"] = str(opts.payload)
     else:

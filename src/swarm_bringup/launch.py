@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import shlex
 import signal
 import subprocess
 import sys
@@ -87,6 +88,10 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
                          "is on it")
     ap.add_argument("--discovery", choices=("LOCALHOST", "SUBNET"), default="LOCALHOST",
                     help="ROS_AUTOMATIC_DISCOVERY_RANGE for every node")
+    ap.add_argument("--agent-prefix", metavar="CMD", default="",
+                    help="start the agent processes behind this command, which must exec the rest where the agents "
+                         "are to run (e.g. 'nsenter -t PID -n -m': another network namespace; "
+                         "scripts/two_hosts.sh); with --discovery SUBNET")
     ap.add_argument("--agents-per-process", default="auto", metavar="K|auto",
                     help="agent nodes per OS process; auto: one process per CPU core (1: full process isolation)")
     ap.add_argument("--executor", choices=("single", "events"), default="events", help="rclpy executor of sim/agents")
@@ -237,8 +242,9 @@ class Launcher:
             raise UsageError(f"ROS_DOMAIN_ID={self.domain} has another run's simulator (/swarm/state is published); "
                              "pass another --domain-id")
         self.sim = self.sup.spawn("sim", "swarm_sim.node")
+        prefix = shlex.split(o.agent_prefix)
         for p in agent_procs:
-            self.sup.spawn(p.name, p.module, p.args + ["--executor", o.executor], p.ros_args, p.essential)
+            self.sup.spawn(p.name, p.module, p.args + ["--executor", o.executor], p.ros_args, p.essential, prefix)
         code, self.live = live.watch(self.node, self.sup, self.sim, o, lambda: self.stop_signal)
         self.end_reason = self.live.end_reason
         return code

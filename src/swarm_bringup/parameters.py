@@ -109,7 +109,8 @@ def validate_file(path) -> None:
 LAUNCHER_SETS = {
     "swarm_sim": {"num_robots", "seed", "duration", "mode", "rate_factor", "executor", "startup_timeout",
                   "initial_poses", "publish_odom", "min_subscribers", "state_subscribers", "wait_for_readers",
-                  "payload_file", "payload_shape", "slots", "faults", "faults_file", "fail_rate", "malicious"},
+                  "payload_file", "payload_shape", "slots", "faults", "faults_file", "fail_rate", "malicious",
+                  "payload_scale", "beacon_range", "external"},
     "agent": {"method", "swarm_size", "lane_radius", "goal", "refine", "loops", "hold_then_refine", "dispersion", "b",
               "attack", "ghosts", "replan", "plan"},
 }

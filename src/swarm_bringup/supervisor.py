@@ -23,15 +23,17 @@ CONFIG_ERROR = 2          # a node's exit status for a bad parameter or payload 
 
 
 # run in the child: ask for SIGTERM on the parent's death, stop if the parent is already gone, become the node
+# (parent 0: started behind a prefix such as ssh, whose parent is not this launcher: no check)
 _STUB = (f"import ctypes, os, sys; ctypes.CDLL(None).prctl({PR_SET_PDEATHSIG}, {int(signal.SIGTERM)}, 0, 0, 0); "
-         "os.getppid() == int(sys.argv[1]) or os._exit(1); os.execv(sys.executable, [sys.executable] + sys.argv[2:])")
+         "sys.argv[1] == '0' or os.getppid() == int(sys.argv[1]) or os._exit(1); "
+         "os.execv(sys.executable, [sys.executable] + sys.argv[2:])")
 
 
-def command(module: str, args) -> list:
+def command(module: str, args, check_parent: bool = True) -> list:
     """The child's command line: the node under the parent-death stub (on Linux)."""
     if sys.platform != "linux":
         return [sys.executable, "-m", module, *args]
-    return [sys.executable, "-c", _STUB, str(os.getpid()), "-m", module, *args]
+    return [sys.executable, "-c", _STUB, str(os.getpid()) if check_parent else "0", "-m", module, *args]
 
 
 @dataclass
@@ -56,15 +58,18 @@ class Supervisor:
         self.params_files = [str(p) for p in params_files]
         self.children: list[Child] = []
 
-    def spawn(self, name: str, module: str, args=(), ros_args=(), essential=True) -> Child:
-        """Start ``python -m module args --ros-args ros_args --params-file <each params file>``."""
+    def spawn(self, name: str, module: str, args=(), ros_args=(), essential=True, prefix=()) -> Child:
+        """Start ``python -m module args --ros-args ros_args --params-file <each params file>``, behind ``prefix``
+        (a command that runs the rest elsewhere and execs it, e.g. ``nsenter -t PID -n``: then the node is still this
+        launcher's child and dies with it)."""
         self.logs.mkdir(parents=True, exist_ok=True)
         log = self.logs / f"{name}.log"
         ros = ["--ros-args", *ros_args]
         for p in self.params_files:
             ros += ["--params-file", p]
         with open(log, "w") as f:
-            proc = subprocess.Popen(command(module, [*args, *ros]), stdout=f, stderr=subprocess.STDOUT, env=self.env,
+            argv = [*prefix, *command(module, [*args, *ros], check_parent=not prefix)]
+            proc = subprocess.Popen(argv, stdout=f, stderr=subprocess.STDOUT, env=self.env,
                                     start_new_session=True)
         c = Child(name, proc, log, essential)
         self.children.append(c)

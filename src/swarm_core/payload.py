@@ -148,10 +148,9 @@ def scaled(payload: Payload, factor: float) -> Payload:
 
 
 def beacon_range_for(payload: Payload, rab_range: float) -> float:
-    """The CoM beacon's range [m] that every foot-bot near the payload hears (0 when ``rab_range`` already does):
-    its farthest vertex plus ``rab_range``."""
-    reach = float(np.hypot(*(payload.vertices - payload.com).T).max())
-    return 0.0 if reach + 1.0 <= rab_range else reach + rab_range
+    """The CoM beacon's range [m] for an enlarged payload: its farthest vertex plus ``rab_range``, so that every
+    foot-bot that could hear a robot at the rim hears the beacon too."""
+    return float(np.hypot(*(payload.vertices - payload.com).T).max()) + rab_range
 
 
 def preset(name: str, com=None, scale: float = 1.0) -> Payload:

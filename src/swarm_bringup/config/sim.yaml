@@ -8,6 +8,7 @@ swarm_sim:
     robot_prefix: fb    # prefix of the generated robot names
     # payload_shape: cross    # set by swarm-launch (its options, the method); payload preset: circle | square | cross | peanut
     # payload_file: ''    # set by swarm-launch (its options, the method); JSON/YAML outline; overrides payload_shape
+    # payload_scale: 1.0    # set by swarm-launch (its options, the method); enlarge the payload (preset or file) this many times about its frame's origin, for swarms larger than the presets' 10-20 robots
     com: [.nan]    # [x, y] CoM in the payload frame; NaN = area centroid / the file's value
     placement: cluster    # initial placement: cluster | ring | near (the paper's set-up)
     near_gap: [0.2, 0.5]    # [min, max] rim-to-payload distance [m] of the near placement
@@ -17,6 +18,7 @@ swarm_sim:
     # mode: lockstep    # set by swarm-launch (its options, the method); lockstep | realtime
     # rate_factor: 1.0    # set by swarm-launch (its options, the method); realtime: simulated seconds per wall second
     # duration: 0.0    # set by swarm-launch (its options, the method); simulated seconds to run; 0 = until stopped
+    # external: [""]    # set by swarm-launch (its options, the method); robots driven by a foreign controller (teleop, a navigation stack) on /<robot>/cmd_vel (geometry_msgs/TwistStamped) instead of an agent's /<robot>/actuation; in lockstep the simulator waits for their cmd_vel stamped with each tick (a controller on use_sim_time answering each sensor message); in realtime every robot accepts cmd_vel
     agent_timeout: 5.0    # lockstep: wall seconds an agent may stay silent before it is failed
     # startup_timeout: 60.0    # set by swarm-launch (its options, the method); lockstep: wall seconds to wait for agents to appear and first answer
     resend_period: 0.5    # lockstep: wall seconds before sensors are resent to silent agents
@@ -48,6 +50,7 @@ swarm_sim:
     collision_slop: 0.001    # pymunk collision slop [m] (its default 0.1 is 10 cm in metre units)
     proximity_noise: 0.0    # amplitude of uniform noise added to proximity readings
     rab_range: 3.0    # range-and-bearing range [m]
+    # beacon_range: 0.0    # set by swarm-launch (its options, the method); range [m] at which the payload's CoM beacon is heard; 0 = rab_range (a large payload's beacon must reach its rim: swarm-launch sets it when it scales a preset up)
     rab_range_noise: 0.0    # std of Gaussian range noise [m]
     rab_bearing_noise: 0.0    # std of Gaussian bearing noise [rad]
     rab_drop: 0.0    # probability that one range-and-bearing packet is lost
