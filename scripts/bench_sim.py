@@ -141,7 +141,7 @@ def summary(values: list) -> tuple[float, str]:
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--robots", type=int, nargs="+", default=[10, 50, 100, 200])
+    ap.add_argument("--robots", type=int, nargs="*", default=[10, 50, 100, 200])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--layouts", nargs="+", default=["default", "per-robot"], choices=("default", "per-robot"))
     ap.add_argument("--seconds", type=float, help="simulated seconds per run (default: 40 s at 10 robots to 10 s "
@@ -172,6 +172,11 @@ def main():
                     floors.append(f["ticks_per_s"])
             (rm, rr), (fm, fr) = summary(tps), summary(floors)
             k = per_process(n, layout)
+            if runs:        # where the simulator's wall time per tick went (medians over the runs) [ms]
+                parts = {p: statistics.median(r["sim_cpu_s"][p] / r["ticks"] * 1000 for r in runs)
+                         for p in ("physics_sensors", "publish", "wait")}
+                print(f"  per tick: physics and sensors {parts['physics_sensors']:.1f} ms, encoding and publishing "
+                      f"{parts['publish']:.1f} ms, waiting for the agents {parts['wait']:.1f} ms", flush=True)
             rows.append((n, layout, k, rm, rr, fm, fr, readings, pure))
             print(f"  agents {k} per process ({layout}): real {rm:.1f} ticks/s {rr} = {rm / 10:.2f}x real time "
                   f"({len(tps)}/{opts.repeats} runs); floor {fm:.1f} {fr} ({len(floors)}/{opts.repeats}); real/floor "

@@ -3,10 +3,14 @@
 rmw_fastrtps' localhost discovery (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``) announces a new participant to the
 ports of the first 32 participants of the host only (its initial-peers range), so in a graph of more processes the
 later ones are never found (measured: 45 processes, the 13 last saw 33 nodes of 45). For such a run the launcher
-writes a Fast DDS profile that keeps discovery on the loopback interface (UDP on 127.0.0.1 only, plus shared memory)
-and announces to as many participant ports as the run has processes, and gives it to every node
+writes a Fast DDS profile that keeps all traffic on the loopback interface (UDP on 127.0.0.1 only) and announces to
+as many participant ports as the run has processes, and gives it to every node
 (``FASTRTPS_DEFAULT_PROFILES_FILE``; with it the discovery range is SUBNET, so that rmw_fastrtps applies the profile
 as it is: the profile, not the range, keeps the traffic on this host). A profile the user set is left alone.
+
+The profile leaves Fast DDS's shared-memory transport out: with 50 processes per run, a start-up hung for good
+twice in a Fast DDS shared-memory port lock (``SharedMemManager::Port::regenerate_port``, seen with gdb) left
+behind by the killed processes of an earlier run; loopback UDP has no such state.
 
 Participant ports are 7400 + 250 * domain + 10 + 2 * id: more than about 115 processes on one domain use the next
 domain's ports, so two such runs should not use adjacent ROS_DOMAIN_IDs.
@@ -30,15 +34,10 @@ PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
         <maxInitialPeersRange>{peers}</maxInitialPeersRange>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
       </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>swarm_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="swarm_localhost" is_default_profile="true">
       <rtps>
         <userTransports>
-          <transport_id>swarm_shm</transport_id>
           <transport_id>swarm_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

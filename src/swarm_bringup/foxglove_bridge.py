@@ -30,16 +30,27 @@ class Bridge(Node):
         super().__init__("foxglove_view")
         self.viewers, self.wait_viewer = viewers, wait_viewer
         self.channels, self.subs = {}, []
+        self._viewer_at = 0.0
         # on the wall clock: with use_sim_time there is no /clock before the simulator's tick 0
         self.create_timer(0.2, self._scan, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._scan()
+
+    def _view_ready(self) -> bool:
+        """A viewer has subscribed, and every view topic's subscription has its publisher (10 s at most)."""
+        if not self.viewers.first.is_set():
+            return False
+        self._viewer_at = self._viewer_at or time.monotonic()
+        return all(s.get_publisher_count() > 0 for s in self.subs) or time.monotonic() - self._viewer_at > 10.0
 
     def _scan(self):
         for topic, types in self.get_topic_names_and_types():
             if topic in self.channels or not selected(topic) or not types:
                 continue
-            if topic == STATE_TOPIC and self.wait_viewer and not self.viewers.first.is_set():
-                continue                  # the simulator waits for this reader: it comes with the viewer
+            if topic == STATE_TOPIC and self.wait_viewer and not self._view_ready():
+                # the simulator waits for this reader: it comes with the viewer, once every other view topic's
+                # subscription is matched to its publisher (else a short run can end before the first scene
+                # reaches the viewer)
+                continue
             try:
                 schema = message_definition(types[0]).encode()
                 cls = message_class(types[0])
