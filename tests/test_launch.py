@@ -291,7 +291,7 @@ def test_several_agents_in_one_process_with_a_params_file(tmp_path):
     s = json.loads((tmp_path / "shared.summary.json").read_text())
     assert proc.returncode == (0 if s["final_viable"] else 1), out      # the exit status says what the bag says
     logs = sorted(p.name for p in Path(str(bag.with_suffix("")) + ".logs").glob("agent*.log"))
-    assert logs == ["agent-fb0-fb1-fb2-fb3.log"]              # one process ran all four
+    assert logs == ["agent-fb0..fb3.log"]                     # one process ran all four
     assert s["robots"] == 4 and not s["failed_robots"]
     assert s["message_counts"]["/fb3/actuation"] >= 200          # every agent answered every tick
     assert leftovers(domain) == []

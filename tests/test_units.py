@@ -99,6 +99,8 @@ def test_composition_writes_every_node_parameter_once(tmp_path):
     assert f["recorder"]["ros__parameters"]["metadata"] == "{}"
     groups = composition.agent_groups(["fb0", "fb1", "fb2"], 2)
     assert [g.args for g in groups] == [["--robots", "fb0,fb1"], ["--robots", "fb2"]]
+    assert [g.name for g in composition.agent_groups([f"fb{i}" for i in range(200)], 100)] == \
+        ["agent-fb0..fb99", "agent-fb100..fb199"]                  # log file names stay short
 
 
 def test_installed_parameter_files_are_found_by_name_and_name_real_parameters():

@@ -37,7 +37,8 @@ def agent_groups(names: list, per_process: int) -> list[Process]:
             out.append(Process(f"agent-{group[0]}", "swarm_agent.node", ros_args=["-r", f"__ns:=/{group[0]}"],
                                essential=False))
         else:
-            out.append(Process("agent-" + "-".join(group), "swarm_agent.node", args=["--robots", ",".join(group)],
+            label = group[0] if len(group) == 1 else f"{group[0]}..{group[-1]}"     # (a file name: kept short)
+            out.append(Process(f"agent-{label}", "swarm_agent.node", args=["--robots", ",".join(group)],
                                essential=False))
     return out
 

@@ -366,6 +366,10 @@ def main(argv=None, prog: str = "swarm-launch") -> int:
         print(f"error: {exc}", file=sys.stderr)
         la.end_reason = f"refused: {exc}"
         code = 2
+    except OSError as exc:                # a run or log folder that cannot be written, a child that cannot start
+        print(f"error: {exc}", file=sys.stderr)
+        la.end_reason = f"failed: {exc}"
+        code = 3
     except PlanningError as exc:          # planning failed, the planner did not come up
         print(f"error: {exc}", file=sys.stderr)
         la.end_reason = f"planning failed: {exc}"
