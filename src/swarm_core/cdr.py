@@ -218,21 +218,30 @@ def decode_range_and_bearing(r: _Reader):
 
 
 # ---- geometry_msgs/TwistStamped -----------------------------------------------------------------------------------
-def encode_twist_stamped(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0)) -> bytes:
+def _twist_stamped(stamp, frame_id: str, linear, angular) -> _Writer:
+    """A header and a twist (8-byte aligned): TwistStamped, and the start of Actuation."""
     w = _Writer()
     w.header(stamp, frame_id)
     w.align(8)
     w.b += _TWIST.pack(*linear, *angular)
-    return bytes(w.b)
+    return w
+
+
+def _read_twist_stamped(r: _Reader):
+    stamp, frame = r.header()
+    r.align(8)
+    v = r.unpack(_TWIST)
+    return stamp, frame, v[:3], v[3:]
+
+
+def encode_twist_stamped(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0)) -> bytes:
+    return bytes(_twist_stamped(stamp, frame_id, linear, angular).b)
 
 
 @_decoder("TwistStamped")
 def decode_twist_stamped(r: _Reader):
     """-> (stamp, frame_id, (vx, vy, vz), (wx, wy, wz))."""
-    stamp, frame = r.header()
-    r.align(8)
-    v = r.unpack(_TWIST)
-    return stamp, frame, v[:3], v[3:]
+    return _read_twist_stamped(r)
 
 
 # ---- swarm_msgs/RabData -------------------------------------------------------------------------------------------
@@ -252,10 +261,8 @@ def decode_rab_data(r: _Reader):
 
 # ---- swarm_msgs/Actuation -----------------------------------------------------------------------------------------
 def encode_actuation(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0), data: bytes = b"") -> bytes:
-    w = _Writer()
-    w.header(stamp, frame_id)
-    w.align(8)
-    w.b += _TWIST.pack(*linear, *angular)
+    """Actuation is a TwistStamped followed by the broadcast bytes."""
+    w = _twist_stamped(stamp, frame_id, linear, angular)
     w.octets(bytes(data))
     return bytes(w.b)
 
@@ -263,10 +270,7 @@ def encode_actuation(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(0.0,
 @_decoder("Actuation")
 def decode_actuation(r: _Reader):
     """-> (stamp, frame_id, (vx, vy, vz), (wx, wy, wz), rab_data)."""
-    stamp, frame = r.header()
-    r.align(8)
-    v = r.unpack(_TWIST)
-    return stamp, frame, v[:3], v[3:], r.octets()
+    return (*_read_twist_stamped(r), r.octets())
 
 
 # ---- nav_msgs/Odometry --------------------------------------------------------------------------------------------

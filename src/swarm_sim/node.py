@@ -256,7 +256,8 @@ class SimNode(Node):
         m.load_shares = [float(s) for s in g.load_shares]
         self.state_pub.publish(m)
         self.last_state = g
-        # the viewers' topics are built only while someone reads them (a bag, Foxglove, RViz): 20 % of a tick
+        # the viewers' topics are built only while someone reads them (a bag, Foxglove, RViz): the scene alone cost
+        # about a tenth of a 10-robot tick (profiled)
         if self.publish_tf and self.tf_pub.get_subscription_count():
             self.tf_pub.publish(cdr.encode_tf_message(scene.tf_transforms((stamp.sec, stamp.nanosec), g.names,
                                                                           g.poses, g.payload_pose)))
