@@ -52,7 +52,7 @@ test-fast: lint
 bench: bench-planner bench-sim
 
 bench-sim: install
-	$(VPY) scripts/bench_sim.py
+	$(VPY) scripts/bench_sim.py --markdown
 
 bench-planner: install
 	$(VPY) scripts/bench_planner.py
