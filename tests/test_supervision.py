@@ -116,8 +116,9 @@ def test_a_node_started_alone_rejects_an_unknown_parameter():
 
 @pytest.mark.parametrize("args, reason", [
     (["-n", "500"], "at most 200 robots"),
-    (["-n", "10", "--payload", "SMALL"], "only 7 foot-bots fit"),
-    (["-n", "30"], "foot-bots fit round the payload 'cross'"),
+    (["-n", "10", "--payload", "SMALL", "--scale", "1"], "only 7 foot-bots fit"),
+    (["-n", "30", "--scale", "1"], "foot-bots fit round the payload 'cross'"),
+    (["-n", "30", "--scale", "big"], "--scale must be a positive number or auto, got big"),
     (["-n", "3", "--record", "/proc/x.mcap"], "cannot write there"),
     (["-n", "3", "--agents-per-process", "0"], "--agents-per-process must be a positive integer"),
     (["-n", "3", "--startup-timeout", "0"], "--startup-timeout must be positive"),

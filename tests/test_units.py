@@ -230,3 +230,13 @@ def test_past_32_participants_the_run_gets_a_loopback_discovery_profile(tmp_path
     assert int(root.find(".//d:maxInitialPeersRange", ns).text) >= 205
     assert [a.text for a in root.findall(".//d:address", ns)] == ["127.0.0.1", "127.0.0.1"]   # loopback only
     assert root.find(".//d:useBuiltinTransports", ns).text == "false"
+
+
+def test_the_launcher_scales_the_payload_only_when_the_swarm_does_not_fit():
+    from oddrugs_planner import grasp
+    from swarm_bringup import launch
+    for n, scaled_up in ((10, False), (30, True)):
+        opts = launch.build_parser().parse_args(["-n", str(n), "--no-record"])
+        launch.validate(opts)
+        assert (opts.scale_factor > 1.0) == scaled_up
+        assert grasp.fit_count(launch.launch_payload(opts).vertices) >= n
