@@ -54,6 +54,7 @@ class BareSim(Node):
         s.contact = s.failed = [False] * n
         s.status, s.load_shares = [0] * n, [0.0] * n
         self.state_bytes = serialize_message(s)
+        self.clock_bytes = serialize_message(Clock())
         self.pubs = {}
         self.got = set()
         self.k = 0
@@ -84,7 +85,7 @@ class BareSim(Node):
     def publish(self, only=None):
         stamp = s_to_stamp(self.k * TICK)
         if only is None:
-            self.clock.publish(restamp(serialize_message(Clock()), stamp))
+            self.clock.publish(restamp(self.clock_bytes, stamp))
         for name, (sp, scan, rp, rab) in self.pubs.items():
             if only is None or name in only:
                 sp.publish(restamp(scan, stamp))

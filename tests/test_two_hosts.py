@@ -4,12 +4,11 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
-from helpers import env_for, fresh_domain
+from helpers import env_for, fresh_domain, wait_until
 
 pytestmark = pytest.mark.slow
 SCRIPT = Path(__file__).resolve().parent.parent / "scripts" / "two_hosts.sh"
@@ -52,11 +51,12 @@ def test_agents_in_another_network_namespace_give_the_same_run(tmp_path):
     two = subprocess.Popen([str(SCRIPT), *RUN, "--domain-id", domain, "--record", str(tmp_path / "two.mcap")],
                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     seen = {"sim": set(), "agent": set()}
-    end = time.monotonic() + 120
-    while two.poll() is None and time.monotonic() < end and not (seen["sim"] and len(seen["agent"]) >= 1):
+
+    def both_seen() -> bool:          # (the process table: no event announces it)
         for k, v in _net_namespaces(domain).items():
             seen[k] |= v
-        time.sleep(0.2)
+        return two.poll() is not None or bool(seen["sim"] and seen["agent"])
+    wait_until(both_seen, timeout=120, step=0.2)
     out, _ = two.communicate(timeout=300)
     assert two.returncode in (0, 1), out
     assert seen["sim"] and seen["agent"] and not seen["sim"] & seen["agent"], (seen, out)   # two 'hosts'

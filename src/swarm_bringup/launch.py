@@ -198,7 +198,8 @@ class Launcher:
         k = agents_per_process(o)
         agent_procs = composition.agent_groups([n for n in self.names if n not in o.external], k)
         # launcher, simulator, planner, recorder, viewer bridge and the agents' processes
-        self.dds_env = dds.environment(len(agent_procs) + 5, o.discovery, self.logs)
+        participants = len(agent_procs) + 5
+        self.dds_env = dds.environment(participants, o.discovery, self.logs)
         self.join_domain()
         env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain), ROS_AUTOMATIC_DISCOVERY_RANGE=o.discovery,
                    PYTHONUNBUFFERED="1")
@@ -222,7 +223,7 @@ class Launcher:
             print(f"{o.robots} robots: payload scaled x{o.scale_factor:g} to {payload.name} so that they fit round "
                   "it (--scale to choose)")
         if self.dds_env:
-            print(f"{len(agent_procs) + 5} DDS participants on this host: localhost discovery through the Fast DDS "
+            print(f"{participants} DDS participants on this host: localhost discovery through the Fast DDS "
                   f"profile {self.dds_env['FASTRTPS_DEFAULT_PROFILES_FILE']} (rmw_fastrtps' own reaches 32)")
         if o.agents_per_process == "auto" and k > 1:
             print(f"{o.robots} robots: {k} agent nodes per process, one process per core (--agents-per-process 1 "
@@ -315,7 +316,7 @@ def validate(opts):
             opts.scale_factor = float("nan")
         if not (math.isfinite(opts.scale_factor) and opts.scale_factor > 0):
             raise UsageError(f"--scale must be a positive number or auto, got {opts.scale}")
-    payload = launch_payload(opts)
+    payload = scaled(base, opts.scale_factor)
     fit = grasp.fit_count(payload.vertices)
     if opts.robots > fit:
         raise UsageError(f"--robots {opts.robots}: only {fit} foot-bots fit round the payload "

@@ -237,18 +237,16 @@ class World:
         # The drive joints (anchors at both bodies' centres, max_bias 0) constrain velocities only, so the control
         # body's pose never matters: per substep only its velocity follows the robot's heading.
         # pymunk.batch reads every body's heading and writes every body's velocity in one call per substep
-        # (per-body property access cost 2N Python calls per substep); the robots' and the payload's own
-        # velocities are written back as read.
-        ids = np.frombuffer(self._batch_get(_ID), dtype=np.uintp).tolist()
+        # (per-body property access cost 2N Python calls per substep); the other bodies' angles and velocities
+        # are written back as read.
+        ids = np.frombuffer(self._batch_get(_ID).int_buf(), dtype=np.uintp).tolist()
         row = dict(zip(ids, range(len(ids))))
         here = np.flatnonzero(self.present)
         robot_rows = np.array([row[self.bodies[i].id] for i in here], dtype=np.intp)
         ctrl_rows = np.array([row[self.controls[i].id] for i in here], dtype=np.intp)
         v, w = self._cmd[here, 0], self._cmd[here, 1]
-        buf = self._buffer
         for _ in range(self.config.substeps):
-            buf.clear()
-            pymunk.batch.get_space_bodies(self.space, _ANGLE_VEL, buf)
+            buf = self._batch_get(_ANGLE_VEL)
             rec = np.frombuffer(buf.float_buf(), dtype=float).reshape(-1, 4)   # a view: edited in place
             a = rec[robot_rows, 0]
             rec[ctrl_rows, 1] = v * np.cos(a)
@@ -258,11 +256,12 @@ class World:
             self.space.step(dt)
         self.tick += 1
 
-    def _batch_get(self, fields, floats: bool = False):
+    def _batch_get(self, fields) -> pymunk.batch.Buffer:
+        """Every body's ``fields``, in the space's own order, into the one reused buffer."""
         buf = self._buffer
         buf.clear()
         pymunk.batch.get_space_bodies(self.space, fields, buf)
-        return buf.float_buf() if floats else buf.int_buf()
+        return buf
 
     # ---- readings ---------------------------------------------------------------------------------------------
     def poses(self) -> np.ndarray:
