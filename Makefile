@@ -41,7 +41,7 @@ demo: install
 
 # ruff (pinned in the test extra; rules in pyproject.toml) before the suite
 lint: install
-	$(VENV)/bin/ruff check src tests scripts
+	$(VENV)/bin/ruff check src tests scripts examples
 
 test: lint
 	$(VPY) -m pytest $(PYTEST_ARGS)

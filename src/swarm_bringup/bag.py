@@ -18,7 +18,7 @@ from mcap.reader import NonSeekingReader, make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from swarm_agent.states import State
-from swarm_core import support
+from swarm_core import invariants, support
 from swarm_core.units import stamp_to_s
 
 
@@ -175,6 +175,13 @@ def _expected_last_tick(run: dict, meta: dict):
     return round(duration * rate) if duration > 0 and meta.get("end_reason") == "completed" else None
 
 
+def _live_mask(state) -> list:
+    """Per robot of a SwarmState: live (on the field, driven by its honest agent): each of them should carry."""
+    if len(getattr(state, "status", ())):
+        return [x == 0 for x in state.status]                 # SwarmState.ACTIVE
+    return [not x for x in state.failed]                      # (bags from before SwarmState.status)
+
+
 def summary(path) -> dict:
     """The run's metrics from the bag alone: one flat JSON-ready object (provenance at the top level)."""
     d = load_run(path)
@@ -192,6 +199,12 @@ def summary(path) -> dict:
     run = _run_info(meta)
     failed = [r for r, x in zip(f.robots, f.failed) if x]
     gaps, repeats = tick_continuity(d.ticks)
+    # the payload's CoM in the world frame at the first and last tick (the frame's origin is not the CoM)
+    moved = float(math.hypot(f.com.x - d.first.com.x, f.com.y - d.first.com.y))
+    turned = float(abs(math.atan2(math.sin(p1.theta - p0.theta), math.cos(p1.theta - p0.theta))))
+    live = _live_mask(f)
+    idle = [r for r, x, c in zip(f.robots, live, contact) if x and not c]
+    live_err = invariants.live_com_error([(p.x, p.y) for p, x in zip(f.poses, live) if x], (f.com.x, f.com.y))
     expected = _expected_last_tick(run, meta)
     end_reason = meta.get("end_reason", "unknown (no end recorded: the recorder was killed, or an older bag)")
     return {
@@ -212,7 +225,11 @@ def summary(path) -> dict:
         "robots_in_contact": int(contact.sum()),
         "final_load_shares": {r: float(s) for r, s, c in zip(f.robots, shares, contact) if c},
         "load_share_spread": support.load_spread(shares[contact]) if contact.any() else None,
-        "payload_drift_m": float(math.hypot(p1.x - p0.x, p1.y - p0.y)),
+        "payload_drift_m": moved,
+        "payload_rotation_rad": turned,
+        "payload_moved": invariants.drift_exceeded(moved, turned),
+        "live_not_carrying": idle,
+        "final_live_com_error_m": None if not math.isfinite(live_err) else live_err,
         "failed_robots": failed,
         "live_robots": int(sum(1 for x in f.status if x == 0)) if len(getattr(f, "status", ())) else
         len(f.robots) - len(failed),                  # (bags from before SwarmState.status: not failed = live)
@@ -255,6 +272,13 @@ def format_summary(s: dict) -> str:
         f"the end; within 1 cm from {f(s['settled_1cm_s'])} on",
         f"  load shares      {shares or '-'} (spread {spread})",
     ]
+    if s.get("live_not_carrying"):
+        lines.append(f"  NOT CARRYING     {', '.join(s['live_not_carrying'])}: live but not touching the payload; CoM "
+                     f"error over every live robot {nosup(s.get('final_live_com_error_m'), 'cm', 100)}")
+    if s.get("payload_moved"):
+        lines.append(f"  WARNING          the payload moved {s['payload_drift_m'] * 1000:.1f} mm and turned "
+                     f"{math.degrees(s['payload_rotation_rad']):.1f} deg while nothing should move it "
+                     "(pushed past its ground friction, or a physics error)")
     if s["failed_robots"]:
         lines.append(f"  failed robots    {', '.join(s['failed_robots'])} ({s['live_robots']} of {s['robots']} live)")
     for e in s["events"]:

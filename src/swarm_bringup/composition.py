@@ -14,7 +14,7 @@ import yaml
 
 from oddrugs_planner import slots
 from swarm_agent import methods
-from swarm_core import footbot
+from swarm_core import footbot, run
 from swarm_core.payload import Payload, beacon_range_for
 
 
@@ -52,8 +52,9 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
                metadata: str = "") -> dict:
     """Every node's ROS parameters for this run, as a ``ros__parameters`` mapping keyed by node name."""
     method = methods.get(opts.method)
-    sim = {"num_robots": opts.robots, "seed": opts.seed, "duration": float(opts.duration), "mode": opts.mode,
-           "rate_factor": float(opts.rate_factor), "executor": opts.executor,
+    contract = run.run_values(getattr(opts, "tick_rate", run.DEFAULT_TICK_RATE), opts.robots, opts.seed,
+                              opts.duration, opts.mode, opts.rate_factor)
+    sim = {**contract["swarm_sim"], "executor": opts.executor,
            "startup_timeout": float(opts.startup_timeout),
            "initial_poses": [float(x) for x in np.asarray(poses).reshape(-1)],
            "publish_odom": method.needs_odometry, "min_subscribers": 2 if recording else 1,
@@ -79,7 +80,7 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
     else:
         sim["payload_shape"] = opts.shape
     # agents keep time from their input stamps (swarm_agent.node): no /clock subscription for them
-    agents = {"use_sim_time": False, "method": method.name, "swarm_size": opts.robots}
+    agents = {"use_sim_time": False, "method": method.name, **contract["agent"]}
     if getattr(opts, "dispersion", None):
         agents["dispersion"] = opts.dispersion
     if goals is not None:

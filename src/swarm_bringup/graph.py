@@ -53,7 +53,8 @@ def announce_end(node, reason: str, code: int, reader: bool, timeout: float = 3.
     from rclpy.duration import Duration
     from std_msgs.msg import String
     pub = node.create_publisher(String, RUN_END_TOPIC, LATCHED)
-    pub.publish(String(data=json.dumps({"end_reason": reason, "exit_code": code})))
+    # sent once every other node of the run has exited (the launcher stops them first)
+    pub.publish(String(data=json.dumps({"end_reason": reason, "exit_code": code, "simulator_exited": True})))
     end = time.monotonic() + timeout
     while reader and time.monotonic() < end:
         if pub.get_subscription_count() and pub.wait_for_all_acked(Duration(nanoseconds=int(0.1 * 1e9))):

@@ -27,6 +27,7 @@ from oddrugs_planner import grasp
 from oddrugs_planner.client import PlanningError
 from swarm_agent import methods
 from swarm_agent.controller import DISPERSIONS
+from swarm_core import run
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset, scaled
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 
@@ -55,9 +56,11 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
     src = ap.add_mutually_exclusive_group()
     src.add_argument("--shape", choices=PRESETS, default="cross", help="payload preset")
     src.add_argument("--payload", metavar="FILE", help="payload outline file (JSON/YAML, metres); overrides --shape")
-    ap.add_argument("--scale", default="auto", metavar="S|auto",
+    ap.add_argument("--scale", default=None, metavar="S|auto",
                     help="enlarge the payload S times (its CoM beacon's range with it); auto: 1 when the robots "
-                         "fit round it, else the smallest size with 25 %% spare rim (e.g. cross x11 for 200 robots)")
+                         "fit round it, else the smallest size with 25 %% spare rim (e.g. cross x11 for 200 robots). "
+                         "Default: auto for a preset, 1 for a --payload file (its size is physical: a swarm that "
+                         "does not fit round it is refused)")
     ap.add_argument("--robots", "-n", type=int, default=10,
                     help=f"swarm size (at most as many as fit round the payload, and {MAX_ROBOTS})")
     ap.add_argument("--method", choices=methods.NAMES, default="potential",
@@ -72,6 +75,9 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
     ap.add_argument("--near-gap", type=float, nargs=2, default=list(NEAR_GAP), metavar=("MIN", "MAX"),
                     help="near placement: rim-to-payload distance range [m]")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds")
+    ap.add_argument("--tick-rate", type=float, default=run.DEFAULT_TICK_RATE, metavar="HZ",
+                    help="ticks per simulated second, for every node of the run (the simulator's and the agents' "
+                         "tick_rate)")
     ap.add_argument("--seed", type=int, default=0, help="random seed (placement, noise, planner)")
     ap.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep",
                     help="lockstep: the simulator waits for every agent each tick (deterministic); realtime: "
@@ -150,7 +156,7 @@ class Launcher:
         self.stop_signal = None
         self.end_reason = ""
         _, self.bag, self.logs = run_paths(opts)
-        self.names = [f"fb{i}" for i in range(opts.robots)]
+        self.names = run.robot_names(opts.robots)
         self.params_file = self.logs / "params.yaml"
         self.live = None
         self.node = None
@@ -253,12 +259,15 @@ class Launcher:
     def finish(self, code: int) -> int:
         if self.sup is None:                          # nothing was started
             return code
+        # every node but the recorder first (the simulator, the agents, the planner), then the end of the run is
+        # announced: the recorder, told that the simulator has exited, finishes as soon as its backlog is written
+        # (without the announcement it waits until the simulator has left the graph, which for a killed simulator
+        # is when DDS declares its participant lost: about 20 s)
+        self.sup.stop([c.name for c in self.sup.children if c.name != "recorder"])
         if self.node is not None:
             reason = self.end_reason or ("completed" if code in (0, 1) else f"launcher error (exit {code})")
             graph.announce_end(self.node, reason, code, reader=self.bag is not None and
-                                    any(c.name == "recorder" and c.proc.poll() is None for c in self.sup.children))
-        # agents and planner first, the recorder last so it sees the end of the run
-        self.sup.stop([c.name for c in self.sup.children if c.name != "recorder"])
+                               any(c.name == "recorder" and c.proc.poll() is None for c in self.sup.children))
         # the recorder finishes by itself once the simulator has left and its backlog is written: let it
         from .recorder import DRAIN_MAX
         for c in self.sup.children:
@@ -287,7 +296,7 @@ def validate(opts):
         raise UsageError(f"--robots must be at least 1, got {opts.robots}")
     if opts.robots > MAX_ROBOTS:
         raise UsageError(f"--robots {opts.robots}: at most {MAX_ROBOTS} robots in one run on one machine")
-    for name in ("duration", "startup_timeout", "rate_factor", "progress_every"):
+    for name in ("duration", "startup_timeout", "rate_factor", "progress_every", "tick_rate"):
         x = getattr(opts, name)
         if not (math.isfinite(x) and x > 0):
             raise UsageError(f"--{name.replace('_', '-')} must be positive, got {x}")
@@ -304,8 +313,11 @@ def validate(opts):
         raise UsageError(f"--wait-subscribers must not be negative, got {opts.wait_subscribers}")
     if opts.params:
         opts.params = str(resolve_params(opts.params))
-        validate_file(opts.params)
+        validate_file(opts.params, run.run_values(opts.tick_rate, opts.robots, opts.seed, opts.duration, opts.mode,
+                                                  opts.rate_factor))
     base = load_payload_file(opts.payload) if opts.payload else preset(opts.shape)
+    if opts.scale is None:            # a preset is a demo and may grow; a user's payload file keeps its size
+        opts.scale = "1" if opts.payload else "auto"
     if opts.scale == "auto":
         opts.scale_factor = 1.0 if opts.robots <= grasp.fit_count(base.vertices) else \
             grasp.scale_to_fit(base.vertices, opts.robots)
@@ -320,13 +332,14 @@ def validate(opts):
     fit = grasp.fit_count(payload.vertices)
     if opts.robots > fit:
         raise UsageError(f"--robots {opts.robots}: only {fit} foot-bots fit round the payload "
-                         f"'{payload.name}' (1 cm apart, touching it); a larger --scale makes room")
+                         f"'{payload.name}' (1 cm apart, touching it); a larger --scale S (or --scale auto) "
+                         "enlarges it")
     if opts.record and not opts.no_record:
         provenance.check_writable(opts.record, "--record")
     if opts.foxglove is not None:
         foxglove_view.check_port(opts.foxglove)
     from swarm_sim import faults
-    names = [f"fb{i}" for i in range(opts.robots)]
+    names = run.robot_names(opts.robots)
     try:
         plan = [faults.parse(f, names) for f in opts.fault]
         if opts.faults:

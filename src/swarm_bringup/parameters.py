@@ -77,9 +77,11 @@ def _nodes_of(key: str, ours: dict) -> list:
     return [last] if last in ours else []
 
 
-def validate_file(path) -> None:
+def validate_file(path, run_values: dict | None = None) -> None:
     """Check a ``ros__parameters`` file: YAML, sections of node names, parameter names known to the nodes they
-    apply to. Raises :class:`ParameterNameError` with one line naming the problem."""
+    apply to, and (with ``run_values``, :func:`swarm_core.run.run_values`) no run-wide setting that contradicts the
+    run's. Raises :class:`ParameterNameError` with one line naming the problem."""
+    from swarm_core import run
     try:
         data = yaml.safe_load(Path(path).read_text())
     except OSError as exc:
@@ -102,6 +104,10 @@ def validate_file(path) -> None:
             if not known(name, names):
                 raise ParameterNameError(f"{path}: " + unknown_error(
                     nodes[0] if len(nodes) == 1 else f"{key} (any of {', '.join(nodes)})", name, names))
+        for node in nodes if run_values is not None else ():
+            bad = run.contradictions(node, section["ros__parameters"], run_values)
+            if bad:
+                raise ParameterNameError(f"{path}: section '{key}': {bad[0]}")
 
 
 # set by swarm-launch for every run (from its options, the method and the plan): listed, but commented out in the
@@ -110,9 +116,9 @@ LAUNCHER_SETS = {
     "swarm_sim": {"num_robots", "seed", "duration", "mode", "rate_factor", "executor", "startup_timeout",
                   "initial_poses", "publish_odom", "min_subscribers", "state_subscribers", "wait_for_readers",
                   "payload_file", "payload_shape", "slots", "faults", "faults_file", "fail_rate", "malicious",
-                  "payload_scale", "beacon_range", "external"},
-    "agent": {"method", "swarm_size", "lane_radius", "goal", "refine", "loops", "hold_then_refine", "dispersion", "b",
-              "attack", "ghosts", "replan", "plan"},
+                  "payload_scale", "beacon_range", "external", "tick_rate", "robots", "robot_prefix"},
+    "agent": {"method", "swarm_size", "tick_rate", "lane_radius", "goal", "refine", "loops", "hold_then_refine",
+              "dispersion", "b", "attack", "ghosts", "replan", "plan"},
 }
 
 

@@ -109,6 +109,13 @@ class Recorder(Node):
         for the last messages and the launcher's end of the run, then finish."""
         if not self.stop_with_simulator or self.stop_requested:
             return
+        if self.run_end is not None and self.run_end.get("simulator_exited") and \
+                time.monotonic() - self._last_msg >= QUIET:
+            # the launcher says the simulator has exited: nothing more will come once the backlog is in (a killed
+            # simulator would stay in the graph until DDS declares it lost, about 20 s later)
+            self.stop_reason = self.stop_reason or "the simulator exited"
+            self.stop_requested = True
+            return
         if self.count_publishers(STATE_TOPIC):
             self._sim_seen, self._sim_gone = True, None
         elif self._sim_seen:

@@ -27,7 +27,7 @@ from swarm_msgs.msg import AgentStatus, SwarmEvent, SwarmState
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
-from swarm_core import actuators, cdr
+from swarm_core import actuators, cdr, invariants
 from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset, scaled
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
@@ -129,6 +129,7 @@ class SimNode(Node):
         self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"), absent=set(absent), external=external)
         self._future: Future | None = None
         self._data_tick = {}
+        self._drift_flagged = False
 
         self.clock_pub = self.create_publisher(Clock, "/clock", RELIABLE)
         self.state_pub = self.create_publisher(SwarmState, "/swarm/state", RELIABLE)
@@ -254,8 +255,18 @@ class SimNode(Node):
         m.viable = bool(g.viable)
         m.stability_margin = float(g.metrics.stability_margin) if g.metrics else float("nan")
         m.load_shares = [float(s) for s in g.load_shares]
+        m.live_com_error = float(g.live_com_error)
+        moved, turned = self.world.payload_drift()
+        m.payload_drift = moved
         self.state_pub.publish(m)
         self.last_state = g
+        if not self._drift_flagged and invariants.drift_exceeded(moved, turned):
+            self._drift_flagged = True        # nothing should move the payload before transport: say so, loudly
+            why = (f"the payload moved {moved * 1000:.1f} mm and turned {math.degrees(turned):.1f} deg since tick 0 "
+                   f"(limits {invariants.DRIFT_LIMIT * 1000:.0f} mm, {math.degrees(invariants.DRIFT_ANGLE_LIMIT):.1f}"
+                   " deg): something pushes it harder than its ground friction, or the physics is wrong")
+            self.get_logger().error(why)
+            self._event("payload", "payload_moved", why)
         # the viewers' topics are built only while someone reads them (a bag, Foxglove, RViz): the scene alone cost
         # about a tenth of a 10-robot tick (profiled)
         if self.publish_tf and self.tf_pub.get_subscription_count():
@@ -313,12 +324,22 @@ class SimNode(Node):
             self._event(f.robot, f.kind, f.describe())
 
     def _missing(self, n) -> str:
-        """What robot ``n`` still lacks before tick 0 ('' when nothing): its agent, or enough readers."""
-        k = self.min_subscribers
+        """What robot ``n`` still lacks before tick 0 ('' when nothing): its agent, or enough readers.
+
+        Our agents read every sensor topic of their robot, so each must have ``min_subscribers`` readers (the agent,
+        and the recorder when one records). A robot in ``external`` is driven by a controller we know nothing of
+        but its ``cmd_vel`` publisher: it may read one sensor, or none (a teleop), and it may subscribe late (the
+        readings of a tick are resent until it answers). For it the simulator waits for that publisher, and for the
+        other readers (the recorder) of every sensor topic, not for the controller's own subscriptions."""
+        external = n in self.barrier.external
+        k = self.min_subscribers - (1 if external else 0)
         acts = [self._answer_topic(n)]
         if self.count_publishers(acts[0]) == 0:
-            return "no agent appeared" if n not in self.barrier.external else f"nobody publishes {acts[0]}"
+            return "no agent appeared" if not external else f"nobody publishes {acts[0]}"
         counts = {f"/{n}/{u.NAME}": self.outlets[(u.NAME, n)].get_subscription_count() for u in self.units}
+        if external and self.wait_for_readers:     # count the named readers (the recorder), not the controller
+            counts = {t: len({i.node_name for i in self.get_subscriptions_info_by_topic(t)}
+                             & set(self.wait_for_readers)) for t in counts}
         need = {t: k for t in counts}
         for t in acts:                          # readers of the agent's topics other than the simulator itself
             counts[t], need[t] = self.count_subscribers(t) - 1, k - 1

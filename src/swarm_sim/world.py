@@ -16,7 +16,7 @@ import pymunk.batch
 import shapely
 from shapely import affinity
 
-from swarm_core import footbot, support
+from swarm_core import footbot, invariants, support
 from swarm_core import sensors as sensor_units
 from swarm_core.payload import Payload
 
@@ -96,6 +96,8 @@ class GroundTruth:
     metrics: support.SupportMetrics | None
     load_shares: np.ndarray      # per robot, 0 when not in contact
     present: np.ndarray | None = None   # n bool: on the field (not removed, not waiting to join)
+    live: np.ndarray | None = None      # n bool: on the field, not stopped, honest: each of them should carry
+    live_com_error: float = float("nan")  # CoM error over every live robot, touching or not (invariants)
 
     @property
     def com_error(self) -> float:
@@ -146,7 +148,10 @@ class World:
         moment = sum(pymunk.moment_for_poly(cfg.payload_mass * shapely.Polygon(p).area / area, [tuple(q) for q in p],
                                             (-com[0], -com[1])) for p in parts)
         self.payload_body = body = pymunk.Body(cfg.payload_mass, moment)
+        # the payload frame's origin stays at the world origin: pymunk keeps the body's centre of gravity in world
+        # coordinates and moves the origin to it on the first step unless the position is set after it
         body.center_of_gravity = com
+        body.position = (0.0, 0.0)
         shapes = [pymunk.Poly(body, [tuple(q) for q in p]) for p in parts]
         for s in shapes:
             s.friction, s.elasticity = cfg.payload_surface_friction, 0.0
@@ -180,6 +185,7 @@ class World:
                 self.present[len(self.bodies) - 1] = False
             else:
                 space.add(b, s, c, piv, gear)
+        self.payload_pose0 = self.payload_pose()
 
     # ---- commands ---------------------------------------------------------------------------------------------
     def set_command(self, name: str, linear: float, angular: float) -> None:
@@ -272,6 +278,10 @@ class World:
         b = self.payload_body
         return np.array([b.position.x, b.position.y, b.angle])
 
+    def payload_drift(self) -> tuple[float, float]:
+        """(CoM displacement [m], rotation [rad]) of the payload since tick 0 (:mod:`swarm_core.invariants`)."""
+        return invariants.drift(self.payload_pose0, self.payload_pose(), self.payload.com)
+
     def payload_world(self):
         """(outline vertices in the world frame, shapely polygon in the world frame, CoM in the world frame)."""
         x, y, a = self.payload_pose()
@@ -326,11 +336,13 @@ class World:
 
     def state(self) -> GroundTruth:
         poses, _, _, com, rim = self._tick_geometry()
-        contact = (rim <= self.config.contact_tolerance) & self.present & ~self.failed & ~self.non_carriers
+        live = self.present & ~self.failed & ~self.non_carriers
+        contact = (rim <= self.config.contact_tolerance) & live
         shares = np.zeros(self.n)
         metrics = None
         if contact.any():
             metrics = support.evaluate(poses[contact, :2], com)
             shares[contact] = metrics.load_shares
         return GroundTruth(self.t, self.tick, self.names, poses, contact, self.failed.copy(), self.payload_pose(),
-                           com, metrics, shares, self.present.copy())
+                           com, metrics, shares, self.present.copy(), live,
+                           invariants.live_com_error(poses[live, :2], com))

@@ -5,7 +5,7 @@
   ros__parameters:
     # method: potential    # set by swarm-launch (its options, the method); the method this agent runs: potential, potential-refine, oddrugs, hybrid (it sets the defaults of the controller parameters; each one set explicitly overrides it)
     status_period: 1.0    # sim seconds between heartbeats on /swarm/status
-    tick_rate: 10.0    # ticks per simulated second; must match the simulator's
+    # tick_rate: 10.0    # set by swarm-launch (its options, the method); ticks per simulated second; must match the simulator's
     # plan: ''    # set by swarm-launch (its options, the method); planned methods with replan: the launch plan as JSON (payload vertices and CoM, the planner's algorithm and seed, every robot's slot), written by the launcher; '' = no re-planning
     raw_io: true    # sensor and actuator topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion
     # swarm_size: 0    # set by swarm-launch (its options, the method); robots to wait for in READY (0 = every robot heard)

@@ -3,9 +3,9 @@
 # swarm_bringup.parameters.config_text; tests keep it in sync.
 swarm_sim:
   ros__parameters:
-    robots: [""]    # robot names; [''] = num_robots names '<robot_prefix><i>'
+    # robots: [""]    # set by swarm-launch (its options, the method); robot names; [''] = num_robots names '<robot_prefix><i>'
     # num_robots: 3    # set by swarm-launch (its options, the method); number of robots when 'robots' is empty
-    robot_prefix: fb    # prefix of the generated robot names
+    # robot_prefix: fb    # set by swarm-launch (its options, the method); prefix of the generated robot names
     # payload_shape: cross    # set by swarm-launch (its options, the method); payload preset: circle | square | cross | peanut
     # payload_file: ''    # set by swarm-launch (its options, the method); JSON/YAML outline; overrides payload_shape
     # payload_scale: 1.0    # set by swarm-launch (its options, the method); enlarge the payload (preset or file) this many times about its frame's origin, for swarms larger than the presets' 10-20 robots
@@ -14,7 +14,7 @@ swarm_sim:
     near_gap: [0.2, 0.5]    # [min, max] rim-to-payload distance [m] of the near placement
     # initial_poses: [.nan]    # set by swarm-launch (its options, the method); explicit [x0, y0, yaw0, x1, ...] (overrides placement)
     # seed: 0    # set by swarm-launch (its options, the method); random seed of placement and sensor noise
-    tick_rate: 10.0    # ticks per simulated second [Hz]
+    # tick_rate: 10.0    # set by swarm-launch (its options, the method); ticks per simulated second [Hz]
     # mode: lockstep    # set by swarm-launch (its options, the method); lockstep | realtime
     # rate_factor: 1.0    # set by swarm-launch (its options, the method); realtime: simulated seconds per wall second
     # duration: 0.0    # set by swarm-launch (its options, the method); simulated seconds to run; 0 = until stopped
