@@ -12,7 +12,7 @@ STAMP_MSGS := $(VENV)/.stamp-msgs
 STAMP_PROJ := $(VENV)/.stamp-project
 PYTEST_ARGS ?=
 
-.PHONY: install demo lint test test-fast bench bench-sim bench-planner experiments experiments-quick equilibria clean distclean
+.PHONY: install demo lint test test-fast fuzz bench bench-sim bench-planner experiments experiments-quick equilibria clean distclean
 
 install: $(STAMP_PROJ)
 
@@ -73,3 +73,8 @@ clean:
 
 distclean: clean
 	rm -rf $(VENV)
+
+# generated user cases (tests/scenarios.py) checked by invariants: N seeds; pytest lists the failing ones by seed
+N ?= 100
+fuzz: install
+	SWARM_FUZZ_CASES=$(N) $(VPY) -m pytest -q -rf tests/test_generated_cases.py -k fuzz $(PYTEST_ARGS)

@@ -165,6 +165,8 @@ class Params:
     explore_downhill: float = P(2.0, "an exploration ends when going on reduces the error by this many dead bands")
     explore_give_up: float = P(2.0, "an exploration gives up when the error exceeds this factor of its start ...")
     explore_give_up_margin: float = P(0.005, "[m] ... plus this margin")
+    close_in_speed: float = P(0.03, "[m/s] REFINE out of contact (pushed off, or wedged beside a dead body): speed "
+                                    "back to the payload, or along it to a free place when a body is in the way")
     # planned methods
     goal: tuple = P((), "(x, y) world-frame slot for GOTO_SLOT; empty = potential methods")
     goal_tolerance: float = P(0.004, "[m] a slot is reached within this distance")
@@ -311,6 +313,7 @@ class Controller:
         self.ghosts: dict[str, tuple] = {}     # ``ghosts``: silent peers' bodies (world x, y) still seen there
         self._last_seen: dict[str, tuple] = {}  # ``ghosts``: where each peer was last heard (world x, y)
         self._ghost_now: tuple = ()            # this tick's readings of self.ghosts (for _blocked)
+        self._close_in_side = 0                # REFINE out of contact: the way along the payload last taken
         self.distrusted: set[str] = set()      # ``distrust``: peers whose motion no honest agent would show
         self._anchor: dict[str, tuple] = {}     # ``distrust``: name -> (t, x, y, still all along) of the window
         self.rogue: set[str] = set()           # ``distrust``: peers seen driving faster than any honest agent
@@ -401,12 +404,14 @@ class Controller:
         return out
 
     def _ghost_fit(self, d: float, b: float, proximity) -> float | None:
-        """A ghost's range checked against the proximity ring: None if the ring says the body is not there (it
-        would overlap this robot, or more than half of the rays that should hit it read ``ghost_tolerance``
-        further or nothing: the robot was taken away); else the range, moved out by what the rays say (up to
+        """A ghost's range checked against the proximity ring: None if the ring says the body is not there (more
+        than half of the rays that should hit it read ``ghost_tolerance`` further or nothing: the robot was taken
+        away; a place that would overlap this robot is checked at touching range); else the range, moved out by
+        what the rays say (up to
         ``ghost_track``: a dead body pushed away). A body out of the ring's reach is kept as it is."""
-        if d < 2 * footbot.RADIUS - 2 * self.p.ghost_tolerance:
-            return None
+        # a remembered place that overlaps this robot is off by the noise of the last reading, or the body was
+        # pushed: it is checked where it would touch this robot (the rays forget it if nothing is there)
+        d = max(d, 2 * footbot.RADIUS)
         rays = self._ghost_rays(d, b, proximity)
         if not rays:
             return d
@@ -810,9 +815,12 @@ class Controller:
         other way. A robot blocked by a neighbour while the swarm is stuck explores away from it (makes room)."""
         if surface is None or beacon is None:
             return self._approach(beacon, robots)
+        p = self.p
+        p_touch = p.contact_threshold
+        if max(v for _, v in rays) < p_touch:   # not touching (pushed off, or wedged beside a dead body): it
+            return self._close_in(robots, rays, surface)      # carries nothing where it is: back to the payload
         ex, ey, e = self._centroid_error(beacon, robots)
         g = self._along(surface, ex, ey)                   # error along the ccw tangent
-        p = self.p
         if self._explore_since is not None:
             d = self._explore_dir
             downhill = -g * d > p.explore_downhill * p.refine_deadband     # going on this way now reduces the error
@@ -844,6 +852,20 @@ class Controller:
         self._side = side
         speed = min(p.refine_max_speed, p.refine_gain * abs(g))
         return self._slide(side, max(speed, p.refine_min_speed), rays, surface)
+
+    def _close_in(self, robots, rays, surface) -> tuple[float, float]:
+        """REFINE without contact, the payload in sight: drive in to it; if a body (a peer, or a dead one's ghost)
+        is in the way, slide along the payload (the last way that was free, else ccw) until the way in is free."""
+        speed = self.p.close_in_speed
+        if not self._blocked(robots, surface):
+            return self._drive(surface, speed)
+        side = self._close_in_side or 1
+        if self._blocked(robots, self._tangent(surface, side)):
+            side = -side
+            if self._blocked(robots, self._tangent(surface, side)):
+                return 0.0, 0.0                # boxed in: wait for the neighbours to move
+        self._close_in_side = side
+        return self._slide(side, speed, rays, surface)
 
     def _stuck(self, e: float, t: float) -> bool:
         """REFINE: the estimated error is above the goal and has not fallen for ``explore_after`` seconds."""

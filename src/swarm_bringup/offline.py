@@ -12,9 +12,12 @@ from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_agent.controller import Sensors
 from swarm_core import footbot
+from swarm_core import run as run_contract
 from swarm_core.payload import Payload
 from swarm_sim.placement import initial_poses
 from swarm_sim.world import World, WorldConfig
+
+from .composition import lane_radius
 
 
 def plan_goals(payload: Payload, n: int, placement="cluster", seed: int = 0, algorithm: str = "oddrugs"):
@@ -51,14 +54,16 @@ class OfflineRun:
 
 def run(payload: Payload, n: int, duration: float, placement="cluster", seed: int = 0,
         params=None, goals=None, config: WorldConfig | None = None, method: str = "potential",
-        fault_specs=(), malicious: dict | None = None, plan_algorithm: str = "oddrugs") -> OfflineRun:
+        fault_specs=(), malicious: dict | None = None, plan_algorithm: str = "oddrugs",
+        observe=None) -> OfflineRun:
     """``params``: a Params or a dict of overrides of ``method``'s parameters; ``fault_specs``: as
     ``swarm-launch --fault`` takes them (a stopped or removed robot's controller no longer runs); ``malicious``:
     {robot: attack}, as ``swarm-launch --malicious`` sets them. With ``goals`` (the launch plan, made with
     ``plan_algorithm``), agents that re-plan get their answers from the planner's pure core, as the agent node gets
-    them from ``/plan_grasp``, at the same tick (``replan_at``)."""
+    them from ``/plan_grasp``, at the same tick (``replan_at``). ``observe(world, ground_truth)`` is called every
+    tick before the world steps (the tests' invariant checks)."""
     from swarm_sim import faults
-    names = [f"fb{i}" for i in range(n)]
+    names = run_contract.robot_names(n)
     plan = [faults.parse(f, names) for f in fault_specs]
     schedule = faults.Schedule(plan)
     m = methods.get(method)
@@ -69,8 +74,9 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
     ctrls = []
     for i, name in enumerate(names):
         d = dict(base, swarm_size=n)
-        if goals is not None:
+        if goals is not None:           # as the launcher sets them (composition.parameters)
             d["goal"] = tuple(goals[i])
+            d.setdefault("lane_radius", lane_radius(payload))
         if malicious and name in malicious:
             d["attack"] = malicious[name]
             world.non_carriers[i] = malicious[name] in ("push", "drag")
@@ -97,6 +103,8 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
             cmds[name] = footbot.wheels_to_twist(left, right)
             world.set_rab_data(name, c.broadcast())
         g = world.state()
+        if observe is not None:
+            observe(world, g)
         out.t.append(g.t)
         out.com_error.append(g.com_error)
         out.viable.append(g.viable)

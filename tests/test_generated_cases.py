@@ -1,0 +1,66 @@
+"""Generated user cases (tests/scenarios.py) checked by invariants that hold for any case: a seeded handful here,
+many with ``make fuzz N=...`` (SWARM_FUZZ_CASES=N), where pytest lists each failing case by its seed."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+import scenarios
+
+FUZZ = int(os.environ.get("SWARM_FUZZ_CASES", "0"))
+FIXED = [3, 7, 11, 20, 26, 41]          # the seeded handful of `make test` (the fuzzer's first finds among them)
+
+
+def _check(seed):
+    case = scenarios.generate(seed)
+    out, truths = scenarios.run_offline(case)
+    problems = scenarios.check_offline(case, out, truths)
+    assert not problems, case.describe() + "\n" + "\n".join(problems)
+
+
+@pytest.mark.parametrize("seed", FIXED)
+def test_generated_case_keeps_every_invariant(seed):
+    _check(seed)
+
+
+@pytest.mark.skipif(not FUZZ, reason="make fuzz N=... (SWARM_FUZZ_CASES) runs many generated cases")
+@pytest.mark.parametrize("seed", range(1000, 1000 + FUZZ))
+def test_fuzz(seed):
+    _check(seed)
+
+
+def test_the_generator_draws_what_users_bring():
+    """Across 60 seeds: convex and non-convex outlines, CoMs off the frame's origin, every method, faults, swarm
+    sizes from 1 up, parameter files; every payload valid and the swarm fits."""
+    from oddrugs_planner import grasp
+    cases = [scenarios.generate(s) for s in range(60)]
+    assert {c.kind for c in cases} == {"convex", "star", "L", "two discs", "rectangle"}
+    assert {c.method for c in cases} == set(scenarios.METHODS)
+    assert min(abs(c.payload.com).max() for c in cases) > 0.0 and sum(c.fault is not None for c in cases) >= 5
+    assert min(c.robots for c in cases) == 1 and max(c.robots for c in cases) >= 8
+    assert all(c.robots <= grasp.fit_count(c.payload.vertices) for c in cases)
+    assert sum(bool(c.agent_params) for c in cases) >= 10
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [5, 12])
+def test_generated_case_over_dds(tmp_path, seed):
+    """The case as a user runs it: its payload file and parameter file through swarm-launch; the bag's every
+    /swarm/state keeps the invariants and the exit status is the one its summary implies."""
+    from helpers import env_for, fresh_domain
+    from swarm_bringup.bag import load_run
+    case = scenarios.generate(seed, max_robots=6, durations=(20.0,))
+    pf, qf = scenarios.write_files(case, tmp_path)
+    domain, bag = fresh_domain(), tmp_path / "run.mcap"
+    argv = [sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "--quiet", "--payload", str(pf),
+            "--params", str(qf), "-n", str(case.robots), "--method", case.method, "--duration", str(case.duration),
+            "--seed", str(seed), "--record", str(bag)] + (["--fault", case.fault] if case.fault else [])
+    proc = subprocess.run(argv, env=env_for(domain), capture_output=True, text=True, timeout=300)
+    assert proc.returncode in (0, 1), case.describe() + "\n" + proc.stdout + proc.stderr
+    summary = json.loads(bag.with_name("run.summary.json").read_text())
+    assert proc.returncode == (0 if summary["final_viable"] else 1), summary
+    assert summary["complete"] and not summary["payload_moved"], summary
+    problems = scenarios.check_states(case, load_run(bag, keep_states=True).states)
+    assert not problems, case.describe() + "\n" + "\n".join(problems)
