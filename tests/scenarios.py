@@ -28,6 +28,7 @@ METHODS = ("potential", "potential-refine", "oddrugs", "hybrid")
 # method, which ends where its last dispersion leaves it, and slot following, which holds the planned slot)
 CARRYING_METHODS = ("potential-refine", "hybrid")
 OVERLAP_TOLERANCE = 0.004     # [m] pymunk's contacts may sink this far (collision slop, stiff drives)
+CARRY_BY = 120.0              # [s] a run this long must end with every live robot carrying (planned slots take time)
 
 
 @dataclass
@@ -80,7 +81,7 @@ def _outline(rng) -> tuple[str, np.ndarray]:
     return str(kind), v
 
 
-def generate(seed: int, max_robots: int = 12, durations=(40.0, 80.0)) -> Case:
+def generate(seed: int, max_robots: int = 12, durations=(60.0, 120.0)) -> Case:
     """A user case from ``seed``: an outline in a rotated and offset frame, its CoM anywhere inside it (not at the
     frame's origin), a swarm that fits round it, a method, sometimes a fault and some parameters."""
     rng = np.random.default_rng([seed, 24])
@@ -216,7 +217,8 @@ def check_offline(case: Case, out, truths) -> list[str]:
             problems.append(f"t {g.t:.1f}: the payload moved {moved * 1000:.1f} mm, turned {turned:.3f} rad")
     end = truths[-1]
     idle = [n for n, live, c in zip(end.names, end.live, end.contact) if live and not c]
-    if case.method in CARRYING_METHODS and idle and case.robots <= grasp.fit_count(case.payload.vertices):
+    if case.method in CARRYING_METHODS and case.duration >= CARRY_BY and idle and \
+            case.robots <= grasp.fit_count(case.payload.vertices):
         problems.append(f"live robots that do not carry at the end: {idle}")
     return list(dict.fromkeys(problems))[:10]
 

@@ -34,14 +34,47 @@ class ConfigError(ValueError):
     """A world configuration that cannot be simulated."""
 
 
+GRAVITY = 9.81               # [m/s^2]
+PAYLOAD_DENSITY = 40.0       # [kg/m^2] default payload mass per area (the cross: 0.51 m^2, 20.4 kg)
+GROUND_FRICTION = 1.0        # default Coulomb coefficient payload-ground (the cross: 200 N > 10 foot-bots x 15 N)
+
+
+def payload_physics(payload: Payload, cfg) -> tuple[float, float, float]:
+    """(mass [kg], ground friction force bound [N], torque bound [N m]) of the payload: the values of ``cfg``, or
+    derived from its area (payload_density) and Coulomb friction (ground_friction) where they are NaN. The torque
+    bound of a plate pressing evenly on the ground is mu m g times the mean distance of its area from the CoM."""
+    mass = cfg.payload_mass if math.isfinite(cfg.payload_mass) else cfg.payload_density * payload.area
+    weight = cfg.ground_friction * mass * GRAVITY
+    force = cfg.payload_friction_force if math.isfinite(cfg.payload_friction_force) else weight
+    if math.isfinite(cfg.payload_friction_torque):
+        torque = cfg.payload_friction_torque
+    else:
+        x0, y0, x1, y1 = payload.polygon.bounds
+        step = max(x1 - x0, y1 - y0) / 80
+        gx, gy = np.meshgrid(np.arange(x0 + step / 2, x1, step), np.arange(y0 + step / 2, y1, step))
+        inside = shapely.contains_xy(payload.polygon, gx, gy)
+        r = np.hypot(gx[inside] - payload.com[0], gy[inside] - payload.com[1])
+        torque = weight * float(r.mean()) if len(r) else weight * payload.size / 4
+    for name, value in (("payload mass", mass), ("ground friction force", force), ("ground friction torque", torque)):
+        if not (math.isfinite(value) and value > 0):
+            raise ConfigError(f"{name} must be positive, got {value}")
+    return float(mass), float(force), float(torque)
+
+
 @dataclass
 class PhysicsConfig:
     """The physical settings; :class:`WorldConfig` adds every sensor unit's settings (:mod:`swarm_core.sensors`)."""
     tick: float = 0.1                    # control period [s] (10 Hz, like the ARGoS examples)
     substeps: int = P(10, "physics steps per tick")
-    payload_mass: float = P(20.0, "payload mass [kg]")
-    payload_friction_force: float = P(200.0, "ground friction bound on the payload [N] (> 10 foot-bots x 15 N)")
-    payload_friction_torque: float = P(100.0, "ground friction torque bound on the payload [N m]")
+    payload_mass: float = P(float("nan"), "payload mass [kg]; NaN = its area times payload_density")
+    payload_density: float = P(PAYLOAD_DENSITY, "payload mass per area [kg/m^2] when payload_mass is NaN (40: the "
+                                                "presets weigh 20-31 kg)")
+    ground_friction: float = P(GROUND_FRICTION, "Coulomb friction coefficient between the payload and the ground")
+    payload_friction_force: float = P(float("nan"), "ground friction bound on the payload [N]; NaN = "
+                                                    "ground_friction x mass x g")
+    payload_friction_torque: float = P(float("nan"), "ground friction torque bound on the payload [N m]; NaN = "
+                                                     "ground_friction x mass x g x the mean distance of its area "
+                                                     "from the CoM (a plate pressing evenly on the ground)")
     robot_surface_friction: float = P(0.2, "pymunk friction coefficient of robot shapes (pairs multiply)")
     payload_surface_friction: float = P(0.2, "pymunk friction coefficient of the payload's shapes")
     max_force: float = P(footbot.MAX_FORCE, "largest force a foot-bot's drive exerts [N]")
@@ -145,9 +178,10 @@ class World:
             pymunk.autogeometry.convex_decomposition([tuple(v) for v in payload.vertices] +
                                                      [tuple(payload.vertices[0])], 1e-4)
         area = sum(shapely.Polygon(p).area for p in parts)
-        moment = sum(pymunk.moment_for_poly(cfg.payload_mass * shapely.Polygon(p).area / area, [tuple(q) for q in p],
+        self.payload_mass, friction_force, friction_torque = payload_physics(payload, cfg)
+        moment = sum(pymunk.moment_for_poly(self.payload_mass * shapely.Polygon(p).area / area, [tuple(q) for q in p],
                                             (-com[0], -com[1])) for p in parts)
-        self.payload_body = body = pymunk.Body(cfg.payload_mass, moment)
+        self.payload_body = body = pymunk.Body(self.payload_mass, moment)
         # the payload frame's origin stays at the world origin: pymunk keeps the body's centre of gravity in world
         # coordinates and moves the origin to it on the first step unless the position is set after it
         body.center_of_gravity = com
@@ -157,9 +191,10 @@ class World:
             s.friction, s.elasticity = cfg.payload_surface_friction, 0.0
         space.add(body, *shapes)
         fr = pymunk.PivotJoint(static, body, com, com)
-        fr.max_bias, fr.max_force = 0.0, cfg.payload_friction_force
+        fr.max_bias, fr.max_force = 0.0, friction_force
         tr = pymunk.GearJoint(static, body, 0.0, 1.0)
-        tr.max_bias, tr.max_force = 0.0, cfg.payload_friction_torque
+        tr.max_bias, tr.max_force = 0.0, friction_torque
+        self.friction = (friction_force, friction_torque)
         space.add(fr, tr)
 
         # foot-bots: a disc driven through velocity constraints to a kinematic control body (ARGoS dynamics2d)
