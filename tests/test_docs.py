@@ -12,6 +12,7 @@ def test_readme_bold_markers_pair_up_in_every_paragraph():
     for para in re.split(r"\n\s*\n", README):
         if para.lstrip().startswith("```"):
             continue
+        para = re.sub(r"`[^`]*`", "", para)                            # (code spans: `/**` is not markup)
         assert para.count("**") % 2 == 0, para[:200]
         assert not re.search(r"\*\*\w+\*\*\w", para), para[:200]         # e.g. '**The s**How'
 
@@ -23,8 +24,7 @@ def test_readme_test_count_is_the_real_one():
                          cwd=ROOT, capture_output=True, text=True, timeout=300).stdout
     collected = re.search(r"(\d+) tests? collected", out)
     assert collected, out[-2000:]
-    skipped_fuzz = len(re.findall(r"::test_fuzz\[", out))             # (none unless SWARM_FUZZ_CASES is set)
-    assert int(said.group(1)) == int(collected.group(1)) - skipped_fuzz, (said.group(0), collected.group(0))
+    assert int(said.group(1)) == int(collected.group(1)), (said.group(0), collected.group(0))
 
 
 def test_the_example_controller_uses_standard_messages_only_and_is_short():

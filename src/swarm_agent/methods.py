@@ -35,11 +35,12 @@ METHODS: dict[str, Method] = {m.name: m for m in (
                         "N loops)"),
     # one dispersion, then the refinement: the paper's wall-follow loops would leave it no time in 60 s
     Method("potential-refine", "one dispersion, then this project's on-board refinement of the support centroid",
-           params={"refine": True, "loops": 0, "ghosts": True}, needs_odometry=True),
+           params={"refine": True, "loops": 0, "ghosts": True, "relay": True}, needs_odometry=True),
     Method("oddrugs", "grasp slots planned by OddRuGS (/plan_grasp), one assigned to each robot, reached with the "
                       "positioning sensor", params={"replan": True}, needs_plan=True, needs_odometry=True),
     Method("hybrid", "the paper's proposed combination: the planned slots as the start, then the on-board refinement",
-           params={"hold_then_refine": True, "ghosts": True, "replan": True}, needs_plan=True, needs_odometry=True),
+           params={"hold_then_refine": True, "ghosts": True, "replan": True, "relay": True}, needs_plan=True,
+           needs_odometry=True),
 )}
 NAMES = tuple(METHODS)
 

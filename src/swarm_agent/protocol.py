@@ -1,9 +1,17 @@
-"""The bytes each agent broadcasts through its range-and-bearing actuator (4 bytes).
+"""The bytes each agent broadcasts through its range-and-bearing actuator (4 bytes, up to 57 with a relay).
 
 ``[0x53, state, cycle & 0xff, flags]`` with flags bit 0 = ready in this cycle, bit 1 = touching the payload.
 Other robots read them from their RAB readings: this is how "ready" reaches every agent deterministically in lockstep.
+
+With ``relay`` (swarm_agent.controller) a relay section follows: ``0x52``, the sender's own world position (two
+float32, m), then up to :data:`RELAY_ENTRIES` robots it knows of, each ``uint16 index | contact << 15``, two float32
+(world x, y [m]) and the age of that knowledge (uint8, tenths of a second): how a robot learns where the carriers
+are that it cannot hear (the range-and-bearing reaches 3 m; a 2.8 m payload's far side is beyond it).
 """
 from __future__ import annotations
+
+import math
+import struct
 
 from dataclasses import dataclass
 from functools import lru_cache
@@ -11,6 +19,10 @@ from functools import lru_cache
 MAGIC = 0x53
 READY_FLAG = 1
 CONTACT_FLAG = 2
+RELAY = 0x52
+RELAY_ENTRIES = 4              # 4 + 1 + 8 + 4 x 11 = 57 bytes of the foot-bot's 64
+_OWN = struct.Struct("<ff")
+_ENTRY = struct.Struct("<HffB")
 
 
 @dataclass(frozen=True)
@@ -31,3 +43,27 @@ def decode(data: bytes) -> PeerData | None:
     if len(data) < 4 or data[0] != MAGIC:
         return None
     return PeerData(state=data[1], cycle=data[2], ready=bool(data[3] & READY_FLAG), contact=bool(data[3] & CONTACT_FLAG))
+
+
+def encode_relay(own: tuple[float, float], entries) -> bytes:
+    """The relay section: ``own`` (x, y) and ``entries`` of (index, contact, x, y, age [s]), at most
+    :data:`RELAY_ENTRIES` (indices above 32767 and non-finite positions are left out)."""
+    out = bytearray([RELAY]) + _OWN.pack(*own)
+    for index, contact, x, y, age in list(entries)[:RELAY_ENTRIES]:
+        if 0 <= index < 0x8000 and math.isfinite(x) and math.isfinite(y):
+            # rounded up: relayed knowledge must never look fresher than it is (it would never age, hop by hop)
+            out += _ENTRY.pack(index | (0x8000 if contact else 0), x, y, min(255, max(0, math.ceil(age * 10 - 1e-9))))
+    return bytes(out)
+
+
+@lru_cache(maxsize=4096)   # one sender's bytes reach every robot in its range
+def decode_relay(data: bytes):
+    """-> (own (x, y), ((index, contact, x, y, age [s]), ...)) from a full broadcast, or None without a relay."""
+    if len(data) < 13 or data[4] != RELAY:
+        return None
+    own = _OWN.unpack_from(data, 5)
+    entries = []
+    for off in range(13, len(data) - _ENTRY.size + 1, _ENTRY.size):
+        word, x, y, age = _ENTRY.unpack_from(data, off)
+        entries.append((word & 0x7FFF, bool(word & 0x8000), x, y, age / 10))
+    return own, tuple(entries)

@@ -118,7 +118,7 @@ LAUNCHER_SETS = {
                   "payload_file", "payload_shape", "slots", "faults", "faults_file", "fail_rate", "malicious",
                   "payload_scale", "beacon_range", "external", "tick_rate", "robots", "robot_prefix"},
     "agent": {"method", "swarm_size", "tick_rate", "lane_radius", "goal", "refine", "loops", "hold_then_refine",
-              "dispersion", "b", "attack", "ghosts", "replan", "plan"},
+              "dispersion", "b", "attack", "ghosts", "replan", "plan", "relay"},
 }
 
 

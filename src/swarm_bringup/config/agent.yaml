@@ -53,6 +53,8 @@
     blocked_angle: 1.0471975511965976    # [rad] half-width of 'right ahead' for blocked_gap
     adapt: false    # in DONE, re-disperse when the set of robots this one hears changed (one fell silent for peer_timeout, or a newcomer appeared); off by default: measured, it helps after a removal and hurts beside a stopped robot (docs/controller.md)
     # ghosts: false    # set by swarm-launch (its options, the method); remember where each peer was last heard (world frame, from the positioning sensor); a peer silent for peer_timeout whose body the proximity ring still sees there is a dead weight: its rays are not payload and it blocks the way; one no longer seen is forgotten (needs the positioning sensor; docs/controller.md)
+    # relay: false    # set by swarm-launch (its options, the method); broadcast its own world position and relay where the robots it knows of are (a few per tick, with the age of that knowledge), and count the carriers it cannot hear in its centroid estimate (needs the positioning sensor; for payloads wider than the 3 m range-and-bearing)
+    relay_age: 6.0    # [s] relayed knowledge older than this is not counted (a silent robot drops out)
     ghost_tolerance: 0.02    # [m] a ray that should hit a ghost's body but reads this much further (or nothing) means the body is gone (the robot was taken away): it is forgotten
     ghost_track: 0.05    # [m] a ghost whose rays read up to this much further is moved out by that much (a dead body pushed away), not forgotten
     distrust: true    # distrust a peer whose motion, seen through this robot's own sensors (range-and-bearing and the positioning sensor), no honest agent would show: faster than honest_speed, or faster than still_speed while announcing DONE or HOLD; it is no longer waited for, and no longer counted in the centroid estimate (after the first kind) or only while it stands still (after the second) (needs the positioning sensor)
@@ -78,6 +80,7 @@
     explore_downhill: 2.0    # an exploration ends when going on reduces the error by this many dead bands
     explore_give_up: 2.0    # an exploration gives up when the error exceeds this factor of its start ...
     explore_give_up_margin: 0.005    # [m] ... plus this margin
+    close_in_speed: 0.03    # [m/s] REFINE out of contact (pushed off, or wedged beside a dead body): speed back to the payload, or along it to a free place when a body is in the way
     # goal: [.nan, .nan]    # set by swarm-launch (its options, the method); (x, y) world-frame slot for GOTO_SLOT; empty = potential methods
     goal_tolerance: 0.004    # [m] a slot is reached within this distance
     goal_speed_gain: 0.6    # [1/s] final approach to the slot: speed = gain * distance + goal_min_speed

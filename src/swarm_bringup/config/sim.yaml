@@ -38,9 +38,11 @@ swarm_sim:
     report_file: ''    # write a JSON report of the run's speed here at the end
     startup_grace: 1.0    # wall seconds between 'all readers matched' and tick 0: a match is reported before the reader side is ready, and early messages get lost
     substeps: 10    # physics steps per tick
-    payload_mass: 20.0    # payload mass [kg]
-    payload_friction_force: 200.0    # ground friction bound on the payload [N] (> 10 foot-bots x 15 N)
-    payload_friction_torque: 100.0    # ground friction torque bound on the payload [N m]
+    payload_mass: .nan    # payload mass [kg]; NaN = its area times payload_density
+    payload_density: 40.0    # payload mass per area [kg/m^2] when payload_mass is NaN (40: the presets weigh 20-31 kg)
+    ground_friction: 1.0    # Coulomb friction coefficient between the payload and the ground
+    payload_friction_force: .nan    # ground friction bound on the payload [N]; NaN = ground_friction x mass x g
+    payload_friction_torque: .nan    # ground friction torque bound on the payload [N m]; NaN = ground_friction x mass x g x the mean distance of its area from the CoM (a plate pressing evenly on the ground)
     robot_surface_friction: 0.2    # pymunk friction coefficient of robot shapes (pairs multiply)
     payload_surface_friction: 0.2    # pymunk friction coefficient of the payload's shapes
     max_force: 15.0    # largest force a foot-bot's drive exerts [N]
