@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 import struct
-
 from dataclasses import dataclass
 from functools import lru_cache
 
