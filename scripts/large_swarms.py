@@ -38,8 +38,12 @@ def one(job) -> dict:
     goals = offline.plan_goals(payload, n, placement, seed) if methods.get(method).needs_plan else None
     t0 = time.monotonic()
     live_err, t = [], []
+
+    def observe(_world, g):
+        t.append(g.t)
+        live_err.append(g.live_com_error if g.viable else math.inf)
     r = offline.run(payload, n, duration, placement=placement, seed=seed, method=method, config=cfg,
-                    params=overrides, goals=goals, observe=lambda w, g: (t.append(g.t), live_err.append(g.live_com_error if g.viable else math.inf)))
+                    params=overrides, goals=goals, observe=observe)
     g = r.world.state()
     e = np.asarray(live_err, float)
     e[np.isnan(e)] = math.inf
