@@ -1,0 +1,75 @@
+"""Every live robot carries, and knows of the carriers it cannot hear (issue #24, items 5 and 7): the close-in of a
+robot off the payload, the relay of world positions, pure (no DDS)."""
+import math
+
+import numpy as np
+import pytest
+
+from swarm_agent import protocol
+from swarm_agent.controller import Controller, Params, Sensors
+from swarm_core.sensors.range_and_bearing import BEACON, Reading
+
+
+def test_relay_bytes_round_trip_within_the_foot_bots_64():
+    entries = [(3, True, 1.25, -0.5, 0.3), (12, False, -2.0, 4.0, 5.95), (7, True, 0.0, 0.0, 0.0), (40, True, 1, 2, 30)]
+    data = protocol.encode(5, 1, True, True) + protocol.encode_relay((0.5, -0.25), entries)
+    assert len(data) <= 64 and protocol.decode(data[:4]).contact
+    own, got = protocol.decode_relay(data)
+    assert own == pytest.approx((0.5, -0.25))
+    assert [(i, c) for i, c, *_ in got] == [(3, True), (12, False), (7, True), (40, True)]
+    assert [a for *_, a in got] == pytest.approx([0.3, 6.0, 0.0, 25.5])          # ages rounded up, capped
+    assert all(a >= e[4] or a == 25.5 for a, e in zip([a for *_, a in got], entries))
+    assert protocol.decode_relay(protocol.encode(5, 1, True, True)) is None
+
+
+def _sensors(t, pose, rab, proximity=None):
+    return Sensors(t, proximity=proximity or [0.0] * 24, rab=rab, pose=pose)
+
+
+def test_a_relayed_carrier_counts_in_the_estimate_and_drops_out_when_its_news_gets_old():
+    """fb0 at the origin hears fb1 (1 m ahead) and the beacon (0.5 m ahead); fb1 relays fb2, a carrier 4 m away that
+    fb0 cannot hear: fb0's centroid of (fb0, fb1, fb2) counts it, until the news is older than relay_age."""
+    c = Controller("fb0", Params(relay=True, swarm_size=3, ghosts=True))
+    c.contact = True
+    fb1 = protocol.encode(5, 0, True, True) + protocol.encode_relay((1.0, 0.0), [(2, True, 4.0, 0.0, 0.2)])
+    rab = [Reading("fb1", 1.0, 0.0, fb1), Reading(BEACON, 0.5, 0.0, b"")]
+    for k in range(3):
+        c.step(_sensors(0.1 * k, (0.0, 0.0, 0.0), rab))
+    beacon, robots = rab[1], rab[:1]
+    c.contact = True                  # (no proximity rays here: the estimate counts fb0 as a carrier by hand)
+    ex, ey, _ = c._centroid_error(beacon, robots)
+    assert ex == pytest.approx((0.0 + 1.0 + 4.0) / 3 - 0.5, abs=1e-5) and ey == pytest.approx(0.0, abs=1e-6)
+    assert "fb2" not in c.ghosts
+    stale = protocol.encode(5, 0, True, True) + protocol.encode_relay((1.0, 0.0), [(2, True, 4.0, 0.0, 20.0)])
+    c2 = Controller("fb0", Params(relay=True, swarm_size=3))
+    c2.step(_sensors(0.0, (0.0, 0.0, 0.0), [Reading("fb1", 1.0, 0.0, stale), rab[1]]))
+    c2.contact = True
+    ex2, _, _ = c2._centroid_error(rab[1], rab[:1])
+    assert ex2 == pytest.approx((0.0 + 1.0) / 2 - 0.5, abs=1e-6)      # too old: not counted
+
+
+def test_relayed_news_never_gets_fresher_hop_by_hop():
+    """Two robots that relay a silent third to each other: its age only grows (rounded up, plus the tick the bytes
+    take to arrive), so it drops out after relay_age instead of being kept alive by the relay itself."""
+    a, b = Controller("fb0", Params(relay=True)), Controller("fb1", Params(relay=True))
+    a.known["fb2"] = (3.0, 0.0, True, 0.0)
+    b.known["fb2"] = (3.0, 0.0, True, 0.0)
+    t = 0.0
+    for _ in range(100):
+        t += 0.1
+        for me, other, x in ((a, b, 0.0), (b, a, 1.0)):
+            data = other.broadcast() if other._pose is not None else b""
+            me.step(_sensors(t, (x, 0.0, 0.0), [Reading(other.name, 1.0, 0.0 if x == 0 else math.pi, data)]))
+    assert a.known["fb2"][3] <= 0.0 + 1e-9 and b.known["fb2"][3] <= 0.0 + 1e-9
+
+
+def test_every_live_robot_carries_after_a_neighbour_dies():
+    """Peanut, 10 robots, potential-refine, fb3 stops at 20 s, seed 1: a neighbour ended 2.7 cm off the payload,
+    wedged beside the dead body, carrying nothing (the carriers' error 1.6 mm, 54 mm over all live robots)."""
+    from swarm_bringup import offline
+    from swarm_core.payload import preset
+    r = offline.run(preset("peanut"), 10, 90.0, seed=1, method="potential-refine", fault_specs=["fb3:stop@20"])
+    g = r.world.state()
+    idle = [n for n, live, c in zip(g.names, g.live, g.contact) if live and not c]
+    assert not idle and g.live_com_error <= 0.005, (idle, g.live_com_error)
+    assert np.isclose(g.live_com_error, g.com_error)
