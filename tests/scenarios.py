@@ -164,7 +164,8 @@ def world_polygon(payload: Payload, pose) -> Polygon:
 
 def recomputed(payload: Payload, pose, poses, live, contact_tolerance: float = 0.02):
     """The metrics of one tick recomputed from the poses alone: (contact, CoM in the world, CoM error, viable,
-    load shares, CoM error over every live robot)."""
+    load shares, CoM error over every live robot). (Generated cases have no malicious agents: every robot on the
+    field and not stopped is live, and may carry.)"""
     poly = world_polygon(payload, pose)
     x, y, a = pose
     c, s = math.cos(a), math.sin(a)

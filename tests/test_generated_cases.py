@@ -26,7 +26,7 @@ def test_generated_case_keeps_every_invariant(seed):
 
 
 @pytest.mark.skipif(not FUZZ, reason="make fuzz N=... (SWARM_FUZZ_CASES) runs many generated cases")
-@pytest.mark.parametrize("seed", range(1000, 1000 + FUZZ))
+@pytest.mark.parametrize("seed", range(FUZZ))
 def test_fuzz(seed):
     _check(seed)
 

@@ -80,6 +80,7 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
         if malicious and name in malicious:
             d["attack"] = malicious[name]
             world.non_carriers[i] = malicious[name] in ("push", "drag")
+            world.malicious[i] = True
         ctrls.append(m.controller(name, m.params_with(d)))
     desc = slots.plan_description(payload, names, goals, plan_algorithm, seed) if goals is not None else None
     for c in ctrls:

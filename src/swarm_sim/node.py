@@ -120,6 +120,7 @@ class SimNode(Node):
                 raise ParameterError(f"parameter 'malicious': {spec!r} is not ROBOT:ATTACK with a robot of this run "
                                      "and ATTACK one of lie, push, drag")
             self.malicious[robot] = attack
+            self.world.malicious[self.world.index[robot]] = True
             if attack in ("push", "drag"):
                 self.world.non_carriers[self.world.index[robot]] = True
         external = {n for n in g("external") if n}

@@ -129,7 +129,7 @@ class GroundTruth:
     metrics: support.SupportMetrics | None
     load_shares: np.ndarray      # per robot, 0 when not in contact
     present: np.ndarray | None = None   # n bool: on the field (not removed, not waiting to join)
-    live: np.ndarray | None = None      # n bool: on the field, not stopped, honest: each of them should carry
+    live: np.ndarray | None = None      # n bool: on the field, not stopped, not malicious: each should carry
     live_com_error: float = float("nan")  # CoM error over every live robot, touching or not (invariants)
 
     @property
@@ -161,6 +161,7 @@ class World:
         self.present = np.ones(self.n, bool)       # on the field (not removed, not waiting to join)
         self.sensor_faults: dict = {}              # (robot index, unit NAME) -> [mode, frozen reading]
         self.non_carriers = np.zeros(self.n, bool)  # malicious agents that push or drag: never counted as supports
+        self.malicious = np.zeros(self.n, bool)     # every malicious agent: not live (SwarmState status MALICIOUS)
         self.rab_data = [b""] * self.n
         self._cmd = np.zeros((self.n, 2))
         self._geometry = None      # per-tick cache of _tick_geometry()
@@ -371,8 +372,8 @@ class World:
 
     def state(self) -> GroundTruth:
         poses, _, _, com, rim = self._tick_geometry()
-        live = self.present & ~self.failed & ~self.non_carriers
-        contact = (rim <= self.config.contact_tolerance) & live
+        live = self.present & ~self.failed & ~self.malicious      # = status ACTIVE: each of them should carry
+        contact = (rim <= self.config.contact_tolerance) & self.present & ~self.failed & ~self.non_carriers
         shares = np.zeros(self.n)
         metrics = None
         if contact.any():

@@ -17,5 +17,5 @@ float64 com_error                   # distance from the CoM to the support centr
 bool viable                         # the CoM lies inside the convex hull of the robots in contact
 float64 stability_margin            # signed distance from the CoM to that hull's boundary (positive inside) [m]; NaN if undefined
 float64[] load_shares               # per robot (same order): fraction of the payload weight it carries (0 if not in contact)
-float64 live_com_error              # CoM error over every live robot (status ACTIVE, touching or not) [m]: equals com_error exactly when every live robot carries; NaN if none is live
+float64 live_com_error              # CoM error over every live robot (status ACTIVE: on the field, not stopped, not malicious; touching or not) [m]: equals com_error when every live robot carries (and no malicious one does); NaN if none is live
 float64 payload_drift               # how far the payload's CoM moved since tick 0 [m]; before transport nothing should move it
