@@ -68,3 +68,12 @@ def test_the_offline_resilience_study_writes_both_variants_of_every_case(tmp_pat
     assert [(r["scenario"], r["adaptation"]) for r in rows] == [("remove 1", "on"), ("remove 1", "off")]
     on, off = (100 * float(r["com_error_120s_m"]) for r in rows)
     assert f"| potential-refine | remove 1 | {on:.2f} / {off:.2f} |" in (tmp_path / "resilience-offline.md").read_text()
+    assert all(int(r["live_not_carrying"]) >= 0 and float(r["live_com_error_120s_m"]) >= 0 for r in rows)
+
+
+def test_a_resilience_cell_says_when_live_robots_do_not_carry():
+    from swarm_bringup.resilience import _cell
+    r = {"viable_again_s": 2.0, "com_error_60s_m": 0.01, "com_error_120s_m": 0.0016, "live_not_carrying": 1,
+         "live_com_error_120s_m": 0.054}
+    assert _cell(r) == "2.0 / 1.00 / 0.16 (1 live not carrying: 5.40 over all live)"
+    assert _cell({**r, "live_not_carrying": 0}) == "2.0 / 1.00 / 0.16"

@@ -47,7 +47,7 @@ DEFENCE_METHODS = ("potential-refine", "hybrid")
 def applies(method: str, scenario: str) -> bool:
     return "no defence" not in scenario or method in DEFENCE_METHODS
 COLUMNS = ["method", "scenario", "shape", "seed", "viable_again_s", "com_error_60s_m", "com_error_120s_m",
-           "load_share_spread", "final_viable", "live_robots", "bag"]
+           "load_share_spread", "final_viable", "live_robots", "live_not_carrying", "live_com_error_120s_m", "bag"]
 
 
 def slug(s: str) -> str:
@@ -84,7 +84,8 @@ def row(method, scenario, shape, seed, bag: Path) -> dict:
             "viable_again_s": viable_again(d.t, d.viable, EVENT_T),
             "com_error_60s_m": value_at(d.t, d.com_error, 60.0), "com_error_120s_m": value_at(d.t, d.com_error, DURATION),
             "load_share_spread": s["load_share_spread"], "final_viable": s["final_viable"],
-            "live_robots": s["live_robots"], "bag": str(bag)}
+            "live_robots": s["live_robots"], "live_not_carrying": len(s["live_not_carrying"]),
+            "live_com_error_120s_m": s["final_live_com_error_m"], "bag": str(bag)}
 
 
 def bag_path(bags: Path, case) -> Path:
@@ -104,7 +105,9 @@ def _cell(r) -> str:
     def cm(x):
         return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x * 100:.2f}"
     va = r["viable_again_s"]
-    return f"{'never' if va is None else f'{va:.1f}'} / {cm(r['com_error_60s_m'])} / {cm(r['com_error_120s_m'])}"
+    idle = int(r.get("live_not_carrying") or 0)          # (rows of older studies have no such column)
+    return f"{'never' if va is None else f'{va:.1f}'} / {cm(r['com_error_60s_m'])} / {cm(r['com_error_120s_m'])}" + (
+        f" ({idle} live not carrying: {cm(r.get('live_com_error_120s_m'))} over all live)" if idle else "")
 
 
 def write_markdown(path: Path, title: str, intro: str, shapes, methods, scenarios, cell) -> None:
@@ -122,7 +125,9 @@ def write_table(rows, path: Path, methods, shapes):
              f"{ROBOTS} robots, {DURATION:g} s, the event at {EVENT_T:g} s (faults: `--fault`; malicious agents: "
              "`--malicious`, from the start). Each cell: seconds after 20 s until the swarm is viable for good "
              "(0: it never stopped being) / CoM error of the carriers at 60 s / at 120 s [cm]. Robots: fb1, fb3, "
-             "fb4, fb5, fb7 fail, fb9 joins; fb3 is the malicious agent. The agents' adaptation as it is by default "
+             "fb4, fb5, fb7 fail, fb9 joins; fb3 is the malicious agent. A cell also says how many live robots do "
+             "not carry at the end, and the CoM error over all live robots then. The agents' adaptation as it is by "
+             "default "
              "(docs/controller.md): `potential-refine` and `hybrid` refine among the robots they hear and remember "
              "silent bodies (`ghosts`); `oddrugs` and `hybrid` re-plan through `/plan_grasp` (`replan`); `potential` "
              "(the paper's, no positioning sensor) does neither, and `adapt` (re-disperse from DONE) is off. "
@@ -200,7 +205,7 @@ def run(methods, shapes, seeds: int, jobs: int, out: Path, bags: Path, resume: b
 OFFLINE_SCENARIOS = ("stop 1", "stop 3", "remove 1", "remove 3")
 OFFLINE_METHODS = ("potential-refine", "oddrugs", "hybrid")   # potential has no adaptation to switch off
 OFFLINE_COLUMNS = ["method", "scenario", "shape", "seed", "adaptation", "viable_again_s", "com_error_60s_m",
-                   "com_error_120s_m", "final_viable"]
+                   "com_error_120s_m", "final_viable", "live_not_carrying", "live_com_error_120s_m"]
 
 
 def offline_case(case) -> dict:
@@ -217,10 +222,12 @@ def offline_case(case) -> dict:
     r = offline.run(p, ROBOTS, DURATION, seed=seed, method=method, goals=goals, fault_specs=specs,
                     params=None if adapting else dict(NO_ADAPTATION))
     t, viable = np.array(r.t), np.array(r.viable)
+    g = r.world.state()
     return {"method": method, "scenario": scenario, "shape": shape, "seed": seed,
             "adaptation": "on" if adapting else "off", "viable_again_s": viable_again(t, viable, EVENT_T),
             "com_error_60s_m": value_at(t, np.array(r.com_error), 60.0),
-            "com_error_120s_m": float(r.com_error[-1]), "final_viable": bool(viable[-1])}
+            "com_error_120s_m": float(r.com_error[-1]), "final_viable": bool(viable[-1]),
+            "live_not_carrying": int((g.live & ~g.contact).sum()), "live_com_error_120s_m": float(g.live_com_error)}
 
 
 def run_offline(methods, shapes, seeds: int, jobs: int, out: Path) -> int:
