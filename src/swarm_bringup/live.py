@@ -130,9 +130,12 @@ def report(code: int, live: Live | None, bag, opts) -> int:
         shares = ", ".join(f"{r} {v:.3f}" for r, v, c in zip(last.robots, last.load_shares, last.contact) if c)
         err = "-" if math.isnan(last.com_error) else f"{last.com_error * 100:.2f} cm"
         failed = [r for r, f in zip(last.robots, last.failed) if f]
+        idle = [r for r, st, c in zip(last.robots, last.status, last.contact) if st == 0 and not c]   # ACTIVE
+        live = "-" if math.isnan(last.live_com_error) else f"{last.live_com_error * 100:.2f} cm"
         print(f"summary (live, not recorded): t {from_time_msg(last.header.stamp):.1f} s, "
               f"final CoM error {err}, viable {last.viable}; load shares {shares or '-'}"
-              + (f"; failed {', '.join(failed)}" if failed else ""))
+              + (f"; failed {', '.join(failed)}" if failed else "")
+              + (f"; NOT CARRYING {', '.join(idle)} (CoM error over every live robot {live})" if idle else ""))
         if code == 0 and not last.viable:
             code = 1
     if bag and bag.exists():
