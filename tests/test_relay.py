@@ -52,15 +52,15 @@ def test_relayed_news_never_gets_fresher_hop_by_hop():
     """Two robots that relay a silent third to each other: its age only grows (rounded up, plus the tick the bytes
     take to arrive), so it drops out after relay_age instead of being kept alive by the relay itself."""
     a, b = Controller("fb0", Params(relay=True)), Controller("fb1", Params(relay=True))
-    a.known["fb2"] = (3.0, 0.0, True, 0.0)
-    b.known["fb2"] = (3.0, 0.0, True, 0.0)
+    a.relay.known["fb2"] = (3.0, 0.0, True, 0.0)
+    b.relay.known["fb2"] = (3.0, 0.0, True, 0.0)
     t = 0.0
     for _ in range(100):
         t += 0.1
         for me, other, x in ((a, b, 0.0), (b, a, 1.0)):
             data = other.broadcast() if other._pose is not None else b""
             me.step(_sensors(t, (x, 0.0, 0.0), [Reading(other.name, 1.0, 0.0 if x == 0 else math.pi, data)]))
-    assert a.known["fb2"][3] <= 0.0 + 1e-9 and b.known["fb2"][3] <= 0.0 + 1e-9
+    assert a.relay.known["fb2"][3] <= 0.0 + 1e-9 and b.relay.known["fb2"][3] <= 0.0 + 1e-9
 
 
 def test_every_live_robot_carries_after_a_neighbour_dies():

@@ -28,11 +28,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, fields, replace
 from typing import NamedTuple
 
-from swarm_core import footbot, run
+from swarm_core import footbot
 from swarm_core.sensors.range_and_bearing import BEACON, Reading
 from swarm_core.units import cm_s_to_m_s
 
 from . import protocol
+from .relay import Relay, world_position
 from .states import State
 
 __all__ = ["BEACON", "Controller", "Params", "Percept", "Reading", "Sensors", "State", "repulsion",
@@ -249,12 +250,6 @@ def wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def world_position(pose, r: Reading) -> tuple[float, float]:
-    """Where the emitter of range-and-bearing reading ``r`` is in the world, seen from ``pose`` (x, y, yaw)."""
-    x, y, yaw = pose
-    return x + r.range * math.cos(yaw + r.bearing), y + r.range * math.sin(yaw + r.bearing)
-
-
 def repulsion(rab: Sequence[Reading], a: float, b: float) -> tuple[float, float]:
     """Eq. 1 in the robot's frame: b/d_ip^2 away from the beacon plus a/d_ij^2 away from every robot heard."""
     fx = fy = 0.0
@@ -319,9 +314,7 @@ class Controller:
         self._last_seen: dict[str, tuple] = {}  # ``ghosts``: where each peer was last heard (world x, y)
         self._ghost_now: tuple = ()            # this tick's readings of self.ghosts (for _blocked)
         self._close_in_side = 0                # REFINE out of contact: the way along the payload last taken
-        self.known: dict[str, tuple] = {}      # ``relay``: name -> (x, y, contact, sim time it was so)
-        self._heard_now: set[str] = set()      # ``relay``: the peers heard this tick
-        self._relay_next = 0                   # ``relay``: where the round-robin of relayed entries goes on
+        self.relay = Relay(name, self.p.relay_age) if self.p.relay else None   # ``relay``: every robot's place
         self._pose = None                      # this tick's pose (positioning sensor), if any
         self._now = 0.0                        # this tick's sim time
         self._period = 0.1                     # the control period, from the input stamps (relay ages)
@@ -371,23 +364,6 @@ class Controller:
                 self.peers[r.sender] = Peer(s.t, r.range, r.bearing, protocol.decode(bytes(r.data[:4])))
         return beacon, robots
 
-    def _update_known(self, s: Sensors, robots) -> None:
-        """``relay``: where every robot is, from what this one hears (world frame: its pose and the reading) and from
-        what its peers relay (kept when fresher than what it knew)."""
-        self._heard_now = {r.sender for r in robots}
-        if s.pose is None:
-            return
-        for r in robots:
-            peer = self.peers[r.sender]
-            self.known[r.sender] = (*world_position(s.pose, r), bool(peer.data and peer.data.contact), s.t)
-            relayed = protocol.decode_relay(bytes(r.data))
-            for index, contact, x, y, age in (relayed[1] if relayed else ()):
-                name = f"{run.ROBOT_PREFIX}{index}"
-                if name == self.name or name in self._heard_now:
-                    continue
-                if name not in self.known or s.t - age > self.known[name][3]:
-                    self.known[name] = (x, y, contact, s.t - age)
-
     def _track_ghosts(self, s: Sensors, robots) -> tuple:
         """``ghosts``: remember where every peer was last heard; a peer silent for ``peer_timeout`` becomes a ghost
         at that place, kept while the proximity ring agrees with a body there (a stopped robot) and forgotten as
@@ -401,8 +377,7 @@ class Controller:
             self.ghosts.pop(r.sender, None)
         for name, peer in self.peers.items():
             # (``relay``: a peer out of this robot's range that others still hear and relay is alive, not a body)
-            relayed = self.p.relay and name in self.known and s.t - self.known[name][3] <= self.p.peer_timeout
-            if relayed:
+            if self.relay is not None and self.relay.alive(name, s.t, self.p.peer_timeout):
                 self.ghosts.pop(name, None)
             elif name not in self.ghosts and name in self._last_seen and s.t - peer.heard > self.p.peer_timeout:
                 self.ghosts[name] = self._last_seen[name]
@@ -537,27 +512,9 @@ class Controller:
         if self.p.attack == "lie":          # ready, touching and finished, always: peers wait for nobody and count it
             return protocol.encode(State.DONE, self.cycle, True, True)
         head = protocol.encode(self.state, self.cycle, self.ready, self.contact)
-        if not self.p.relay or self._pose is None:
+        if self.relay is None or self._pose is None:
             return head
-        return head + protocol.encode_relay(self._pose[:2], self._relay_entries())
-
-    def _relay_entries(self) -> list:
-        """The next few robots this one knows of, round-robin (fresh knowledge only, and only robots named by the
-        run's contract, whose index fits the wire format)."""
-        t = self._now
-        fresh = sorted(n for n, k in self.known.items() if t - k[3] <= self.p.relay_age and n[len(run.ROBOT_PREFIX):]
-                       .isdigit() and n.startswith(run.ROBOT_PREFIX))
-        if not fresh:
-            return []
-        start = self._relay_next % len(fresh)
-        chosen = (fresh[start:] + fresh[:start])[:protocol.RELAY_ENTRIES]
-        self._relay_next = start + len(chosen)
-        out = []
-        for n in chosen:
-            x, y, contact, since = self.known[n]
-            # the age when it is read: the bytes reach the readings of the next tick, one period from now
-            out.append((int(n[len(run.ROBOT_PREFIX):]), contact, x, y, t - since + self._period))
-        return out
+        return head + protocol.encode_relay(self._pose[:2], self.relay.entries(self._now, self._period))
 
     def step(self, s: Sensors) -> tuple[float, float]:
         """One control step: the wheel speeds (left, right) [m/s] for this tick."""
@@ -567,8 +524,8 @@ class Controller:
             self._enter(self.state, s.t)
         beacon, robots = self._update_peers(s)
         self._pose = s.pose
-        if self.p.relay:
-            self._update_known(s, robots)
+        if self.relay is not None:
+            self.relay.update(s.pose, s.t, robots, self.peers)
         self._ghost_now = self._track_ghosts(s, robots) if self.p.ghosts else ()
         if self.p.distrust:
             self._check_claims(s, robots)
@@ -855,16 +812,11 @@ class Controller:
                     r.sender in self.distrusted and self._moving.get(r.sender, True)):
                 xs.append(r.range * math.cos(r.bearing))
                 ys.append(r.range * math.sin(r.bearing))
-        if self.p.relay and self._pose is not None:     # the carriers it cannot hear, as its peers relay them
-            x0, y0, yaw = self._pose
-            c, s = math.cos(yaw), math.sin(yaw)
-            for name, (wx, wy, contact, since) in self.known.items():
-                if not contact or name in self._heard_now or name in self.rogue or name in self.ghosts or \
-                        self._now - since > self.p.relay_age or name in self.distrusted:
-                    continue
-                dx, dy = wx - x0, wy - y0
-                xs.append(c * dx + s * dy)
-                ys.append(-s * dx + c * dy)
+        if self.relay is not None and self._pose is not None:   # the carriers it cannot hear, as peers relay them
+            for bx, by in self.relay.unheard_carriers(self._pose, self._now,
+                                                      self.rogue | self.distrusted | self.ghosts.keys()):
+                xs.append(bx)
+                ys.append(by)
         if not xs or beacon is None:
             return 0.0, 0.0, float("nan")
         ex = sum(xs) / len(xs) - beacon.range * math.cos(beacon.bearing)

@@ -13,7 +13,17 @@ DEFAULT_TICK_RATE = 10.0     # [Hz] ticks per simulated second (ARGoS examples' 
 
 def robot_names(count: int, prefix: str = ROBOT_PREFIX) -> list[str]:
     """The names of a run's ``count`` robots: ``fb0 .. fb{count-1}``."""
-    return [f"{prefix}{i}" for i in range(count)]
+    return [robot_name(i, prefix) for i in range(count)]
+
+
+def robot_name(index: int, prefix: str = ROBOT_PREFIX) -> str:
+    return f"{prefix}{index}"
+
+
+def robot_index(name: str, prefix: str = ROBOT_PREFIX) -> int | None:
+    """The index of a robot named by the contract (``fb12`` -> 12); None for any other name."""
+    rest = name[len(prefix):]
+    return int(rest) if name.startswith(prefix) and rest.isdigit() else None
 
 
 # node -> {parameter: the launcher option that sets it for every node of the run}
