@@ -20,8 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from swarm_agent import methods
-from swarm_bringup import composition, offline
-from swarm_core.payload import load_payload_file
+from swarm_bringup import offline
+from swarm_core import footbot
+from swarm_core.payload import beacon_range_for, load_payload_file
 from swarm_sim.world import WorldConfig
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -34,7 +35,7 @@ def one(job) -> dict:
     if scale != 1.0:
         from swarm_core.payload import scaled
         payload = scaled(payload, scale)
-    cfg = WorldConfig(seed=seed, publish_odom=True, beacon_range=composition.beacon_range(payload))
+    cfg = WorldConfig(seed=seed, publish_odom=True, beacon_range=beacon_range_for(payload, footbot.RAB_RANGE))
     goals = offline.plan_goals(payload, n, placement, seed) if methods.get(method).needs_plan else None
     t0 = time.monotonic()
     live_err, t = [], []

@@ -201,7 +201,7 @@ def summary(path) -> dict:
     gaps, repeats = tick_continuity(d.ticks)
     # the payload's CoM in the world frame at the first and last tick (the frame's origin is not the CoM)
     moved = float(math.hypot(f.com.x - d.first.com.x, f.com.y - d.first.com.y))
-    turned = float(abs(math.atan2(math.sin(p1.theta - p0.theta), math.cos(p1.theta - p0.theta))))
+    turned = invariants.rotation(p0.theta, p1.theta)
     live = _live_mask(f)
     idle = [r for r, x, c in zip(f.robots, live, contact) if x and not c]
     live_err = invariants.live_com_error([(p.x, p.y) for p, x in zip(f.poses, live) if x], (f.com.x, f.com.y))

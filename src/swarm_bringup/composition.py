@@ -43,13 +43,6 @@ def agent_groups(names: list, per_process: int) -> list[Process]:
     return out
 
 
-def beacon_range(payload: Payload) -> float:
-    """The CoM beacon's range for a user's payload or a scaled preset: its farthest vertex from the CoM plus a
-    foot-bot's range, so that a robot that hears one at the rim hears the beacon too (a 2.4 m payload's CoM is
-    out of a foot-bot's 3 m range from the far side of a 40-robot cluster)."""
-    return max(footbot.RAB_RANGE, beacon_range_for(payload, footbot.RAB_RANGE))
-
-
 def lane_radius(payload: Payload) -> float:
     """The planned methods' travel lane: a circle round the CoM that clears the payload and the held slots."""
     return float(np.hypot(*(payload.vertices - payload.com).T).max() + footbot.RADIUS * 3 + 0.05)
@@ -81,8 +74,10 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
     scale = getattr(opts, "scale_factor", 1.0)
     if scale != 1.0:
         sim["payload_scale"] = float(scale)
-    if scale != 1.0 or opts.payload:    # (the presets as they are keep the foot-bot's own range for the beacon)
-        sim["beacon_range"] = beacon_range(payload)
+    # a user's payload or a scaled preset: the back rows of a big cluster must hear the CoM (the presets as they are
+    # keep the foot-bot's own range for the beacon)
+    if scale != 1.0 or opts.payload:
+        sim["beacon_range"] = beacon_range_for(payload, footbot.RAB_RANGE)
     if opts.payload:
         sim["payload_file"] = str(opts.payload)
     else:

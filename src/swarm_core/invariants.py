@@ -23,9 +23,12 @@ def drift(pose0, pose1, com_local) -> tuple[float, float]:
     def com_world(p):
         c, s = math.cos(p[2]), math.sin(p[2])
         return np.array([p[0] + c * com_local[0] - s * com_local[1], p[1] + s * com_local[0] + c * com_local[1]])
-    d = float(np.hypot(*(com_world(pose1) - com_world(pose0))))
-    a = float(abs(math.atan2(math.sin(pose1[2] - pose0[2]), math.cos(pose1[2] - pose0[2]))))
-    return d, a
+    return float(np.hypot(*(com_world(pose1) - com_world(pose0)))), rotation(pose0[2], pose1[2])
+
+
+def rotation(yaw0: float, yaw1: float) -> float:
+    """How far [rad] a heading turned from ``yaw0`` to ``yaw1`` (the shorter way)."""
+    return float(abs(math.atan2(math.sin(yaw1 - yaw0), math.cos(yaw1 - yaw0))))
 
 
 def drift_exceeded(displacement: float, rotation: float) -> bool:
