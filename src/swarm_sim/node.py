@@ -365,12 +365,21 @@ class SimNode(Node):
             out += [(t, r) for r in self.wait_for_readers if r not in readers]
         return out
 
+    def _check_alone(self):
+        """One simulator per domain: the launcher checks before it starts this one, but on a loaded machine its
+        discovery window can close before another run's endpoints are known; this node keeps looking while it waits
+        for its agents, and stops with a configuration error (exit 2) if another /swarm/state publisher is there."""
+        if self.count_publishers("/swarm/state") > 1:
+            fail("swarm_sim: another run's simulator publishes /swarm/state on this ROS_DOMAIN_ID; stop it or use "
+                 "another domain")
+
     def _wait_for_agents(self, executor):
         start = time.monotonic()
         end = start + self.barrier.startup_timeout
         missing = {}
         said = start
         while rclpy.ok() and time.monotonic() < end:
+            self._check_alone()
             missing = {n: m for n in self.names if (m := self._missing(n))}
             if missing and time.monotonic() - said > 15.0:
                 said = time.monotonic()
@@ -382,6 +391,7 @@ class SimNode(Node):
                         and not self._readers_missing())
             if not missing and state_ok:
                 executor.spin_until_future_complete(Future(), timeout_sec=max(0.0, self.startup_grace))
+                self._check_alone()
                 return
             executor.spin_until_future_complete(Future(), timeout_sec=0.05)
         for n, why in missing.items():
