@@ -242,3 +242,79 @@ def test_a_finished_robot_re_disperses_for_a_newcomer_and_not_without_adapt():
     for k in range(40):
         c.step(Sensors(t + 0.1 * k, touching(), rab[:2] + [peer("fb3", 0.9, 1.0, APPROACH)]))
     assert c.state == DONE
+
+
+# ---- large swarms (issue #24, item 7): the detour round a crowd, pushing along a packed row, room for outsiders ----
+R2 = 2 * footbot.RADIUS
+
+
+def approaching(**kw):
+    c = Controller("fb0", Params(swarm_size=6, **kw))
+    c.state, c.since = APPROACH, 0.0
+    return c
+
+
+def test_detour_goes_round_a_robot_in_the_way_on_the_side_with_fewer_robots():
+    """The beacon straight ahead, a ready robot touching this one right in front, three more to the right: with
+    ``detour`` the robot turns to go round on the left; once nothing is in the way it heads for the beacon."""
+    crowd = [peer(f"fb{i}", 1.0, -1.0 - 0.1 * i, READY, ready=True) for i in range(2, 5)]
+    rab = [Reading("payload", 1.0, 0.0), peer("fb1", R2 + 0.01, 0.0, READY, ready=True), *crowd]
+    c = approaching(detour=True)
+    left, right = c.step(Sensors(0.0, NOTHING, rab))
+    assert right - left > 0.1 and c._detour_side == 1            # turning left, round the robot ahead
+    left, right = c.step(Sensors(0.1, NOTHING, [rab[0], *crowd]))
+    assert left == pytest.approx(right) and left > 0 and c._detour_side == 0
+    mirrored = [r._replace(bearing=-r.bearing) for r in rab]      # the crowd on the left: round on the right
+    c = approaching(detour=True)
+    left, right = c.step(Sensors(0.0, NOTHING, mirrored))
+    assert left - right > 0.1 and c._detour_side == -1
+
+
+def test_detour_takes_a_gap_wide_enough_for_the_robot():
+    """Two touching robots 4R apart, one of them across the way to the beacon (up and to the left): the robot goes
+    in through the gap between them (straight ahead), not round them."""
+    a = peer("fb1", math.hypot(0.09, 0.172), math.atan2(0.172, 0.09), READY, ready=True)
+    b = peer("fb2", math.hypot(0.09, 0.172), math.atan2(-0.172, 0.09), READY, ready=True)
+    c = approaching(detour=True)
+    left, right = c.step(Sensors(0.0, NOTHING, [Reading("payload", 1.0, 0.5), a, b]))
+    assert left == pytest.approx(right, abs=0.01) and left > 0 and c._detour_side == 0
+
+
+def refining(**kw):
+    """A robot in REFINE with the payload on its left (counter-clockwise = straight ahead) and no error along it."""
+    c = Controller("fb0", Params(swarm_size=3, refine=True, **kw))
+    c.state, c.since, c.contact = REFINE, 0.0, True
+    p = [0.0] * 24
+    p[5] = p[6] = 1.0
+    return c, p
+
+
+def test_refine_push_a_blocked_neighbour_behind_makes_this_one_make_way():
+    behind = Reading("fb1", R2 + 0.01, math.pi, protocol.encode(REFINE, 0, True, True, push=1))
+    mid = (R2 + 0.01) / 2                                        # the centroid of the two: no error along it
+    beacon = Reading("payload", math.hypot(mid, 0.5), math.atan2(0.5, -mid))
+    c, p = refining(refine_push=True)
+    left, right = c.step(Sensors(0.0, p, [beacon, behind]))
+    assert left > 0 and right > 0                                # sliding ccw, away from the pusher
+    still, p = refining()
+    assert still.step(Sensors(0.0, p, [beacon, behind])) == (0.0, 0.0)
+    ahead = peer("fb2", R2 + 0.01, 0.0, REFINE, contact=False)   # boxed in: it passes the push on
+    c.step(Sensors(0.1, p, [beacon, behind, ahead]))
+    assert protocol.decode(c.broadcast()).push == 1
+
+
+def test_refine_room_carriers_slide_away_from_a_peer_out_of_contact():
+    outsider = Reading("fb1", R2 + 0.02, math.atan2(-0.17, -0.1), protocol.encode(State.APPROACH, 0, False, False))
+    beacon = Reading("payload", 0.5, math.pi / 2)                # the robot alone carries, right at the CoM's side
+    c, p = refining(refine_room=0.1)
+    left, right = c.step(Sensors(0.0, p, [beacon, outsider]))
+    assert left > 0 and right > 0                                # away from the outsider behind it
+    still, p = refining()
+    assert still.step(Sensors(0.0, p, [beacon, outsider])) == (0.0, 0.0)
+
+
+def test_protocol_carries_push_and_room():
+    for push in (-1, 0, 1):
+        for room in (False, True):
+            d = protocol.decode(protocol.encode(REFINE, 3, True, False, push=push, room=room))
+            assert (d.state, d.cycle, d.ready, d.contact, d.push, d.room) == (REFINE, 3, True, False, push, room)

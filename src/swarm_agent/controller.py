@@ -76,6 +76,13 @@ class Params:
     avoid_range: float = P(0.25, "[m] rim-to-rim distance below which a robot ahead pushes an approaching one aside")
     avoid_weight: float = P(2.0, "weight of the push aside at contact (falls off quadratically to avoid_range)")
     avoid_push: float = P(0.5, "share of the push that points away from the robot ahead (the rest goes round it)")
+    detour: bool = P(False, "approach: a robot whose straight way to the beacon is blocked by a body (a robot, a "
+                            "ghost) follows the crowd's edge round, keeping to one side (the one away from the "
+                            "crowd), until the way in is free (a row of carriers from a cluster start; "
+                            "docs/controller.md)")
+    detour_gap: float = P(0.03, "[m] detour: a body this close (rim to rim) whose disc lies across the straight way "
+                                "in blocks it")
+    detour_keep: float = P(0.01, "[m] detour: rim-to-rim gap kept to the body followed")
     # Eq. 1 (repulsion), in m^2-scaled units
     a: float = P(1.0, "Eq. 1 robot-robot repulsion gain")
     b: float = P(0.0, "Eq. 1 payload-beacon repulsion gain; its default is the dispersion's (DISPERSIONS; "
@@ -171,6 +178,13 @@ class Params:
     explore_downhill: float = P(2.0, "an exploration ends when going on reduces the error by this many dead bands")
     explore_give_up: float = P(2.0, "an exploration gives up when the error exceeds this factor of its start ...")
     explore_give_up_margin: float = P(0.005, "[m] ... plus this margin")
+    refine_room: float = P(0.0, "[m] REFINE: a carrier slides away (at make_room_speed) from a live peer out of "
+                                "contact whose rim is closer than this to its own (a robot looking for a place on "
+                                "a full outline; 0 = never)")
+    refine_push: bool = P(False, "REFINE: a robot that the gradient sends along the payload but a neighbour blocks "
+                                 "says so in its broadcast; the neighbour ahead, if its own gradient does not send "
+                                 "it the other way, makes way (and says so in turn when it is blocked itself), so "
+                                 "a packed row shifts as a whole (docs/controller.md)")
     close_in_speed: float = P(0.03, "[m/s] REFINE out of contact (pushed off, or wedged beside a dead body): speed "
                                     "back to the payload, or along it to a free place when a body is in the way")
     # planned methods
@@ -314,6 +328,9 @@ class Controller:
         self._last_seen: dict[str, tuple] = {}  # ``ghosts``: where each peer was last heard (world x, y)
         self._ghost_now: tuple = ()            # this tick's readings of self.ghosts (for _blocked)
         self._close_in_side = 0                # REFINE out of contact: the way along the payload last taken
+        self._push = 0                         # ``refine_push``: the way this robot is blocked from sliding
+        self._room = False                     # REFINE out of reach with a body in the way in (broadcast)
+        self._detour_side = 0                  # ``detour``: +1 round the crowd to the left of the way in, -1 right
         self.relay = Relay(name, self.p.relay_age) if self.p.relay else None   # ``relay``: every robot's place
         self._pose = None                      # this tick's pose (positioning sensor), if any
         self._now = 0.0                        # this tick's sim time
@@ -511,7 +528,7 @@ class Controller:
         """What this robot puts in its range-and-bearing data this tick."""
         if self.p.attack == "lie":          # ready, touching and finished, always: peers wait for nobody and count it
             return protocol.encode(State.DONE, self.cycle, True, True)
-        head = protocol.encode(self.state, self.cycle, self.ready, self.contact)
+        head = protocol.encode(self.state, self.cycle, self.ready, self.contact, self._push, self._room)
         if self.relay is None or self._pose is None:
             return head
         return head + protocol.encode_relay(self._pose[:2], self.relay.entries(self._now, self._period))
@@ -537,6 +554,7 @@ class Controller:
         surface = self._direction(rays)
         self.com_error_estimate = self._centroid_error(beacon, robots)[2] if beacon else float("nan")
         view = Percept(s, beacon, robots, rays, p_max, surface, s.t - self.since, self._ghost_now)
+        self._push, self._room = 0, False
         wheels = self._handlers[self.state](view)
         if self.p.attack in ("push", "drag") and self.contact and surface is not None and self.state not in (
                 State.ALIGN, State.APPROACH, State.FAILED):
@@ -728,10 +746,73 @@ class Controller:
         round it."""
         if beacon is None:
             return self._turn(self.p.search_turn)
+        if self.p.detour:
+            wheels = self._detour(beacon, robots)
+            if wheels is not None:
+                return wheels
         gx, gy = self._avoid(math.cos(beacon.bearing), math.sin(beacon.bearing), (*robots, *self._ghost_now),
                              self.p.avoid_range,
                              self.p.avoid_weight, self.p.avoid_push, ahead=beacon.bearing)
         return self._drive(math.atan2(gy, gx), self.p.approach_speed)
+
+    def _detour(self, beacon, robots) -> tuple[float, float] | None:
+        """``detour``: while a body touching this robot (``detour_gap``) lies across the straight way to the beacon,
+        go through a gap between two bodies wide enough for it (:meth:`_gap_in`), else round the crowd with it on
+        the inside (the side chosen when the way was first blocked, the side of the line to the beacon with fewer of
+        the robots heard, is kept), steering to keep ``detour_keep`` from it. None once the way in is free."""
+        p = self.p
+        r2 = 2 * footbot.RADIUS
+        near = [r for r in (*robots, *self._ghost_now) if r.range - r2 < p.detour_gap]
+        blocking = [r for r in near if r.range * math.cos(r.bearing - beacon.bearing) > 0.0
+                    and abs(r.range * math.sin(r.bearing - beacon.bearing)) < r2]
+        if not blocking:
+            self._detour_side = 0
+            return None
+        gap = self._gap_in(beacon, near)
+        if gap is not None:                  # two bodies with room between them for this robot: in through it
+            self._detour_side = 0
+            return self._drive(gap, p.approach_speed)
+        if self._detour_side == 0:       # round the side of the way in with fewer robots heard
+            right = sum(math.sin(r.bearing - beacon.bearing) < 0.0 for r in robots)
+            self._detour_side = 1 if 2 * right >= len(robots) else -1
+        side = self._detour_side
+        travel = beacon.bearing + side * math.pi / 2          # round the beacon, the crowd on the inside
+        inside = [r.range - r2 for r in near if abs(wrap(r.bearing - beacon.bearing)) < math.pi / 2]
+        bend = max(-p.slide_max_bend, min(p.slide_max_bend, p.slide_gap_gain * (min(inside) - p.detour_keep)))
+        heading = travel - side * bend                         # hug the crowd: in if the gap grows, out if it shrinks
+        for r in near:                                         # a body in the way round: go round it too
+            if abs(wrap(r.bearing - travel)) < p.blocked_angle:
+                out = r.bearing + side * math.pi / 2
+                if side * wrap(out - heading) > 0.0:
+                    heading = out
+        heading = wrap(heading)
+        if abs(heading) > p.slide_turn_first:
+            return self._turn(heading)
+        return self._drive(heading, p.approach_speed)
+
+    @staticmethod
+    def _gap_in(beacon, near) -> float | None:
+        """The heading (base_link) through the gap between two of the ``near`` bodies (adjacent by bearing), towards
+        the beacon's side, that is wide enough for this robot (4R apart, centre to centre), the one closest to the beacon's bearing; aimed 2R
+        beyond the gap's middle, so the robot passes through it. None: no such gap."""
+        r2 = 2 * footbot.RADIUS
+        front = sorted(near, key=lambda r: wrap(r.bearing - beacon.bearing))
+        best = None
+        for a, b in zip(front, front[1:]):
+            ax, ay = a.range * math.cos(a.bearing), a.range * math.sin(a.bearing)
+            bx, by = b.range * math.cos(b.bearing), b.range * math.sin(b.bearing)
+            width = math.hypot(bx - ax, by - ay)
+            if width < 2 * r2:
+                continue
+            nx, ny = (ay - by) / width, (bx - ax) / width          # normal to the pair, pointing away from us
+            if nx * (ax + bx) + ny * (ay + by) < 0.0:
+                nx, ny = -nx, -ny
+            heading = math.atan2((ay + by) / 2 + r2 * ny, (ax + bx) / 2 + r2 * nx)
+            if abs(wrap(heading - beacon.bearing)) >= math.pi / 2:
+                continue                                         # a gap behind, away from the payload
+            if best is None or abs(wrap(heading - beacon.bearing)) < abs(wrap(best - beacon.bearing)):
+                best = heading
+        return best
 
     def _tangent(self, surface: float, side: int) -> float:
         """Heading (base_link) that moves along the payload: ccw (+1) keeps it on the left, cw (-1) on the right."""
@@ -839,6 +920,10 @@ class Controller:
         p_touch = p.contact_threshold
         if max(v for _, v in rays) < p_touch:   # not touching (pushed off, or wedged beside a dead body): it
             return self._close_in(robots, rays, surface)      # carries nothing where it is: back to the payload
+        if p.refine_room > 0.0:
+            wheels = self._room_for_outsiders(robots, rays, surface, t)
+            if wheels is not None:
+                return wheels
         ex, ey, e = self._centroid_error(beacon, robots)
         g = self._along(surface, ex, ey)                   # error along the ccw tangent
         if self._explore_since is not None:
@@ -855,15 +940,27 @@ class Controller:
             if not downhill:
                 self._explore_dir = -d                      # nothing found this way: next time, the other way
             self._progress = (e, t)
-        if self._progress is None or e < self._progress[0] - p.explore_progress:
-            self._progress = (e, t)          # the swarm is still making progress
-        if abs(g) < p.refine_deadband:
+        if self._progress is None or abs(e - self._progress[0]) > p.explore_progress:
+            self._progress = (e, t)          # the swarm is still making progress (or was set back: a newcomer)
+        want = 0 if abs(g) < p.refine_deadband else (-1 if g > 0 else 1)
+        if p.refine_push:
+            pushed = self._pushed_by(robots, surface)
+            if pushed and want != -pushed:        # a blocked neighbour behind wants to come this way: make way
+                self._side = pushed
+                if self._blocked(robots, self._tangent(surface, pushed)):
+                    self._push = pushed
+                    return 0.0, 0.0
+                return self._slide(pushed, p.refine_max_speed, rays, surface)
+        if want == 0:
             self._side = 0
             if self._stuck(e, t):
                 self._explore_since, self._explore_from = t, e
             return 0.0, 0.0
-        side = -1 if g > 0 else 1
+        side = want
         if self._blocked(robots, self._tangent(surface, side)):
+            if p.refine_push:
+                self._side, self._push = 0, side
+                return 0.0, 0.0
             # a neighbour is in the way (often one that wants to come this way): if the swarm is stuck, make room
             self._side = 0
             if self._stuck(e, t):
@@ -873,12 +970,46 @@ class Controller:
         speed = min(p.refine_max_speed, p.refine_gain * abs(g))
         return self._slide(side, max(speed, p.refine_min_speed), rays, surface)
 
+    def _pushed_by(self, robots, surface) -> int:
+        """``refine_push``: the way (+1 ccw, -1 cw) a touching neighbour behind this robot is blocked from sliding
+        (its broadcast), 0 if none."""
+        for r in robots:
+            d = self.peers[r.sender].data
+            if d is None or not d.push or r.sender in self.distrusted or \
+                    r.range >= 2 * footbot.RADIUS + self.p.blocked_gap:
+                continue
+            if abs(wrap(r.bearing - self._tangent(surface, -d.push))) < self.p.blocked_angle:
+                return d.push
+        return 0
+
+    def _room_for_outsiders(self, robots, rays, surface, t) -> tuple[float, float] | None:
+        """REFINE, ``refine_room``: a live peer out of contact (or out of reach and asking for room) close by (its
+        rim within ``refine_room`` of this one's) is looking for a place on an outline that the carriers fill: slide
+        away from it along the payload (Eq. 1 from those peers alone, at ``make_room_speed``), so that a gap opens
+        where it is. None: nobody is looking."""
+        outsiders = [r for r in robots if r.range - 2 * footbot.RADIUS < self.p.refine_room
+                     and r.sender not in self.distrusted and (d := self.peers[r.sender].data) is not None
+                     and (d.room or not d.contact)]
+        if not outsiders:
+            return None
+        f_t = self._along(surface, *repulsion(outsiders, self.p.a, 0.0))
+        if abs(f_t) < self.p.force_deadband:
+            return 0.0, 0.0
+        side = 1 if f_t > 0 else -1
+        self._side = side
+        self._progress = None
+        if self._blocked(robots, self._tangent(surface, side)):
+            self._push = side if self.p.refine_push else 0     # the neighbour ahead makes way in turn
+            return 0.0, 0.0
+        return self._slide(side, self.p.make_room_speed, rays, surface)
+
     def _close_in(self, robots, rays, surface) -> tuple[float, float]:
         """REFINE without contact, the payload in sight: drive in to it; if a body (a peer, or a dead one's ghost)
         is in the way, slide along the payload (the last way that was free, else ccw) until the way in is free."""
         speed = self.p.close_in_speed
         if not self._blocked(robots, surface):
             return self._drive(surface, speed)
+        self._room = True                      # a body in the way in: the neighbours make room (refine_room)
         side = self._close_in_side or 1
         if self._blocked(robots, self._tangent(surface, side)):
             side = -side

@@ -33,9 +33,11 @@ class Method:
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("potential", "the paper's artificial-potential controller (Eq. 1 dispersion, Eq. 2 wall following, "
                         "N loops)"),
-    # one dispersion, then the refinement: the paper's wall-follow loops would leave it no time in 60 s
+    # one dispersion, then the refinement: the paper's wall-follow loops would leave it no time in 60 s; a short
+    # READY wait, a detour round the crowd and a refinement that makes room are what large swarms need (issue #24)
     Method("potential-refine", "one dispersion, then this project's on-board refinement of the support centroid",
-           params={"refine": True, "loops": 0, "ghosts": True, "relay": True}, needs_odometry=True),
+           params={"refine": True, "loops": 0, "ghosts": True, "relay": True, "detour": True, "refine_room": 0.1,
+                   "refine_push": True, "refine_max_speed": 0.06, "ready_timeout": 10.0}, needs_odometry=True),
     Method("oddrugs", "grasp slots planned by OddRuGS (/plan_grasp), one assigned to each robot, reached with the "
                       "positioning sensor", params={"replan": True}, needs_plan=True, needs_odometry=True),
     Method("hybrid", "the paper's proposed combination: the planned slots as the start, then the on-board refinement",

@@ -27,7 +27,7 @@ from oddrugs_planner import grasp
 from oddrugs_planner.client import PlanningError
 from swarm_agent import methods
 from swarm_agent.controller import DISPERSIONS
-from swarm_core import run
+from swarm_core import footbot, run, support
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset, scaled
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 
@@ -228,6 +228,9 @@ class Launcher:
         if o.scale == "auto" and o.scale_factor != 1.0:
             print(f"{o.robots} robots: payload scaled x{o.scale_factor:g} to {payload.name} so that they fit round "
                   "it (--scale to choose)")
+        warning = balance_warning(payload, o.robots)
+        if warning:
+            print(warning)
         if self.dds_env:
             print(f"{participants} DDS participants on this host: localhost discovery through the Fast DDS "
                   f"profile {self.dds_env['FASTRTPS_DEFAULT_PROFILES_FILE']} (rmw_fastrtps' own reaches 32)")
@@ -283,6 +286,17 @@ class Launcher:
             rclpy.try_shutdown()
         return live.report(code, self.live, self.bag, self.o)
 
+
+
+def balance_warning(payload, robots: int) -> str | None:
+    """The launcher's line when no distribution of ``robots`` foot-bots round ``payload`` can balance it (the
+    bound of :func:`swarm_core.support.com_reach`, robots as far off the payload as still carries); None when one
+    may."""
+    reach = support.com_reach(payload.vertices, payload.com, robots, footbot.RADIUS, footbot.CONTACT_TOLERANCE)
+    if not reach > 0.0:
+        return None
+    return (f"warning: no support of {robots} robots balances {payload.name}: however they stand round it, their "
+            f"centroid stays at least {reach * 1000:.1f} mm from its CoM (fewer robots, or a larger --scale)")
 
 def launch_payload(opts):
     """The run's payload: the preset or file, scaled by ``--scale`` (resolved by :func:`validate`)."""

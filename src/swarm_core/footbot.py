@@ -10,6 +10,7 @@ MAX_WHEEL_SPEED = 0.30        # wheel speed limit [m/s] (30 cm/s)
 
 PROXIMITY_COUNT = 24
 PROXIMITY_RANGE = 0.1         # from the body rim [m]
+CONTACT_TOLERANCE = 0.02      # rim-to-payload distance that still counts as carrying (gripper reach) [m]
 # ray i points at PROXIMITY_ANGLES[i] in base_link (0 = front, counter-clockwise positive)
 PROXIMITY_ANGLES = tuple(math.pi / 24 + i * math.pi / 12 for i in range(PROXIMITY_COUNT))
 

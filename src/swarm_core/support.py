@@ -150,6 +150,32 @@ def single_failure(points, com, method: str = "points") -> tuple[float, float]:
     return worst_e, worst_m
 
 
+def com_reach(vertices, com, n: int, radius: float, clearance: float = 0.0, spacing: float = 0.002,
+              directions: int = 360) -> float:
+    """How close any support of ``n`` discs of ``radius`` round the polygon ``vertices`` can bring its centroid to
+    ``com``, as a signed distance [m]: > 0 is a lower bound on the CoM error of every such support (no distribution
+    of n robots balances the payload); <= 0, minus the value is how deep the CoM lies inside the centroids that the
+    bound allows (a margin). NaN when n discs do not fit round the outline at all.
+
+    The discs' centres lie on the outline grown by ``radius + clearance`` and are at least ``2 radius`` apart along
+    it, so the relaxation lets any density of at most one centre per ``2 radius`` of that ring. Its centroids form
+    a convex set whose support function in a direction ``u`` is the mean projection of the ``n`` densest-packed
+    centres farthest along ``u``; the distance from ``com`` to the set is the largest ``com . u - h(u)``."""
+    ring = Polygon(np.asarray(vertices, float)).buffer(radius + clearance, join_style=1).exterior
+    k = max(8, int(ring.length / spacing))
+    pts = np.array([ring.interpolate(i * ring.length / k).coords[0] for i in range(k)])
+    per = ring.length / k / (2 * radius)            # robots per sample at full density
+    fill = n / per                                  # samples filled
+    whole = int(fill)
+    if whole >= k:
+        return math.nan
+    a = np.linspace(0.0, 2 * math.pi, directions, endpoint=False)
+    u = np.stack([np.cos(a), np.sin(a)], axis=1)
+    proj = -np.sort(-(u @ pts.T), axis=1)            # each direction's samples, farthest first
+    h = (proj[:, :whole].sum(axis=1) + proj[:, whole] * (fill - whole)) * per / n
+    return float(np.max(u @ np.asarray(com, float) - h))
+
+
 def objective(points, com, objective_name: str = "com", method: str = "points") -> float:
     """The planners' objectives: ``com`` = CoM error [m]; ``load`` = load-share spread; ``robust`` = the worst CoM
     error after losing any one robot [m]."""
@@ -163,6 +189,6 @@ def objective(points, com, objective_name: str = "com", method: str = "points") 
 
 
 __all__ = [
-    "CENTROID_METHODS", "SupportMetrics", "com_error", "evaluate", "hull_vertices", "is_viable", "load_shares",
+    "CENTROID_METHODS", "SupportMetrics", "com_error", "com_reach", "evaluate", "hull_vertices", "is_viable", "load_shares",
     "load_spread", "objective", "single_failure", "stability_margin", "support_centroid",
 ]

@@ -80,7 +80,8 @@ class PhysicsConfig:
     max_force: float = P(footbot.MAX_FORCE, "largest force a foot-bot's drive exerts [N]")
     max_torque: float = P(footbot.MAX_TORQUE, "largest torque a foot-bot's drive exerts [N m]")
     max_wheel_speed: float = P(footbot.MAX_WHEEL_SPEED, "wheel speed limit [m/s]")
-    contact_tolerance: float = P(0.02, "rim-to-payload distance that still counts as carrying (gripper reach) [m]")
+    contact_tolerance: float = P(footbot.CONTACT_TOLERANCE,
+                                 "rim-to-payload distance that still counts as carrying (gripper reach) [m]")
     collision_slop: float = P(0.001, "pymunk collision slop [m] (its default 0.1 is 10 cm in metre units)")
     seed: int = 0
 
