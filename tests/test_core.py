@@ -113,3 +113,57 @@ def test_footbot_kinematics_round_trip():
     d = 0.05
     assert footbot.proximity_distance(footbot.proximity_reading(d)) == pytest.approx(d)
     assert footbot.proximity_reading(0.05) == pytest.approx(0.0100527 / 0.050163144)
+
+
+def _ring_supports(vertices, n, clearance, rng, count):
+    """``count`` random supports of n robots on the ring ``clearance`` off the outline, 2R or more apart along it."""
+    from shapely.geometry import Polygon
+    ring = Polygon(vertices).buffer(footbot.RADIUS + clearance, join_style=1).exterior
+    slack = ring.length - n * 2 * footbot.RADIUS
+    for _ in range(count):
+        gaps = rng.dirichlet(np.full(n, 0.3)) * slack
+        s = (rng.uniform(0, ring.length) + np.cumsum(2 * footbot.RADIUS + gaps)) % ring.length
+        yield np.array([ring.interpolate(x).coords[0] for x in s])
+
+
+def _best_two_rows(vertices, com, n, ds=0.02):
+    """The smallest CoM error of n robots touching the outline in two packed rows (2R apart along it; the free
+    outline in two stretches), every start on a ``ds`` grid: how close real supports come to the bound."""
+    from shapely.geometry import Polygon
+    ring = Polygon(vertices).buffer(footbot.RADIUS, join_style=1).exterior
+    length, step = ring.length, 2 * footbot.RADIUS
+    s = np.arange(0.0, length, ds)
+    pos = np.stack([[ring.interpolate((x + k * step) % length).coords[0] for x in s] for k in range(n)])
+    sums = np.concatenate([np.zeros((1, len(s), 2)), np.cumsum(pos, axis=0)])    # sums[m, i]: m robots from s[i]
+    apart = (s[None, :] - s[:, None]) % length                                    # start of row 2 after row 1
+    best = np.inf
+    for m in range(n // 2 + 1):
+        e = np.hypot(*((sums[m][:, None, :] + sums[n - m][None, :, :]) / n - com).transpose(2, 0, 1))
+        ok = (apart >= step * m - 1e-9) & (apart <= length - step * (n - m) + 1e-9)
+        best = min(best, e[ok].min())
+    return best
+
+
+def test_com_reach_bounds_every_support_of_n_robots():
+    """The L of examples/ (CoM off its area centroid): with 40 robots touching it no support balances it (the bound
+    is > 0), none of many random supports beats the bound and the best of two packed rows comes within 5 mm of
+    it; with 20 the CoM lies well inside (a margin)."""
+    p = load_payload_file("examples/payloads/l_shape.yaml")
+    reach = support.com_reach(p.vertices, p.com, 40, footbot.RADIUS)
+    assert reach > 0.005
+    rng = np.random.default_rng(0)
+    errors = [support.com_error(s, p.com) for s in _ring_supports(p.vertices, 40, 0.0, rng, 300)]
+    assert min(errors) >= reach - 1e-3
+    assert reach - 1e-3 <= _best_two_rows(p.vertices, p.com, 40) < reach + 0.005   # and it is nearly reached
+    assert support.com_reach(p.vertices, p.com, 20, footbot.RADIUS) < -0.1
+
+
+def test_com_reach_of_a_centred_disc_and_of_a_far_com():
+    circle = preset("circle")
+    assert support.com_reach(circle.vertices, circle.com, 10, footbot.RADIUS) < -0.1
+    # a CoM far outside: the bound is its distance to what the robots' centroid can reach, at most its distance
+    # to the outline's ring
+    far = np.asarray(circle.com) + [5.0, 0.0]
+    reach = support.com_reach(circle.vertices, far, 10, footbot.RADIUS)
+    assert 4.0 < reach < 5.0
+    assert np.isnan(support.com_reach(circle.vertices, circle.com, 1000, footbot.RADIUS))   # they do not fit

@@ -1,6 +1,7 @@
 """What users bring, without DDS (issue #24): payload files with their CoM off the frame's origin, a payload file's
 size kept, run-wide parameters refused when they contradict the run, the summary's flags."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,9 +11,10 @@ from swarm_bringup import launch
 from swarm_bringup.parameters import ParameterNameError, validate_file
 from swarm_bringup.provenance import UsageError
 from swarm_core import invariants, run
-from swarm_core.payload import make_payload
+from swarm_core.payload import load_payload_file, make_payload
 from swarm_sim.world import World
 
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "payloads"
 L_SHAPE = [[-1.05, -0.85], [0.15, -0.85], [0.15, 0.0], [-0.25, 0.0], [-0.25, 1.15], [-1.05, 1.15]]
 
 
@@ -117,3 +119,14 @@ def test_the_launcher_gives_the_run_wide_settings_to_every_node():
     assert p["swarm_sim"]["tick_rate"] == 20.0 and p["/**/agent"]["tick_rate"] == 20.0
     assert p["swarm_sim"]["num_robots"] == 3 and p["/**/agent"]["swarm_size"] == 3
     assert p["swarm_sim"]["robot_prefix"] == run.ROBOT_PREFIX
+
+
+def test_the_launcher_warns_when_no_support_of_the_swarm_balances_the_payload():
+    """80 robots round the L of examples/ at twice its size fill 80 of its ~107 places: however they stand, their
+    centroid stays several cm from its CoM (support.com_reach), and the launcher says so in one line."""
+    from swarm_core.payload import scaled
+    l_shape = load_payload_file(EXAMPLES / "l_shape.yaml")
+    line = launch.balance_warning(scaled(l_shape, 2.0), 80)
+    assert line.startswith("warning: no support of 80 robots balances l_shape-x2")
+    assert float(line.split("at least ")[1].split(" mm")[0]) > 50
+    assert launch.balance_warning(l_shape, 20) is None and launch.balance_warning(scaled(l_shape, 2.5), 80) is None

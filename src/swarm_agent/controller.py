@@ -76,10 +76,10 @@ class Params:
     avoid_range: float = P(0.25, "[m] rim-to-rim distance below which a robot ahead pushes an approaching one aside")
     avoid_weight: float = P(2.0, "weight of the push aside at contact (falls off quadratically to avoid_range)")
     avoid_push: float = P(0.5, "share of the push that points away from the robot ahead (the rest goes round it)")
-    detour: bool = P(False, "approach: a robot whose straight way to the beacon is blocked by a body (a robot, a "
-                            "ghost) follows the crowd's edge round, keeping to one side (the one away from the "
-                            "crowd), until the way in is free (a row of carriers from a cluster start; "
-                            "docs/controller.md)")
+    detour: bool = P(False, "approach: head straight for the beacon (no avoidance at a distance: its push back "
+                            "held robots still behind a row); a robot whose way in a touching body (a robot, a "
+                            "ghost) blocks goes through a gap wide enough for it, else round the crowd's edge on "
+                            "the side with fewer robots heard, until the way in is free (docs/controller.md)")
     detour_gap: float = P(0.03, "[m] detour: a body this close (rim to rim) whose disc lies across the straight way "
                                 "in blocks it")
     detour_keep: float = P(0.01, "[m] detour: rim-to-rim gap kept to the body followed")
@@ -750,6 +750,7 @@ class Controller:
             wheels = self._detour(beacon, robots)
             if wheels is not None:
                 return wheels
+            return self._drive(beacon.bearing, self.p.approach_speed)   # no push back at a distance
         gx, gy = self._avoid(math.cos(beacon.bearing), math.sin(beacon.bearing), (*robots, *self._ghost_now),
                              self.p.avoid_range,
                              self.p.avoid_weight, self.p.avoid_push, ahead=beacon.bearing)
@@ -792,9 +793,9 @@ class Controller:
 
     @staticmethod
     def _gap_in(beacon, near) -> float | None:
-        """The heading (base_link) through the gap between two of the ``near`` bodies (adjacent by bearing), towards
-        the beacon's side, that is wide enough for this robot (4R apart, centre to centre), the one closest to the beacon's bearing; aimed 2R
-        beyond the gap's middle, so the robot passes through it. None: no such gap."""
+        """The heading (base_link) through a gap between two of the ``near`` bodies (adjacent by bearing) that is
+        wide enough for this robot (4R apart, centre to centre) and leads towards the beacon's side, the one closest
+        to the beacon's bearing; aimed 2R beyond the gap's middle, so the robot passes through. None: no such gap."""
         r2 = 2 * footbot.RADIUS
         front = sorted(near, key=lambda r: wrap(r.bearing - beacon.bearing))
         best = None
