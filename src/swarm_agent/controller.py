@@ -330,6 +330,7 @@ class Controller:
         self._close_in_side = 0                # REFINE out of contact: the way along the payload last taken
         self._push = 0                         # ``refine_push``: the way this robot is blocked from sliding
         self._room = False                     # REFINE out of reach with a body in the way in (broadcast)
+        self._for_room = False                 # ``refine_push``: the push makes room for such a robot (broadcast)
         self._detour_side = 0                  # ``detour``: +1 round the crowd to the left of the way in, -1 right
         self.relay = Relay(name, self.p.relay_age) if self.p.relay else None   # ``relay``: every robot's place
         self._pose = None                      # this tick's pose (positioning sensor), if any
@@ -528,7 +529,8 @@ class Controller:
         """What this robot puts in its range-and-bearing data this tick."""
         if self.p.attack == "lie":          # ready, touching and finished, always: peers wait for nobody and count it
             return protocol.encode(State.DONE, self.cycle, True, True)
-        head = protocol.encode(self.state, self.cycle, self.ready, self.contact, self._push, self._room)
+        head = protocol.encode(self.state, self.cycle, self.ready, self.contact, self._push, self._room,
+                               self._for_room)
         if self.relay is None or self._pose is None:
             return head
         return head + protocol.encode_relay(self._pose[:2], self.relay.entries(self._now, self._period))
@@ -554,7 +556,7 @@ class Controller:
         surface = self._direction(rays)
         self.com_error_estimate = self._centroid_error(beacon, robots)[2] if beacon else float("nan")
         view = Percept(s, beacon, robots, rays, p_max, surface, s.t - self.since, self._ghost_now)
-        self._push, self._room = 0, False
+        self._push, self._room, self._for_room = 0, False, False
         wheels = self._handlers[self.state](view)
         if self.p.attack in ("push", "drag") and self.contact and surface is not None and self.state not in (
                 State.ALIGN, State.APPROACH, State.FAILED):
@@ -945,11 +947,11 @@ class Controller:
             self._progress = (e, t)          # the swarm is still making progress (or was set back: a newcomer)
         want = 0 if abs(g) < p.refine_deadband else (-1 if g > 0 else 1)
         if p.refine_push:
-            pushed = self._pushed_by(robots, surface)
-            if pushed and want != -pushed:        # a blocked neighbour behind wants to come this way: make way
+            pushed, for_room = self._pushed_by(robots, surface)
+            if pushed and (for_room or want != -pushed):   # a blocked neighbour behind wants to come this way
                 self._side = pushed
                 if self._blocked(robots, self._tangent(surface, pushed)):
-                    self._push = pushed
+                    self._push, self._for_room = pushed, for_room
                     return 0.0, 0.0
                 return self._slide(pushed, p.refine_max_speed, rays, surface)
         if want == 0:
@@ -971,17 +973,18 @@ class Controller:
         speed = min(p.refine_max_speed, p.refine_gain * abs(g))
         return self._slide(side, max(speed, p.refine_min_speed), rays, surface)
 
-    def _pushed_by(self, robots, surface) -> int:
+    def _pushed_by(self, robots, surface) -> tuple[int, bool]:
         """``refine_push``: the way (+1 ccw, -1 cw) a touching neighbour behind this robot is blocked from sliding
-        (its broadcast), 0 if none."""
+        (its broadcast), 0 if none; and whether that push makes room for a robot out of reach (it goes before this
+        robot's own gradient)."""
         for r in robots:
             d = self.peers[r.sender].data
             if d is None or not d.push or r.sender in self.distrusted or \
                     r.range >= 2 * footbot.RADIUS + self.p.blocked_gap:
                 continue
             if abs(wrap(r.bearing - self._tangent(surface, -d.push))) < self.p.blocked_angle:
-                return d.push
-        return 0
+                return d.push, d.for_room
+        return 0, False
 
     def _room_for_outsiders(self, robots, rays, surface, t) -> tuple[float, float] | None:
         """REFINE, ``refine_room``: a live peer out of contact (or out of reach and asking for room) close by (its
@@ -1000,7 +1003,8 @@ class Controller:
         self._side = side
         self._progress = None
         if self._blocked(robots, self._tangent(surface, side)):
-            self._push = side if self.p.refine_push else 0     # the neighbour ahead makes way in turn
+            if self.p.refine_push:                  # the neighbour ahead makes way in turn, before its gradient
+                self._push, self._for_room = side, True
             return 0.0, 0.0
         return self._slide(side, self.p.make_room_speed, rays, surface)
 

@@ -3,7 +3,8 @@
 ``[0x53, state, cycle & 0xff, flags]`` with flags bit 0 = ready in this cycle, bit 1 = touching the payload, bits 2
 and 3 = blocked by a neighbour while it wants to slide counter-clockwise (bit 2) or clockwise (bit 3) along the payload
 (REFINE, ``refine_push``: the neighbour ahead makes way), bit 4 = out of reach of the payload with a neighbour in
-the way in (REFINE: the neighbours make room, ``refine_room``).
+the way in (REFINE: the neighbours make room, ``refine_room``), bit 5 = the push of bits 2-3 makes room for such a
+robot (it goes before the gradient).
 Other robots read them from their RAB readings: this is how "ready" reaches every agent deterministically in lockstep.
 
 With ``relay`` (swarm_agent.controller) a relay section follows: ``0x52``, the sender's own world position (two
@@ -24,6 +25,7 @@ CONTACT_FLAG = 2
 PUSH_CCW_FLAG = 4
 PUSH_CW_FLAG = 8
 ROOM_FLAG = 16
+PUSH_FOR_ROOM_FLAG = 32
 RELAY = 0x52
 RELAY_ENTRIES = 4              # 4 + 1 + 8 + 4 x 11 = 57 bytes of the foot-bot's 64
 _OWN = struct.Struct("<ff")
@@ -38,11 +40,14 @@ class PeerData:
     contact: bool
     push: int = 0      # +1 / -1: blocked while it wants to slide ccw / cw along the payload; 0: not pushing
     room: bool = False  # out of reach of the payload, a neighbour in the way in: asks for room
+    for_room: bool = False  # the push makes room for such a robot
 
 
-def encode(state: int, cycle: int, ready: bool, contact: bool, push: int = 0, room: bool = False) -> bytes:
+def encode(state: int, cycle: int, ready: bool, contact: bool, push: int = 0, room: bool = False,
+           for_room: bool = False) -> bytes:
     flags = (READY_FLAG if ready else 0) | (CONTACT_FLAG if contact else 0) | \
-        (PUSH_CCW_FLAG if push > 0 else PUSH_CW_FLAG if push < 0 else 0) | (ROOM_FLAG if room else 0)
+        (PUSH_CCW_FLAG if push > 0 else PUSH_CW_FLAG if push < 0 else 0) | (ROOM_FLAG if room else 0) | \
+        (PUSH_FOR_ROOM_FLAG if push and for_room else 0)
     return bytes([MAGIC, state & 0xFF, cycle & 0xFF, flags])
 
 
@@ -54,7 +59,7 @@ def decode(data: bytes) -> PeerData | None:
     f = data[3]
     push = 1 if f & PUSH_CCW_FLAG else -1 if f & PUSH_CW_FLAG else 0
     return PeerData(state=data[1], cycle=data[2], ready=bool(f & READY_FLAG), contact=bool(f & CONTACT_FLAG), push=push,
-                    room=bool(f & ROOM_FLAG))
+                    room=bool(f & ROOM_FLAG), for_room=bool(push and f & PUSH_FOR_ROOM_FLAG))
 
 
 def encode_relay(own: tuple[float, float], entries) -> bytes:
