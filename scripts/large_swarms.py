@@ -5,8 +5,13 @@ the final error over every live robot and over the carriers, and carriers / live
 launcher's for a payload file (``--scale 1``, the cluster start, the CoM beacon's range from the payload); the
 metrics are the simulator's (swarm_sim.world, swarm_core.invariants).
 
-    python scripts/large_swarms.py --robots 20 40 --duration 120 --seeds 0 1 2
-    python scripts/large_swarms.py --robots 80 --duration 200 --markdown
+    python scripts/large_swarms.py --robots 20 --duration 120
+    python scripts/large_swarms.py --robots 40 --scale 1.25 --duration 120
+    python scripts/large_swarms.py --robots 80 --scale 2.5 --duration 200
+
+"bound" is support.com_reach for the case (robots up to the contact tolerance off the payload): > 0, no support
+of that many robots balances the payload (the files at x1 for 40 robots and x2 for 80 are at or beyond it);
+< 0, how deep the CoM lies inside what the swarm can reach.
 """
 from __future__ import annotations
 
@@ -21,7 +26,7 @@ import numpy as np
 
 from swarm_agent import methods
 from swarm_bringup import offline
-from swarm_core import footbot
+from swarm_core import footbot, support
 from swarm_core.payload import beacon_range_for, load_payload_file
 from swarm_sim.world import WorldConfig
 
@@ -60,7 +65,8 @@ def one(job) -> dict:
         bad = np.flatnonzero(~mask)
         return float(t[bad[-1] + 1]) if len(bad) else float(t[0])
     moved, _ = r.world.payload_drift()
-    return {"payload": payload.name, "robots": n, "seed": seed, "method": method,
+    reach = support.com_reach(payload.vertices, payload.com, n, footbot.RADIUS, footbot.CONTACT_TOLERANCE)
+    return {"payload": payload.name, "reach_mm": reach * 1000, "robots": n, "seed": seed, "method": method,
             "viable_s": first(np.isfinite(e)), "to_1cm_s": first(e <= 0.01), "settled_5mm_s": settled(e <= 0.005),
             "final_live_mm": float(g.live_com_error) * 1000, "final_carriers_mm": float(g.com_error) * 1000,
             "carriers": int(g.contact.sum()), "live": int(g.live.sum()), "drift_mm": moved * 1000,
@@ -79,12 +85,11 @@ def main():
     ap.add_argument("--duration", type=float, default=120.0)
     ap.add_argument("--method", default="potential-refine")
     ap.add_argument("--placement", default="cluster")
-    ap.add_argument("--scale", type=float, default=1.0, help="enlarge every payload file (80 robots: 1.6)")
+    ap.add_argument("--scale", type=float, default=1.0, help="enlarge every payload file (40 robots: 1.25, 80: 2.5)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
-                    help="agent parameters (YAML values), e.g. orbit=false")
+                    help="agent parameters (YAML values), e.g. detour=false")
     ap.add_argument("--json", metavar="FILE", help="also write every row as JSON lines")
-    ap.add_argument("--markdown", action="store_true")
     o = ap.parse_args()
     import yaml
     overrides = {k: yaml.safe_load(v) for k, _, v in (a.partition("=") for a in o.set)}
@@ -94,11 +99,12 @@ def main():
         rows = pool.map(one, jobs)
     if o.json:
         Path(o.json).write_text("".join(json.dumps(r) + "\n" for r in rows))
-    print("| payload | robots | seed | viable [s] | to 1 cm [s] | within 5 mm from [s] | final, all live [mm] | "
+    print("| payload | robots | seed | bound [mm] | viable [s] | to 1 cm [s] | within 5 mm from [s] | final, all live [mm] | "
           "final, carriers [mm] | carriers / live | payload drift [mm] |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['payload']} | {r['robots']} | {r['seed']} | {fmt(r['viable_s'])} | {fmt(r['to_1cm_s'])} | "
+        print(f"| {r['payload']} | {r['robots']} | {r['seed']} | {r['reach_mm']:.0f} | {fmt(r['viable_s'])} | "
+              f"{fmt(r['to_1cm_s'])} | "
               f"{fmt(r['settled_5mm_s'])} | {r['final_live_mm']:.2f} | {r['final_carriers_mm']:.2f} | "
               f"{r['carriers']} / {r['live']} | {r['drift_mm']:.1f} |")
     ok = [r for r in rows if r["final_live_mm"] <= 5.0 and r["carriers"] == r["live"]]

@@ -177,6 +177,16 @@ def test_replay_bad_arguments_are_one_line(tmp_path, args, reason):
     assert out.returncode == 2 and reason in out.stderr and "Traceback" not in out.stderr, out.stderr
 
 
+def test_every_parameter_a_method_sets_is_left_to_the_launcher_in_the_installed_files():
+    """`--params agent` (the installed file, edited) must not undo a method's own settings: every parameter that a
+    method or a dispersion changes is commented out there."""
+    from swarm_agent import methods
+    from swarm_agent.controller import DISPERSIONS
+    from swarm_bringup.parameters import LAUNCHER_SETS
+    changed = set().union(*(m.params for m in methods.METHODS.values()), *DISPERSIONS.values())
+    assert changed <= LAUNCHER_SETS["agent"], changed - LAUNCHER_SETS["agent"]
+
+
 def test_installed_config_files_list_every_parameter_with_its_default():
     import math
     import re

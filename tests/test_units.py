@@ -73,7 +73,9 @@ def test_method_registry_is_what_every_tool_offers():
     from swarm_bringup import experiments, launch
     choices = next(a.choices for a in launch.build_parser()._actions if a.dest == "method")
     assert tuple(choices) == methods.NAMES == experiments.METHODS
-    assert methods.get("potential-refine").params_with() == Params(refine=True, loops=0, ghosts=True, relay=True)
+    assert methods.get("potential-refine").params_with() == Params(
+        refine=True, loops=0, ghosts=True, relay=True, detour=True, refine_room=0.1, refine_push=True,
+        refine_max_speed=0.06, ready_timeout=10.0)
     assert methods.get("potential-refine").needs_odometry and not methods.get("potential").needs_odometry
     assert methods.get("potential-refine").params_with({"loops": 2}).loops == 2      # explicit settings win
     assert methods.get("hybrid").needs_plan and methods.get("hybrid").needs_odometry

@@ -111,14 +111,16 @@ def validate_file(path, run_values: dict | None = None) -> None:
 
 
 # set by swarm-launch for every run (from its options, the method and the plan): listed, but commented out in the
-# installed files, so that `--params agent|sim` never overrides them
+# installed files, so that `--params agent|sim` never overrides them (every parameter a method or a dispersion
+# changes is one: a test checks)
 LAUNCHER_SETS = {
     "swarm_sim": {"num_robots", "seed", "duration", "mode", "rate_factor", "executor", "startup_timeout",
                   "initial_poses", "publish_odom", "min_subscribers", "state_subscribers", "wait_for_readers",
                   "payload_file", "payload_shape", "slots", "faults", "faults_file", "fail_rate", "malicious",
                   "payload_scale", "beacon_range", "external", "tick_rate", "robots", "robot_prefix"},
     "agent": {"method", "swarm_size", "tick_rate", "lane_radius", "goal", "refine", "loops", "hold_then_refine",
-              "dispersion", "b", "attack", "ghosts", "replan", "plan", "relay"},
+              "dispersion", "b", "attack", "ghosts", "replan", "plan", "relay", "detour", "refine_room",
+              "refine_push", "refine_max_speed", "ready_timeout"},
 }
 
 

@@ -24,6 +24,9 @@
     avoid_range: 0.25    # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
     avoid_weight: 2.0    # weight of the push aside at contact (falls off quadratically to avoid_range)
     avoid_push: 0.5    # share of the push that points away from the robot ahead (the rest goes round it)
+    # detour: false    # set by swarm-launch (its options, the method); approach: head straight for the beacon (no avoidance at a distance: its push back held robots still behind a row); a robot whose way in a touching body (a robot, a ghost) blocks goes through a gap wide enough for it, else round the crowd's edge on the side with fewer robots heard, until the way in is free (docs/controller.md)
+    detour_gap: 0.03    # [m] detour: a body this close (rim to rim) whose disc lies across the straight way in blocks it
+    detour_keep: 0.01    # [m] detour: rim-to-rim gap kept to the body followed
     a: 1.0    # Eq. 1 robot-robot repulsion gain
     # b: 0.0    # set by swarm-launch (its options, the method); Eq. 1 payload-beacon repulsion gain; its default is the dispersion's (DISPERSIONS; docs/controller.md)
     # dispersion: slide    # set by swarm-launch (its options, the method); how a robot moves under Eq. 1: 'step' (the paper's reading: face F, take a bounded step, come back to the payload) or 'slide' (F projected on the payload's tangent, sliding in contact)
@@ -66,10 +69,10 @@
     hold_timeout: 30.0    # [s] hybrid: longest wait in HOLD for the others to hold their slots (a robot that never gets there must not block the rest)
     # attack: ''    # set by swarm-launch (its options, the method); '' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in contact, drives into the payload at full speed) | drag (once in contact, drives along it at full speed)
     peer_timeout: 2.0    # [s] a robot not heard for this long is no longer waited for
-    ready_timeout: 30.0    # [s] longest wait in READY (a robot that cannot reach the payload must not block)
+    # ready_timeout: 30.0    # set by swarm-launch (its options, the method); [s] longest wait in READY (a robot that cannot reach the payload must not block)
     make_room_speed: 0.05    # [m/s] top speed of READY robots making room for peers not yet ready
     refine_gain: 1.0    # tangential speed per metre of centroid error along the tangent [1/s]
-    refine_max_speed: 0.03    # [m/s] top refinement speed
+    # refine_max_speed: 0.03    # set by swarm-launch (its options, the method); [m/s] top refinement speed
     refine_min_speed: 0.004    # [m/s] slowest refinement speed outside the dead band
     refine_deadband: 0.0015    # [m] centroid error (along the tangent) below which the robot stays put
     explore_error: 0.005    # [m] estimated error above which a robot with no gradient to follow (a local minimum: the error is normal to its side) explores along the payload
@@ -80,6 +83,8 @@
     explore_downhill: 2.0    # an exploration ends when going on reduces the error by this many dead bands
     explore_give_up: 2.0    # an exploration gives up when the error exceeds this factor of its start ...
     explore_give_up_margin: 0.005    # [m] ... plus this margin
+    # refine_room: 0.0    # set by swarm-launch (its options, the method); [m] REFINE: a carrier slides away (at make_room_speed) from a live peer out of contact whose rim is closer than this to its own (a robot looking for a place on a full outline; 0 = never)
+    # refine_push: false    # set by swarm-launch (its options, the method); REFINE: a robot that the gradient sends along the payload but a neighbour blocks says so in its broadcast; the neighbour ahead, if its own gradient does not send it the other way, makes way (and says so in turn when it is blocked itself), so a packed row shifts as a whole (docs/controller.md)
     close_in_speed: 0.03    # [m/s] REFINE out of contact (pushed off, or wedged beside a dead body): speed back to the payload, or along it to a free place when a body is in the way
     # goal: [.nan, .nan]    # set by swarm-launch (its options, the method); (x, y) world-frame slot for GOTO_SLOT; empty = potential methods
     goal_tolerance: 0.004    # [m] a slot is reached within this distance
