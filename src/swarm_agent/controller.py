@@ -183,8 +183,9 @@ class Params:
                                 "a full outline; 0 = never)")
     refine_push: bool = P(False, "REFINE: a robot that the gradient sends along the payload but a neighbour blocks "
                                  "says so in its broadcast; the neighbour ahead, if its own gradient does not send "
-                                 "it the other way, makes way (and says so in turn when it is blocked itself), so "
-                                 "a packed row shifts as a whole (docs/controller.md)")
+                                 "it the other way (whatever it does when the push makes room for a robot out of "
+                                 "reach), makes way and says so in turn when it is blocked itself: a packed row "
+                                 "shifts as a whole (docs/controller.md)")
     close_in_speed: float = P(0.03, "[m/s] REFINE out of contact (pushed off, or wedged beside a dead body): speed "
                                     "back to the payload, or along it to a free place when a body is in the way")
     # planned methods
