@@ -28,6 +28,7 @@ from swarm_agent import methods
 from swarm_bringup import offline
 from swarm_core import footbot, support
 from swarm_core.payload import beacon_range_for, load_payload_file
+from swarm_sim.placement import initial_poses
 from swarm_sim.world import WorldConfig
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -40,7 +41,8 @@ def one(job) -> dict:
     if scale != 1.0:
         from swarm_core.payload import scaled
         payload = scaled(payload, scale)
-    cfg = WorldConfig(seed=seed, publish_odom=True, beacon_range=beacon_range_for(payload, footbot.RAB_RANGE))
+    starts = initial_poses(payload, n, placement, seed)
+    cfg = WorldConfig(seed=seed, publish_odom=True, beacon_range=beacon_range_for(payload, footbot.RAB_RANGE, starts))
     goals = offline.plan_goals(payload, n, placement, seed) if methods.get(method).needs_plan else None
     t0 = time.monotonic()
     live_err, t = [], []

@@ -2,6 +2,7 @@
 (from AgentStatus.msg), the method registry (one source for the agent, the launcher and the experiments), the
 launcher's composition, installed parameter files and relative topic names."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -213,6 +214,13 @@ def test_large_swarms_get_a_scaled_payload_whose_beacon_reaches_them():
         assert big.name == f"cross-x{s:g}" and np.allclose(big.com, cross.com * s)
         reach = np.hypot(*(big.vertices - big.com).T).max()
         assert beacon_range_for(big, 3.0) >= reach + 3.0 - 1e-9       # heard from anywhere near the rim
+    # an 80-robot cluster round a user's payload starts deeper than the rim plus 3 m: its back rows hear it too
+    from swarm_core.payload import load_payload_file
+    from swarm_sim.placement import initial_poses
+    tray = scaled(load_payload_file(Path(__file__).parents[1] / "examples" / "payloads" / "convex.yaml"), 2.5)
+    starts = initial_poses(tray, 80, "cluster", 0)
+    far = np.hypot(*(starts[:, :2] - tray.com).T).max()
+    assert beacon_range_for(tray, 3.0) < far < beacon_range_for(tray, 3.0, starts)
     assert scaled(cross, 1.0) is cross
     with pytest.raises(ValueError, match="positive"):
         scaled(cross, 0.0)

@@ -77,7 +77,7 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
     # a user's payload or a scaled preset: the back rows of a big cluster must hear the CoM (the presets as they are
     # keep the foot-bot's own range for the beacon)
     if scale != 1.0 or opts.payload:
-        sim["beacon_range"] = beacon_range_for(payload, footbot.RAB_RANGE)
+        sim["beacon_range"] = beacon_range_for(payload, footbot.RAB_RANGE, poses)
     if opts.payload:
         sim["payload_file"] = str(opts.payload)
     else:

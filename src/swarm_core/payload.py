@@ -147,10 +147,16 @@ def scaled(payload: Payload, factor: float) -> Payload:
     return make_payload(payload.vertices * factor, payload.com * factor, name=f"{payload.name}-x{factor:g}")
 
 
-def beacon_range_for(payload: Payload, rab_range: float) -> float:
+def beacon_range_for(payload: Payload, rab_range: float, starts=()) -> float:
     """The CoM beacon's range [m] for an enlarged payload: its farthest vertex plus ``rab_range``, so that every
-    foot-bot that could hear a robot at the rim hears the beacon too."""
-    return float(np.hypot(*(payload.vertices - payload.com).T).max()) + rab_range
+    foot-bot that could hear a robot at the rim hears the beacon too; and, given the robots' start poses
+    ``starts``, at least a robot's width beyond the farthest of them (the back rows of an 80-robot cluster start
+    farther out than that, and never set off)."""
+    reach = float(np.hypot(*(payload.vertices - payload.com).T).max()) + rab_range
+    starts = np.asarray(starts, float)
+    if starts.size:
+        reach = max(reach, float(np.hypot(*(starts[:, :2] - payload.com).T).max()) + 2 * footbot.RADIUS)
+    return reach
 
 
 def preset(name: str, com=None, scale: float = 1.0) -> Payload:
