@@ -841,9 +841,13 @@ class Controller:
         return self._drive(err, speed)
 
     def _blocked(self, robots, heading: float) -> bool:
-        """Another robot right ahead along ``heading`` (closer than ``blocked_gap`` rim to rim)."""
-        return any(r.range < 2 * footbot.RADIUS + self.p.blocked_gap
-                   and abs(wrap(r.bearing - heading)) < self.p.blocked_angle for r in (*robots, *self._ghost_now))
+        """Another robot (or a ghost) right ahead along ``heading``."""
+        return any(self._in_the_way(r, heading) for r in (*robots, *self._ghost_now))
+
+    def _in_the_way(self, r: Reading, heading: float) -> bool:
+        """The body read by ``r`` is right ahead along ``heading``: closer than ``blocked_gap`` rim to rim, within
+        ``blocked_angle`` of it."""
+        return r.range < 2 * footbot.RADIUS + self.p.blocked_gap and abs(wrap(r.bearing - heading)) < self.p.blocked_angle
 
     def _disperse(self, beacon, robots, rays, surface, t) -> tuple[float, float]:
         """Eq. 1 projected on the payload's tangent: slide the way the repulsion pushes, staying in contact."""
@@ -866,13 +870,18 @@ class Controller:
                       for p in self.live_peers(t).values())
         if not waiting:
             return 0.0, 0.0
-        f_t = self._along(surface, *repulsion(robots, self.p.a, 0.0))
+        side, force = self._away_from(robots, surface)
+        if not side or self._blocked(robots, self._tangent(surface, side)):
+            return 0.0, 0.0
+        return self._slide(side, self.p.make_room_speed * math.tanh(force / self.p.force_scale), rays, surface)
+
+    def _away_from(self, peers, surface) -> tuple[int, float]:
+        """Eq. 1 from ``peers`` alone (no beacon) along the payload's tangent: the way it pushes (+1 ccw, -1 cw, 0
+        inside ``force_deadband``) and its size (READY's make-room, REFINE's room for outsiders)."""
+        f_t = self._along(surface, *repulsion(peers, self.p.a, 0.0))
         if abs(f_t) < self.p.force_deadband:
-            return 0.0, 0.0
-        side = 1 if f_t > 0 else -1
-        if self._blocked(robots, self._tangent(surface, side)):
-            return 0.0, 0.0
-        return self._slide(side, self.p.make_room_speed * math.tanh(abs(f_t) / self.p.force_scale), rays, surface)
+            return 0, abs(f_t)
+        return (1 if f_t > 0 else -1), abs(f_t)
 
     def _wall_follow(self, rays, beacon) -> tuple[float, float]:
         """Eq. 2 as the paper states it: the inside is the side with the larger summed proximity."""
@@ -925,7 +934,7 @@ class Controller:
         if max(v for _, v in rays) < p_touch:   # not touching (pushed off, or wedged beside a dead body): it
             return self._close_in(robots, rays, surface)      # carries nothing where it is: back to the payload
         if p.refine_room > 0.0:
-            wheels = self._room_for_outsiders(robots, rays, surface, t)
+            wheels = self._room_for_outsiders(robots, rays, surface)
             if wheels is not None:
                 return wheels
         ex, ey, e = self._centroid_error(beacon, robots)
@@ -980,14 +989,12 @@ class Controller:
         robot's own gradient)."""
         for r in robots:
             d = self.peers[r.sender].data
-            if d is None or not d.push or r.sender in self.distrusted or \
-                    r.range >= 2 * footbot.RADIUS + self.p.blocked_gap:
-                continue
-            if abs(wrap(r.bearing - self._tangent(surface, -d.push))) < self.p.blocked_angle:
+            if d is not None and d.push and r.sender not in self.distrusted and \
+                    self._in_the_way(r, self._tangent(surface, -d.push)):
                 return d.push, d.for_room
         return 0, False
 
-    def _room_for_outsiders(self, robots, rays, surface, t) -> tuple[float, float] | None:
+    def _room_for_outsiders(self, robots, rays, surface) -> tuple[float, float] | None:
         """REFINE, ``refine_room``: a live peer out of contact (or out of reach and asking for room) close by (its
         rim within ``refine_room`` of this one's) is looking for a place on an outline that the carriers fill: slide
         away from it along the payload (Eq. 1 from those peers alone, at ``make_room_speed``), so that a gap opens
@@ -997,10 +1004,9 @@ class Controller:
                      and (d.room or not d.contact)]
         if not outsiders:
             return None
-        f_t = self._along(surface, *repulsion(outsiders, self.p.a, 0.0))
-        if abs(f_t) < self.p.force_deadband:
+        side, _ = self._away_from(outsiders, surface)
+        if not side:
             return 0.0, 0.0
-        side = 1 if f_t > 0 else -1
         self._side = side
         self._progress = None
         if self._blocked(robots, self._tangent(surface, side)):

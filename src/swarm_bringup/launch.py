@@ -287,7 +287,6 @@ class Launcher:
         return live.report(code, self.live, self.bag, self.o)
 
 
-
 def balance_warning(payload, robots: int) -> str | None:
     """The launcher's line when no distribution of ``robots`` foot-bots round ``payload`` can balance it (the
     bound of :func:`swarm_core.support.com_reach`, robots as far off the payload as still carries); None when one
@@ -297,6 +296,7 @@ def balance_warning(payload, robots: int) -> str | None:
         return None
     return (f"warning: no support of {robots} robots balances {payload.name}: however they stand round it, their "
             f"centroid stays at least {reach * 1000:.1f} mm from its CoM (fewer robots, or a larger --scale)")
+
 
 def launch_payload(opts):
     """The run's payload: the preset or file, scaled by ``--scale`` (resolved by :func:`validate`)."""
