@@ -150,7 +150,7 @@ def test_disperse_slides_away_from_a_close_robot():
     p[5] = p[6] = 1.0
     rab = [Reading("payload", 0.6, math.pi / 2), peer("fb1", 0.3, math.pi, DISPERSE)]
     left, right = c.step(Sensors(0.1, p, rab))
-    assert left > 0 and right > 0 and c._side == 1
+    assert left > 0 and right > 0 and c.side == 1
 
 
 def test_params_reject_unknown_names():
@@ -205,7 +205,7 @@ def test_refine_blocked_by_a_neighbour_makes_room_once_the_swarm_is_stuck():
         if (left, right) != (0.0, 0.0) and moving_at is None:
             moving_at = 0.1 * k
     assert moving_at is not None and moving_at >= c.p.explore_after - 1e-9
-    assert c._explore_dir == -1                            # away from the neighbour
+    assert c.refine.explore_dir == -1                            # away from the neighbour
 
 
 def done_robot(**kw):
@@ -261,13 +261,13 @@ def test_detour_goes_round_a_robot_in_the_way_on_the_side_with_fewer_robots():
     rab = [Reading("payload", 1.0, 0.0), peer("fb1", R2 + 0.01, 0.0, READY, ready=True), *crowd]
     c = approaching(detour=True)
     left, right = c.step(Sensors(0.0, NOTHING, rab))
-    assert right - left > 0.1 and c._detour_side == 1            # turning left, round the robot ahead
+    assert right - left > 0.1 and c.approach.detour_side == 1            # turning left, round the robot ahead
     left, right = c.step(Sensors(0.1, NOTHING, [rab[0], *crowd]))
-    assert left == pytest.approx(right) and left > 0 and c._detour_side == 0
+    assert left == pytest.approx(right) and left > 0 and c.approach.detour_side == 0
     mirrored = [r._replace(bearing=-r.bearing) for r in rab]      # the crowd on the left: round on the right
     c = approaching(detour=True)
     left, right = c.step(Sensors(0.0, NOTHING, mirrored))
-    assert left - right > 0.1 and c._detour_side == -1
+    assert left - right > 0.1 and c.approach.detour_side == -1
 
 
 def test_detour_takes_a_gap_wide_enough_for_the_robot():
@@ -277,7 +277,7 @@ def test_detour_takes_a_gap_wide_enough_for_the_robot():
     b = peer("fb2", math.hypot(0.09, 0.172), math.atan2(-0.172, 0.09), READY, ready=True)
     c = approaching(detour=True)
     left, right = c.step(Sensors(0.0, NOTHING, [Reading("payload", 1.0, 0.5), a, b]))
-    assert left == pytest.approx(right, abs=0.01) and left > 0 and c._detour_side == 0
+    assert left == pytest.approx(right, abs=0.01) and left > 0 and c.approach.detour_side == 0
 
 
 def refining(**kw):

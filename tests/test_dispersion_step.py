@@ -53,14 +53,14 @@ def one_step(params, pose, emitters):
     t = 0.0
     while t < 20.0:
         left, right = c.step(Sensors(t, NOTHING, readings((x, y, yaw), emitters)))
-        if c._phase == "go" and start is None:
+        if c.dispersion.phase == "go" and start is None:
             start = (x, y)
-        if c._phase == "back":
+        if c.dispersion.phase == "back":
             break
         v, w = footbot.wheels_to_twist(left, right)
         x, y, yaw = x + v * math.cos(yaw) * DT, y + v * math.sin(yaw) * DT, yaw + w * DT
         t += DT
-    assert c._phase == "back", "the step never ended"
+    assert c.dispersion.phase == "back", "the step never ended"
     return start, (x, y)
 
 
@@ -97,7 +97,7 @@ def test_in_contact_the_part_into_the_payload_is_dropped():
 
     def force(bearing):
         peer = Reading("fb1", 0.5, bearing, protocol.encode(State.DISPERSE, 0, True, True))
-        return c.step_force(Percept(Sensors(0.0, touching(), []), Reading(BEACON, 0.6, 0.0), [peer], [], 1.0, 0.0,
+        return c.dispersion.step_force(Percept(Sensors(0.0, touching(), []), Reading(BEACON, 0.6, 0.0), [peer], [], 1.0, 0.0,
                                     0.0))
     # 1/0.5^2 = 4 away from the peer; a peer ahead-left (45 deg) pushes back-right: all of it kept
     assert force(math.pi / 4) == pytest.approx((-2 * math.sqrt(2), -2 * math.sqrt(2)))
@@ -152,7 +152,7 @@ def test_a_dispersion_ends_back_on_the_payload():
     c.step(Sensors(0.1, touching(), [Reading(BEACON, 0.6, 0.0)]))
     assert c.state == State.DISPERSE
     c.step(Sensors(0.7, NOTHING, [Reading(BEACON, 0.6, 0.0)]))
-    assert c.state == State.DISPERSE and c._phase == "back"
+    assert c.state == State.DISPERSE and c.dispersion.phase == "back"
     c.step(Sensors(0.8, touching(), [Reading(BEACON, 0.5, 0.0)]))
     assert c.state == State.DONE
 
@@ -161,7 +161,7 @@ def test_each_dispersion_has_its_defaults_and_explicit_values_win():
     m = methods.get("potential")
     assert m.params_with({"dispersion": "slide"}).b == Params.b
     step = m.params_with({"dispersion": "step"})
-    assert step.dispersion == "step" and step.b == DISPERSIONS["step"].get("b", Params.b)
+    assert step.dispersion == "step" and step.b == DISPERSIONS["step"].params.get("b", Params.b)
     assert m.params_with({"dispersion": "step", "b": 0.25}).b == 0.25
     with pytest.raises(ValueError, match="unknown dispersion 'hop'"):
         m.params_with({"dispersion": "hop"})

@@ -207,26 +207,26 @@ def _toward_fb1(w):
 
 
 def test_a_stopped_peer_becomes_a_ghost_that_is_not_payload_and_blocks_the_way():
-    from swarm_agent.controller import wrap
+    from swarm_agent.controller.perception import payload_rays, wrap
     c, w = ghost_after("stop")
-    assert np.hypot(*(np.array(c.ghosts["fb1"]) - w.poses()[1][:2])) < 0.01      # where its body is
+    assert np.hypot(*(np.array(c.peers.ghosts["fb1"]) - w.poses()[1][:2])) < 0.01      # where its body is
     toward = _toward_fb1(w)
-    assert c._blocked([], toward)
-    rays = c._payload_rays(w.sense().readings["proximity"][0].intensities, list(c._ghost_now))
+    assert c.motion.blocked([], toward)
+    rays = payload_rays(c.p, w.sense().readings["proximity"][0].intensities, list(c.peers.ghost_now))
     assert rays and all(abs(wrap(a - toward)) > 0.5 for a, _ in rays)             # its rays are not the payload
 
 
 def test_without_ghosts_a_stopped_peer_looks_like_payload():
-    from swarm_agent.controller import wrap
+    from swarm_agent.controller.perception import payload_rays, wrap
     c, w = ghost_after("stop", ghosts=False)
     toward = _toward_fb1(w)
-    rays = c._payload_rays(w.sense().readings["proximity"][0].intensities, [])
-    assert not c.ghosts and any(abs(wrap(a - toward)) < 0.3 for a, _ in rays)
+    rays = payload_rays(c.p, w.sense().readings["proximity"][0].intensities, [])
+    assert not c.peers.ghosts and any(abs(wrap(a - toward)) < 0.3 for a, _ in rays)
 
 
 def test_a_removed_peer_leaves_no_ghost():
     c, _ = ghost_after("remove")
-    assert "fb1" not in c.ghosts and not c._ghost_now
+    assert "fb1" not in c.peers.ghosts and not c.peers.ghost_now
 
 
 @pytest.mark.parametrize("specs", [["fb3:stop@20"], ["fb1:stop@20", "fb4:stop@20", "fb7:stop@20"]],
@@ -260,30 +260,30 @@ def watch_peer(path, state, t_end=3.0, **params):
 def test_an_honest_still_peer_is_trusted():
     from swarm_agent.states import State
     c = watch_peer(lambda t: (0.0, 0.4), State.DONE)
-    assert not c.distrusted and not c.rogue and "fb1" in c.trusted_peers(3.0)
+    assert not c.peers.distrusted and not c.peers.rogue and "fb1" in c.peers.trusted(3.0)
 
 
 def test_a_peer_announcing_done_while_it_drives_is_distrusted_but_counted_once_still():
     from swarm_agent.states import State
     c = watch_peer(lambda t: (0.1 * t, 0.4), State.DONE)                  # 10 cm/s: honest speed, but "DONE"
-    assert c.distrusted == {"fb1"} and not c.rogue and "fb1" not in c.trusted_peers(3.0)
-    assert math.isnan(c._centroid_error(*c._update_peers(_sensors_at((0.3, 0.4))))[2])  # moving: not counted
+    assert c.peers.distrusted == {"fb1"} and not c.peers.rogue and "fb1" not in c.peers.trusted(3.0)
+    assert math.isnan(c.centroid_error(*c.peers.read(_sensors_at((0.3, 0.4))))[2])  # moving: not counted
     still = watch_peer(lambda t: (min(0.1 * t, 0.2), 0.4), State.DONE, t_end=6.5)   # drives 2 s, then stands
-    assert still.distrusted == {"fb1"} and not still._moving["fb1"]
-    assert not math.isnan(still._centroid_error(*still._update_peers(_sensors_at((0.2, 0.4))))[2])
+    assert still.peers.distrusted == {"fb1"} and not still.peers.moving["fb1"]
+    assert not math.isnan(still.centroid_error(*still.peers.read(_sensors_at((0.2, 0.4))))[2])
 
 
 def test_a_peer_faster_than_any_honest_agent_is_never_counted():
     from swarm_agent.states import State
     c = watch_peer(lambda t: (min(0.3 * t, 0.6), 0.4), State.REFINE, t_end=5.0)   # 30 cm/s, then stands
-    assert c.rogue == {"fb1"} and "fb1" in c.distrusted
-    assert math.isnan(c._centroid_error(*c._update_peers(_sensors_at((0.6, 0.4))))[2])
+    assert c.peers.rogue == {"fb1"} and "fb1" in c.peers.distrusted
+    assert math.isnan(c.centroid_error(*c.peers.read(_sensors_at((0.6, 0.4))))[2])
 
 
 def test_without_the_defence_every_claim_is_believed():
     from swarm_agent.states import State
     c = watch_peer(lambda t: (min(0.3 * t, 0.6), 0.4), State.DONE, t_end=5.0, distrust=False)
-    assert not c.distrusted and not c.rogue and "fb1" in c.trusted_peers(5.0)
+    assert not c.peers.distrusted and not c.peers.rogue and "fb1" in c.peers.trusted(5.0)
 
 
 def _sensors_at(xy, t=10.0):
@@ -301,7 +301,7 @@ def test_hold_waits_for_the_others_at_most_hold_timeout():
     from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
     from swarm_agent.states import State
     c = Controller("fb0", Params(swarm_size=2, goal=(0.0, 0.0), hold_then_refine=True, hold_timeout=5.0))
-    c._enter(State.HOLD, 0.0)
+    c.enter(State.HOLD, 0.0)
     late = protocol.encode(State.GOTO_SLOT, 0, False, False)                # a peer that never gets to its slot
     states = []
     for k in range(61):
@@ -351,7 +351,7 @@ def test_a_newcomer_heard_asks_for_a_new_plan():
 def test_a_new_slot_starts_a_new_cycle_at_goto_slot():
     from swarm_agent.states import State
     c = planned({"fb0", "fb1", "fb2"})
-    c._enter(State.HOLD, 0.0)
+    c.enter(State.HOLD, 0.0)
     c.set_plan(("fb0", "fb1"), (0.1, -0.4), 5.0)
     assert c.p.goal == (0.1, -0.4) and c.state == State.GOTO_SLOT and c.cycle == 1 and not c.replan_request
     c.set_plan(("fb0",), None, 6.0)                     # planning failed: keep the slot

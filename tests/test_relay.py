@@ -37,14 +37,14 @@ def test_a_relayed_carrier_counts_in_the_estimate_and_drops_out_when_its_news_ge
         c.step(_sensors(0.1 * k, (0.0, 0.0, 0.0), rab))
     beacon, robots = rab[1], rab[:1]
     c.contact = True                  # (no proximity rays here: the estimate counts fb0 as a carrier by hand)
-    ex, ey, _ = c._centroid_error(beacon, robots)
+    ex, ey, _ = c.centroid_error(beacon, robots)
     assert ex == pytest.approx((0.0 + 1.0 + 4.0) / 3 - 0.5, abs=1e-5) and ey == pytest.approx(0.0, abs=1e-6)
-    assert "fb2" not in c.ghosts
+    assert "fb2" not in c.peers.ghosts
     stale = protocol.encode(5, 0, True, True) + protocol.encode_relay((1.0, 0.0), [(2, True, 4.0, 0.0, 20.0)])
     c2 = Controller("fb0", Params(relay=True, swarm_size=3))
     c2.step(_sensors(0.0, (0.0, 0.0, 0.0), [Reading("fb1", 1.0, 0.0, stale), rab[1]]))
     c2.contact = True
-    ex2, _, _ = c2._centroid_error(rab[1], rab[:1])
+    ex2, _, _ = c2.centroid_error(rab[1], rab[:1])
     assert ex2 == pytest.approx((0.0 + 1.0) / 2 - 0.5, abs=1e-6)      # too old: not counted
 
 
@@ -52,15 +52,15 @@ def test_relayed_news_never_gets_fresher_hop_by_hop():
     """Two robots that relay a silent third to each other: its age only grows (rounded up, plus the tick the bytes
     take to arrive), so it drops out after relay_age instead of being kept alive by the relay itself."""
     a, b = Controller("fb0", Params(relay=True)), Controller("fb1", Params(relay=True))
-    a.relay.known["fb2"] = (3.0, 0.0, True, 0.0)
-    b.relay.known["fb2"] = (3.0, 0.0, True, 0.0)
+    a.peers.relay.known["fb2"] = (3.0, 0.0, True, 0.0)
+    b.peers.relay.known["fb2"] = (3.0, 0.0, True, 0.0)
     t = 0.0
     for _ in range(100):
         t += 0.1
         for me, other, x in ((a, b, 0.0), (b, a, 1.0)):
-            data = other.broadcast() if other._pose is not None else b""
+            data = other.broadcast() if other.pose is not None else b""
             me.step(_sensors(t, (x, 0.0, 0.0), [Reading(other.name, 1.0, 0.0 if x == 0 else math.pi, data)]))
-    assert a.relay.known["fb2"][3] <= 0.0 + 1e-9 and b.relay.known["fb2"][3] <= 0.0 + 1e-9
+    assert a.peers.relay.known["fb2"][3] <= 0.0 + 1e-9 and b.peers.relay.known["fb2"][3] <= 0.0 + 1e-9
 
 
 def test_every_live_robot_carries_after_a_neighbour_dies():

@@ -183,7 +183,7 @@ def test_every_parameter_a_method_sets_is_left_to_the_launcher_in_the_installed_
     from swarm_agent import methods
     from swarm_agent.controller import DISPERSIONS
     from swarm_bringup.parameters import LAUNCHER_SETS
-    changed = set().union(*(m.params for m in methods.METHODS.values()), *DISPERSIONS.values())
+    changed = set().union(*(m.params for m in methods.METHODS.values()), *(d.params for d in DISPERSIONS.values()))
     assert changed <= LAUNCHER_SETS["agent"], changed - LAUNCHER_SETS["agent"]
 
 

@@ -9,7 +9,7 @@ import pytest
 from swarm_msgs.msg import AgentStatus
 
 from swarm_agent import methods
-from swarm_agent.controller import Controller, Params, Sensors
+from swarm_agent.controller import Params, Sensors
 from swarm_agent.states import State
 from swarm_core import actuators, sensors
 from swarm_core.payload import preset
@@ -67,7 +67,43 @@ def test_positioning_runs_only_when_enabled():
 def test_states_are_the_constants_of_agent_status():
     generated = {n: getattr(AgentStatus, n) for n in dir(AgentStatus) if n.isupper() and n != "SLOT_TYPES"}
     assert {s.name: s.value for s in State} == generated
-    assert set(Controller.HANDLERS) == set(State)          # every state has a handler
+    for m in methods.METHODS.values():                     # every state has a handler, in every method
+        assert set(m.controller("fb0", m.params_with())._handlers) == set(State), m.name
+
+
+def test_a_new_method_is_one_module_and_one_entry(monkeypatch):
+    """The newcomer's path for a new behaviour: one family (its module would hold just this class and its parameter
+    group) and one registry entry listing it; the agent, the launcher and the offline loop need nothing else."""
+    from swarm_agent.controller import FAMILIES
+    from swarm_agent.controller.behaviour import Behaviour
+    from swarm_bringup import offline
+
+    class CircleWhenDone(Behaviour):          # in DONE, keep sliding counter-clockwise along the payload
+        NAME = "circle"
+        HANDLERS = {State.DONE: "on_done"}
+
+        def on_done(self, v):
+            if v.surface is None:
+                return 0.0, 0.0
+            return self.c.motion.slide(1, 0.02, v.rays, v.surface)
+
+    monkeypatch.setitem(methods.METHODS, "circle", methods.Method("circle", "slides round in DONE",
+                                                                  params={"loops": 0},
+                                                                  families=(*FAMILIES, CircleWhenDone)))
+    touching = [0.0] * 24
+    touching[6] = 0.9                            # the payload on the left
+    for name, moves in (("potential", False), ("circle", True)):
+        m = methods.get(name)
+        c = m.controller("fb0", m.params_with({"loops": 0}))
+        c.enter(State.DONE, 0.0)
+        left, right = c.step(Sensors(0.1, touching, []))
+        assert (left + right > 0.0) is moves, name
+    ends = {}
+    for name in ("potential", "circle"):
+        r = offline.run(preset("square"), 3, 40.0, placement="near", method=name, params={"loops": 0})
+        assert all(c.state == State.DONE for c in r.controllers), name
+        ends[name] = r.world.poses()[:, :2]
+    assert np.abs(ends["circle"] - ends["potential"]).max() > 0.05     # the DONE robots slid on
 
 
 def test_method_registry_is_what_every_tool_offers():

@@ -1,16 +1,17 @@
 """The methods a swarm can run (``--method``), in one registry used by the agent node, the launcher and the
 experiments. Pure: no rclpy.
 
-A method is a controller class (its state handlers), the :class:`~swarm_agent.controller.Params` it changes from
-their defaults, and what the rest of the graph must provide: a plan (grasp slots from ``/plan_grasp``, one ``goal``
-per robot) and the positioning sensor (``/<robot>/odom``). Adding a method is one entry here (plus, for a new
-behaviour, a :class:`Controller` subclass with its handlers).
+A method is the behaviour families its controller is made of (:mod:`swarm_agent.controller`; each family one
+module, handling its states), the :class:`~swarm_agent.controller.Params` it changes from their defaults, and what
+the rest of the graph must provide: a plan (grasp slots from ``/plan_grasp``, one ``goal`` per robot) and the
+positioning sensor (``/<robot>/odom``). Adding a method is one entry here (plus, for a new behaviour, one module
+with its family, listed in the entry's ``families``).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .controller import DISPERSIONS, Controller, Params
+from .controller import DISPERSIONS, FAMILIES, Controller, Params
 
 
 @dataclass(frozen=True)
@@ -20,14 +21,19 @@ class Method:
     params: dict = field(default_factory=dict)     # Params overrides (the defaults of this method's agents)
     needs_plan: bool = False                       # the launcher asks /plan_grasp and gives each agent a goal
     needs_odometry: bool = False                   # the simulator publishes /<robot>/odom for it
-    controller: type = Controller
+    families: tuple = FAMILIES                      # its controller's behaviour families (a later one's handlers win)
+
+    def controller(self, name: str, params: Params) -> Controller:
+        """The controller of robot ``name`` running this method with ``params`` (:meth:`params_with`)."""
+        return Controller(name, params, self.families)
 
     def params_with(self, values: dict | None = None) -> Params:
         """This method's Params: the chosen dispersion's defaults, the method's overrides, then ``values`` (explicit
         settings win)."""
         values = values or {}
         dispersion = values.get("dispersion", self.params.get("dispersion", Params.dispersion))
-        return Params.from_dict({**DISPERSIONS.get(dispersion, {}), **self.params, **values})
+        reading = DISPERSIONS.get(dispersion)
+        return Params.from_dict({**(reading.params if reading else {}), **self.params, **values})
 
 
 METHODS: dict[str, Method] = {m.name: m for m in (

@@ -111,7 +111,7 @@ def settled_states(curve: ContactCurve, n: int, b_over_a: float, starts: int, rn
 
 def default_b_over_a() -> float:
     """b/a of the slide dispersion's default parameters (controller.Params with DISPERSIONS['slide'])."""
-    p = Params.from_dict({**DISPERSIONS["slide"], "dispersion": "slide"})
+    p = Params.from_dict({**DISPERSIONS["slide"].params, "dispersion": "slide"})
     return p.b / p.a
 
 

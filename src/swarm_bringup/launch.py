@@ -27,7 +27,7 @@ from oddrugs_planner import grasp
 from oddrugs_planner.client import PlanningError
 from swarm_agent import methods
 from swarm_agent.controller import DISPERSIONS
-from swarm_core import footbot, run, support
+from swarm_core import attacks, footbot, run, support
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset, scaled
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 
@@ -367,11 +367,10 @@ def validate(opts):
         if robot not in names:
             raise UsageError(f"--external {robot}: no robot {robot!r} in this run (fb0..fb{opts.robots - 1})")
     for spec in opts.malicious:
-        robot, _, attack = spec.partition(":")
-        if robot not in names:
-            raise UsageError(f"--malicious {spec}: no robot {robot!r} in this run (fb0..fb{opts.robots - 1})")
-        if attack not in ("lie", "push", "drag"):
-            raise UsageError(f"--malicious {spec}: unknown attack {attack!r}; choose lie, push or drag")
+        try:
+            attacks.parse(spec, names)
+        except ValueError as exc:
+            raise UsageError(f"--malicious {exc}") from None
 
 
 def main(argv=None, prog: str = "swarm-launch") -> int:

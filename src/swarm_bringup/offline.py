@@ -11,7 +11,7 @@ from oddrugs_planner import plan as planner
 from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_agent.controller import Sensors
-from swarm_core import footbot
+from swarm_core import attacks, footbot
 from swarm_core import run as run_contract
 from swarm_core.payload import Payload
 from swarm_sim.placement import initial_poses
@@ -79,8 +79,7 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
             d.setdefault("lane_radius", lane_radius(payload))
         if malicious and name in malicious:
             d["attack"] = malicious[name]
-            world.non_carriers[i] = malicious[name] in ("push", "drag")
-            world.malicious[i] = True
+            world.set_malicious(name, attacks.get(malicious[name]))
         ctrls.append(m.controller(name, m.params_with(d)))
     desc = slots.plan_description(payload, names, goals, plan_algorithm, seed) if goals is not None else None
     for c in ctrls:

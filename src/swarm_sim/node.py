@@ -27,7 +27,7 @@ from swarm_msgs.msg import AgentStatus, SwarmEvent, SwarmState
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
-from swarm_core import actuators, cdr, invariants
+from swarm_core import actuators, attacks, cdr, invariants
 from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset, scaled
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
@@ -115,14 +115,12 @@ class SimNode(Node):
         self._rab_readings = [0, 0]       # readings published, robot-ticks (for the benchmark's messaging floor)
         self.malicious = {}
         for spec in (m for m in g("malicious") if m):
-            robot, _, attack = spec.partition(":")
-            if robot not in names or attack not in ("lie", "push", "drag"):
-                raise ParameterError(f"parameter 'malicious': {spec!r} is not ROBOT:ATTACK with a robot of this run "
-                                     "and ATTACK one of lie, push, drag")
-            self.malicious[robot] = attack
-            self.world.malicious[self.world.index[robot]] = True
-            if attack in ("push", "drag"):
-                self.world.non_carriers[self.world.index[robot]] = True
+            try:
+                robot, attack = attacks.parse(spec, names)
+            except ValueError as exc:
+                raise ParameterError(f"parameter 'malicious': {exc}") from None
+            self.malicious[robot] = attack.name
+            self.world.set_malicious(robot, attack)
         external = {n for n in g("external") if n}
         if external - set(names):
             raise ParameterError(f"parameter 'external': no robot {', '.join(sorted(external - set(names)))} in this "

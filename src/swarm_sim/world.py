@@ -242,6 +242,12 @@ class World:
         self.failed[i] = True
         self._cmd[i] = 0.0
 
+    def set_malicious(self, name: str, attack) -> None:
+        """Robot ``name`` runs ``attack`` (:mod:`swarm_core.attacks`): never live; never a support unless it carries."""
+        i = self.index[name]
+        self.malicious[i] = True
+        self.non_carriers[i] = not attack.carries
+
     def apply_fault(self, fault) -> None:
         """Apply a :class:`swarm_sim.faults.Fault` now (see that module for the kinds)."""
         i = self.index[fault.robot]

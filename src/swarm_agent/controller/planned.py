@@ -1,0 +1,150 @@
+"""GOTO_SLOT and HOLD, the planned methods: reach a world-frame slot with the positioning sensor and hold it; ask
+for a new plan when the robots heard change (``replan``). Pure."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from swarm_core import footbot
+
+from ..states import State
+from .behaviour import Behaviour
+from .motion import avoid
+from .perception import P, Percept, Sensors, wrap
+
+
+@dataclass
+class SlotParams:
+    goal: tuple = P((), "(x, y) world-frame slot for GOTO_SLOT; empty = potential methods")
+    goal_tolerance: float = P(0.004, "[m] a slot is reached within this distance")
+    goal_speed_gain: float = P(0.6, "[1/s] final approach to the slot: speed = gain * distance + goal_min_speed")
+    goal_min_speed: float = P(0.004, "[m/s] see goal_speed_gain")
+    goal_turn_first: float = P(0.6, "[rad] on the way to a slot, a larger heading error turns in place first")
+    lane_radius: float = P(0.0, "[m] radius round the CoM of the travel lane (0 = slot distance + lane_margin)")
+    lane_margin: float = P(0.25, "[m] default lane radius beyond the slot's distance from the CoM")
+    lane_join_angle: float = P(0.12, "[rad] farther round the CoM than this from the slot, travel along the lane")
+    lane_carrot: float = P(0.35, "[rad] how far ahead round the lane the steering target is")
+    lane_band: float = P(0.05, "[m] within this of the lane radius, the robot is on the lane")
+    lane_spiral: float = P(0.15, "[m] inside the lane, the target is this much farther out")
+    goto_avoid_range: float = P(0.15, "[m] on the way to a slot, a robot ahead closer than this (rim to rim) is avoided")
+    goto_avoid_weight: float = P(1.5, "weight of that avoidance at contact")
+    goto_avoid_until: float = P(0.05, "[m] no avoidance this close to the slot")
+    hold_band: float = P(2.0, "HOLD corrects once the slot is farther than hold_band * goal_tolerance")
+    hold_turn_min: float = P(0.01, "[m] HOLD turns in place only when farther than this")
+    hold_gain: float = P(0.5, "[1/s] HOLD creep speed per metre of error")
+    hold_max_speed: float = P(0.01, "[m/s] HOLD creep speed cap")
+    hold_turn_scale: float = P(0.3, "HOLD heading gain as a share of turn_gain")
+    hold_then_refine: bool = P(False, "hybrid: after every robot holds its slot, refine")
+    hold_timeout: float = P(30.0, "[s] hybrid: longest wait in HOLD for the others to hold their slots (a robot "
+                                  "that never gets there must not block the rest)")
+    replan: bool = P(False, "planned methods: when the robots heard change (a peer of the plan silent for "
+                            "peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to "
+                            "the new slot (the agent node asks /plan_grasp; every survivor computes the same "
+                            "assignment)")
+    replan_delay: float = P(10.0, "[s] a re-plan's slots take effect this long after the robots heard changed: the "
+                                 "same tick for every survivor however long the planner takes (that tick waits up "
+                                 "to 3 s wall for a late answer), so a run stays deterministic")
+
+
+class Slots(Behaviour):
+    NAME = "slots"
+    HANDLERS = {State.GOTO_SLOT: "on_goto_slot", State.HOLD: "on_hold"}
+
+    def on_goto_slot(self, v: Percept):
+        return self._goto(v.sensors, v.beacon, v.robots)
+
+    def on_hold(self, v: Percept):
+        if self.c.p.hold_then_refine and self._hold_done(v.t):
+            self.c.enter(State.READY, v.t)
+        return self._hold(v.sensors)
+
+    # ---- replan: the controller's planner interface (plan_roster, replan_request, replan_at, set_plan) ----------
+    def check_roster(self, t: float) -> None:
+        """``replan``: ask for a new plan (``replan_request``, the sorted names of the robots heard and this one)
+        once a robot of the current plan, heard before, has been silent for ``peer_timeout``, or a robot not in the
+        plan is heard; the answer is given with :meth:`set_plan` before the step of the first tick at or after
+        ``replan_at``. A robot of the plan never heard yet (one that is to join) changes nothing."""
+        c = self.c
+        if c.plan_roster is None or c.replan_request is not None or not c.p.goal or c.state == State.FAILED:
+            return
+        live = set(c.peers.live(t)) | {c.name}
+        lost = any(n != c.name and n in c.peers.last_heard and n not in live for n in c.plan_roster)
+        if lost or not live <= c.plan_roster:
+            c.replan_request = tuple(sorted(live))
+            c.replan_at = t + c.p.replan_delay
+
+    def set_plan(self, roster, goal, t: float) -> None:
+        """The answer to ``replan_request``: the plan is now for ``roster``; ``goal`` is this robot's new slot
+        (None: planning failed, keep the old one). A new slot starts a new cycle at GOTO_SLOT."""
+        c = self.c
+        c.replan_request, c.replan_at = None, math.inf
+        c.plan_roster = frozenset(roster)
+        if goal is None:
+            return
+        c.p = replace(c.p, goal=(float(goal[0]), float(goal[1])))
+        c.cycle += 1
+        c.ready = False
+        c.enter(State.GOTO_SLOT, t)
+
+    # ---- the motion ---------------------------------------------------------------------------------------------
+    def _goto(self, s: Sensors, beacon, robots) -> tuple[float, float]:
+        """Reach the world-frame slot: out to a lane circle round the CoM beacon (clear of the payload and of the
+        robots already holding their slots), along it the short way, then straight in to the slot."""
+        c, p = self.c, self.c.p
+        if s.pose is None:
+            return 0.0, 0.0
+        x, y, yaw = s.pose
+        gx, gy = p.goal
+        dist = math.hypot(gx - x, gy - y)
+        if dist < p.goal_tolerance:
+            c.enter(State.HOLD, s.t)
+            return 0.0, 0.0
+        tx, ty = gx, gy
+        if beacon is not None:
+            bx = x + beacon.range * math.cos(yaw + beacon.bearing)
+            by = y + beacon.range * math.sin(yaw + beacon.bearing)
+            lane = p.lane_radius or math.hypot(gx - bx, gy - by) + p.lane_margin
+            th_me = math.atan2(y - by, x - bx)
+            dth = wrap(math.atan2(gy - by, gx - bx) - th_me)
+            if abs(dth) > p.lane_join_angle:
+                # a carrot on the lane, a little ahead round the circle (spiralling out if still inside it)
+                step = math.copysign(min(abs(dth), p.lane_carrot), dth)
+                r = lane if math.hypot(x - bx, y - by) > lane - p.lane_band else \
+                    min(lane, math.hypot(x - bx, y - by) + p.lane_spiral)
+                tx, ty = bx + r * math.cos(th_me + step), by + r * math.sin(th_me + step)
+        heading = math.atan2(ty - y, tx - x)
+        hx, hy = math.cos(heading - yaw), math.sin(heading - yaw)
+        if dist > p.goto_avoid_until:           # keep clear of the others on the way
+            hx, hy = avoid(hx, hy, robots, p.goto_avoid_range, p.goto_avoid_weight, p.avoid_push)
+        err = math.atan2(hy, hx)
+        final = (tx, ty) == (gx, gy)
+        speed = min(p.approach_speed, p.goal_speed_gain * dist + p.goal_min_speed) if final else p.approach_speed
+        if abs(err) > p.goal_turn_first:
+            return c.motion.turn(err)
+        return c.motion.drive(err, speed)
+
+    def _hold(self, s: Sensors) -> tuple[float, float]:
+        c, p = self.c, self.c.p
+        if s.pose is None:
+            return 0.0, 0.0
+        x, y, yaw = s.pose
+        dx, dy = p.goal[0] - x, p.goal[1] - y
+        dist = math.hypot(dx, dy)
+        if dist < p.hold_band * p.goal_tolerance:
+            return 0.0, 0.0
+        to_goal = wrap(math.atan2(dy, dx) - yaw)
+        if abs(to_goal) > p.goal_turn_first and dist > p.hold_turn_min:
+            return c.motion.turn(to_goal)
+        # small errors: creep forwards or backwards without turning round
+        v = max(-p.hold_max_speed, min(p.hold_max_speed, p.hold_gain * dist * math.cos(to_goal)))
+        return footbot.twist_to_wheels(v, p.turn_gain * wrap(to_goal if v >= 0 else to_goal + math.pi)
+                                       * p.hold_turn_scale)
+
+    def _hold_done(self, t: float) -> bool:
+        """Every trusted live peer holds its slot (or is past it), or this robot has held for ``hold_timeout``."""
+        c = self.c
+        if t - c.since >= c.p.hold_timeout:
+            return True
+        peers = c.peers.trusted(t)
+        return all(p.data is not None and p.data.state in (State.HOLD, State.READY, State.REFINE)
+                   for p in peers.values())
