@@ -47,7 +47,7 @@ test: lint
 	$(VPY) -m pytest $(PYTEST_ARGS)
 
 test-fast: lint
-	$(VPY) -m pytest -m "not slow" $(PYTEST_ARGS)
+	SWARM_TEST_NO_DDS=1 $(VPY) -m pytest -m "not slow and not ros" $(PYTEST_ARGS)
 
 bench: bench-planner bench-sim
 

@@ -18,6 +18,25 @@ os.environ["PYTHONUNBUFFERED"] = "1"
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+# `make test-fast` (SWARM_TEST_NO_DDS=1) runs no DDS at all: a test that starts rclpy or a ROS node without the
+# `ros` or `slow` marker fails there (rclpy.init refuses; a child process gets a domain id no DDS participant can
+# take, helpers.NO_DDS_DOMAIN, so a node it starts fails while --help and argument checks still work)
+NO_DDS = os.environ.get("SWARM_TEST_NO_DDS") == "1"
+if NO_DDS:
+    import rclpy
+
+    def _refuse(*_a, **_k):
+        raise RuntimeError("this test uses DDS (rclpy.init) but is not marked 'ros' or 'slow' (make test-fast)")
+    rclpy.init = _refuse
+    os.environ["ROS_DOMAIN_ID"] = "240"      # = helpers.NO_DDS_DOMAIN, for the children that inherit it
+
+
+def pytest_collection_modifyitems(config, items):
+    """A test that takes the in-process ROS context uses DDS: it is marked ``ros``."""
+    for item in items:
+        if "ros_context" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.ros)
+
 
 @pytest.fixture(scope="session")
 def ros_context():

@@ -13,10 +13,15 @@ def fresh_domain() -> str:
     return str((base + next(_next)) % 100 + 1)
 
 
+NO_DDS_DOMAIN = "240"          # beyond Fast DDS's ports: no participant can be created (make test-fast)
+
+
 def env_for(domain: str | None = None) -> dict:
     env = dict(os.environ)
     if domain is not None:
         env["ROS_DOMAIN_ID"] = domain
+    if os.environ.get("SWARM_TEST_NO_DDS") == "1":
+        env["ROS_DOMAIN_ID"] = NO_DDS_DOMAIN
     return env
 
 

@@ -129,7 +129,7 @@ def run_offline(case: Case, record_every: int = 1):
     """The case in the pure closed loop (swarm_bringup.offline): -> (OfflineRun, ground truths every
     ``record_every`` ticks, the last included)."""
     from swarm_bringup import offline
-    from swarm_sim.world import WorldConfig
+    from swarm_sim.config import WorldConfig
     m = __import__("swarm_agent.methods", fromlist=["get"]).get(case.method)
     goals = offline.plan_goals(case.payload, case.robots, seed=case.seed) if m.needs_plan else None
     cfg = WorldConfig(seed=case.seed, publish_odom=goals is not None or m.needs_odometry, **case.sim_params)

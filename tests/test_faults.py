@@ -7,8 +7,9 @@ import pytest
 from swarm_core import footbot
 from swarm_core.payload import preset
 from swarm_sim import faults
+from swarm_sim.config import WorldConfig
 from swarm_sim.lockstep import Barrier
-from swarm_sim.world import World, WorldConfig
+from swarm_sim.world import World
 
 NAMES = ["fb0", "fb1", "fb2"]
 

@@ -78,6 +78,7 @@ SUB = textwrap.dedent("""
 """)
 
 
+@pytest.mark.ros
 def test_pub_sub_across_processes():
     domain = fresh_domain()
     pub = subprocess.Popen([sys.executable, "-c", PUB], env=env_for(domain), stdout=subprocess.PIPE,

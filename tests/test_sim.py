@@ -7,8 +7,9 @@ import pytest
 from swarm_core import footbot
 from swarm_core.payload import make_payload, preset
 from swarm_sim import placement
+from swarm_sim.config import WorldConfig
 from swarm_sim.lockstep import Barrier
-from swarm_sim.world import World, WorldConfig
+from swarm_sim.world import World
 
 R = footbot.RADIUS
 SQUARE = make_payload([[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]], name="sq")

@@ -108,6 +108,7 @@ def test_bad_parameter_files_are_refused_before_anything_starts(tmp_path, conten
     assert len(out.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.ros
 def test_a_node_started_alone_rejects_an_unknown_parameter():
     out = subprocess.run([sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", "rab_rnage:=2.0"],
                          env=env_for(fresh_domain()), capture_output=True, text=True, timeout=60)

@@ -13,8 +13,9 @@ from swarm_agent.controller import Params, Sensors
 from swarm_agent.states import State
 from swarm_core import actuators, sensors
 from swarm_core.payload import preset
+from swarm_sim.config import WorldConfig
 from swarm_sim.placement import initial_poses
-from swarm_sim.world import World, WorldConfig
+from swarm_sim.world import World
 
 STAMP = (7, 100000000)
 

@@ -21,6 +21,7 @@ from swarm_msgs.srv import PlanGrasp
 
 from swarm_ros_util import ParameterError, declare_table, fail, parameter_help, publish_parameters, run_nodes
 
+from .parameters import table
 from .plan import plan
 
 CACHE_SIZE = 64              # answers kept for identical requests
@@ -29,8 +30,7 @@ CACHE_SIZE = 64              # answers kept for identical requests
 class PlannerNode(Node):
     def __init__(self, **kw):
         super().__init__("oddrugs_planner", **kw)
-        from swarm_bringup.parameters import PLANNER
-        p = declare_table(self, PLANNER)
+        p = declare_table(self, table())
         if p["threads"] < 1:
             raise ParameterError(f"parameter 'threads' must be at least 1, got {p['threads']}")
         self.threads = p["threads"]
@@ -118,10 +118,9 @@ class PlannerNode(Node):
 def main(args=None):
     import argparse
 
-    from swarm_bringup.parameters import PLANNER
     argv = sys.argv if args is None else args
     ap = argparse.ArgumentParser(prog="swarm-planner", description=__doc__.split("\n\n")[0],
-                                 epilog=parameter_help(PLANNER), formatter_class=argparse.RawDescriptionHelpFormatter)
+                                 epilog=parameter_help(table()), formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
     rclpy.init(args=argv)
     try:

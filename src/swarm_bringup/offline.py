@@ -14,8 +14,9 @@ from swarm_agent.controller import Sensors
 from swarm_core import attacks, footbot
 from swarm_core import run as run_contract
 from swarm_core.payload import Payload
+from swarm_sim.config import WorldConfig
 from swarm_sim.placement import initial_poses
-from swarm_sim.world import World, WorldConfig
+from swarm_sim.world import World
 
 from .composition import lane_radius
 

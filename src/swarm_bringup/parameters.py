@@ -1,19 +1,16 @@
-"""The parameters of every node of the graph, in one place (pure: no rclpy): what the launcher checks a parameter
-file against before it starts anything, and what each node checks its own overrides against.
-
-An unknown name is an error that names the node and the closest valid name. A name that belongs to another node of
-the graph is accepted everywhere, so a shared ``/**`` section works as it does in ROS 2 launch files.
-"""
+"""Parameter files (pure: no rclpy): what the launcher checks a file against before it starts anything (every node's
+registered table, :mod:`swarm_core.parameters`), the recorder's table, what the launcher sets for every run, and
+how the installed ``config/*.yaml`` files are written."""
 from __future__ import annotations
 
-import difflib
 from pathlib import Path
 
 import yaml
 
-# parameters every rclpy node has, and the prefixes of standard ones
-BUILTIN = {"use_sim_time", "start_type_description_service"}
-BUILTIN_PREFIXES = ("qos_overrides.",)
+from swarm_core.parameters import ParameterNameError, known, tables, unknown_error
+
+__all__ = ["CONFIG_HEADERS", "LAUNCHER_SETS", "RECORDER", "ParameterNameError", "config_text", "recorder_table",
+           "tables", "validate_file"]
 
 RECORDER = {
     "exclude": ("^/parameter_events$", "regular expression of topics not to record"),
@@ -23,40 +20,11 @@ RECORDER = {
     "stop_with_simulator": (True, "finish the bag when the simulator that was recorded leaves the graph, and when a "
                                   "new run's tick 0 appears: a recorder records only its own run"),
 }
-PLANNER = {
-    "threads": (4, "requests solved at once"),
-    "introspection": (True, "publish requests and responses on /plan_grasp/_service_event (service introspection)"),
-}
 
 
-class ParameterNameError(ValueError):
-    pass
-
-
-def tables() -> dict:
-    """{node name: {parameter: (default, description)}} of every node of the graph."""
-    from swarm_agent import parameters as agent
-    from swarm_sim import parameters as sim
-    return {"swarm_sim": sim.table(), "agent": agent.table(), "recorder": RECORDER, "oddrugs_planner": PLANNER}
-
-
-def known(name: str, names) -> bool:
-    return name in names or name in BUILTIN or name.startswith(BUILTIN_PREFIXES)
-
-
-def unknown_error(node: str, name: str, names) -> str:
-    close = difflib.get_close_matches(name, sorted(names), n=1, cutoff=0.5)
-    hint = f"; did you mean '{close[0]}'?" if close else ""
-    return f"unknown parameter '{name}' for node {node}{hint}"
-
-
-def check_overrides(node: str, own, overrides) -> None:
-    """A node's check of its parameter overrides: each must be its own, a builtin, or another node's of the graph
-    (from a shared section). Raises :class:`ParameterNameError` for the first that is none."""
-    everyone = set().union(*(t.keys() for t in tables().values()))
-    for name in overrides:
-        if not (known(name, own) or name in everyone):
-            raise ParameterNameError(unknown_error(node, name, own))
+def recorder_table() -> dict:
+    """The recorder node's parameters (registered in pyproject.toml, :mod:`swarm_core.parameters`)."""
+    return dict(RECORDER)
 
 
 def _flatten(d: dict, prefix="") -> list:

@@ -167,7 +167,7 @@ def declare_table(node, table: dict, node_label: str | None = None) -> dict:
     """Declare every parameter of ``table`` ({name: (default, description)}) and return {name: value}; first check
     that every override given to the node (``-p``, parameter files) is a known name (one line naming the closest
     valid one otherwise)."""
-    from swarm_bringup.parameters import ParameterNameError, check_overrides
+    from swarm_core.parameters import ParameterNameError, check_overrides
     try:
         check_overrides(node_label or node.get_fully_qualified_name(), table, node._parameter_overrides)
     except ParameterNameError as exc:

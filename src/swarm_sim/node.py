@@ -47,9 +47,10 @@ from swarm_ros_util import (
 )
 
 from . import faults, parameters, scene
+from .config import ConfigError, WorldConfig
 from .lockstep import AGENT, EXTERNAL, Barrier
 from .placement import PlacementError, initial_poses
-from .world import ConfigError, World, WorldConfig
+from .world import World
 
 WORLD_FIELDS = parameters.WORLD
 

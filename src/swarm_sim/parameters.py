@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 
-from .world import WorldConfig
+from .config import WorldConfig
 
 NODE = {
     "robots": ([""], "robot names; [''] = num_robots names '<robot_prefix><i>'"),
