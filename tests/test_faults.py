@@ -77,7 +77,7 @@ def test_random_failures_are_seeded():
 def test_stop_leaves_a_silent_dead_weight_that_carries_nothing():
     w = touching_world()
     assert w.state().contact.all() and heard_by(w, 0) == {"payload", "fb1", "fb2"}
-    w.apply_fault(faults.parse("fb1:stop@0", NAMES))
+    faults.apply(w, faults.parse("fb1:stop@0", NAMES))
     before = w.poses()[1].copy()
     w.step({"fb1": (0.2, 0.0)})                                         # its commands are ignored
     g = w.state()
@@ -88,7 +88,7 @@ def test_stop_leaves_a_silent_dead_weight_that_carries_nothing():
 
 def test_remove_takes_the_robot_off_the_field():
     w = touching_world()
-    w.apply_fault(faults.parse("fb2:remove@0", NAMES))
+    faults.apply(w, faults.parse("fb2:remove@0", NAMES))
     g, sensed = w.state(), w.sense()
     assert not g.present[2] and not g.contact[2] and g.failed[2]
     assert sensed.readings["rab"][2] is None and sensed.readings["proximity"][2] is None
@@ -100,8 +100,8 @@ def test_remove_takes_the_robot_off_the_field():
 
 def test_sensor_faults_drop_or_freeze_one_sensor():
     w = touching_world()
-    w.apply_fault(faults.parse("fb0:sensor=rab/drop@0", NAMES))
-    w.apply_fault(faults.parse("fb1:sensor=proximity/freeze@0", NAMES))
+    faults.apply(w, faults.parse("fb0:sensor=rab/drop@0", NAMES))
+    faults.apply(w, faults.parse("fb1:sensor=proximity/freeze@0", NAMES))
     first = w.sense()
     assert first.readings["rab"][0] == [] and heard_by(w, 1) == {"payload", "fb0", "fb2"}
     frozen = first.readings["proximity"][1].intensities.copy()
@@ -115,7 +115,7 @@ def test_a_robot_that_joins_is_not_there_before():
     w = touching_world(absent={"fb2"})
     g = w.state()
     assert not g.present[2] and not g.contact[2] and heard_by(w, 0) == {"payload", "fb1"}
-    w.apply_fault(faults.parse("fb2:join@5", NAMES))
+    faults.apply(w, faults.parse("fb2:join@5", NAMES))
     assert w.state().present[2] and w.state().contact[2] and "fb2" in heard_by(w, 0)
     b = Barrier(NAMES, absent={"fb2"})
     b.begin(0, now=0.0)
@@ -196,7 +196,7 @@ def ghost_after(kind, ghosts=True):
         w.step({"fb0": (0.0, 0.0)})
 
     tick()
-    w.apply_fault(faults.parse(f"fb1:{kind}@0", ["fb0", "fb1"]))
+    faults.apply(w, faults.parse(f"fb1:{kind}@0", ["fb0", "fb1"]))
     while w.t <= c.p.peer_timeout + 0.2:
         tick()
     return c, w

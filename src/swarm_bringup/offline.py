@@ -14,6 +14,7 @@ from swarm_agent.controller import Sensors
 from swarm_core import attacks, footbot
 from swarm_core import run as run_contract
 from swarm_core.payload import Payload
+from swarm_sim import loop as sim_loop
 from swarm_sim.config import WorldConfig
 from swarm_sim.placement import initial_poses
 from swarm_sim.world import World
@@ -89,20 +90,18 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
     answers: dict = {}
     out = OfflineRun(world=world, controllers=ctrls)
     units = world.units
-    while world.t < duration - 1e-9:
-        for f in schedule.due(world.t):
-            world.apply_fault(f)
-        sensed = world.sense()
+
+    def answer(sensed):
         if desc is not None:
             _replan(ctrls, desc, sensed.t, answers)
-        cmds = {}
+        said = sim_loop.Answers()
         for i, (name, c) in enumerate(zip(names, ctrls)):
             if world.failed[i] or not world.present[i]:
                 continue
             s = Sensors(sensed.t, **{u.FIELD: u.value(sensed.readings[u.NAME][i]) for u in units})
             left, right = c.step(s)
-            cmds[name] = footbot.wheels_to_twist(left, right)
-            world.set_rab_data(name, c.broadcast())
+            said.commands[name] = footbot.wheels_to_twist(left, right)
+            said.data[name] = c.broadcast()
         g = world.state()
         if observe is not None:
             observe(world, g)
@@ -110,5 +109,7 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
         out.com_error.append(g.com_error)
         out.viable.append(g.viable)
         out.states.append([c.state for c in ctrls])
-        world.step(cmds)
+        return said
+
+    sim_loop.run(world, schedule, lambda: world.t >= duration - 1e-9, lambda sensed: None, answer)
     return out

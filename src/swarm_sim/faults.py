@@ -1,7 +1,9 @@
 """Faults of a run (pure): robots that stop, leave, lose a sensor or join mid-run, on a schedule.
 
-The ARGoS counterpart is a loop function's PreStep: the simulator asks :meth:`Schedule.due` once per tick, before it
-senses, and applies what is due to the world (:meth:`swarm_sim.world.World.apply_fault`).
+The ARGoS counterpart is a loop function's PreStep: the tick loop (:mod:`swarm_sim.loop`) asks :meth:`Schedule.due`
+once per tick, before it senses, and applies what is due (:func:`apply`). Each kind is one entry of :data:`KINDS`: what
+it does to the world, whether it takes an argument, and what it means for the robot's agent (the lockstep barrier
+stops waiting for it, or starts).
 
 Kinds (a robot's agent is never told; it can only notice through its own sensors):
 
@@ -23,11 +25,44 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-KINDS = ("stop", "remove", "sensor", "join")
+
+@dataclass(frozen=True)
+class Kind:
+    name: str
+    apply: Callable          # (world, fault) -> None: the fault's effect, now
+    argument: str = ""       # "sensor" (UNIT/MODE), "pose" (X,Y,YAW, optional) or "" (none)
+    agent: str = ""          # what it means for the robot's agent: "fail" (no longer waited for), "join" (from now
+    #                          on), "" (nothing: it goes on, and can only notice through its own sensors)
+
+
+def _stop(world, f):
+    world.set_failed(f.robot)
+
+
+def _remove(world, f):
+    world.set_failed(f.robot)
+    world.remove(f.robot)
+
+
+def _sensor(world, f):
+    world.set_sensor_fault(f.robot, f.sensor, f.mode)
+
+
+def _join(world, f):
+    world.join(f.robot, f.pose or None)
+
+
+KINDS: dict[str, Kind] = {k.name: k for k in (
+    Kind("stop", _stop, agent="fail"),
+    Kind("remove", _remove, agent="fail"),
+    Kind("sensor", _sensor, argument="sensor"),
+    Kind("join", _join, argument="pose", agent="join"),
+)}
 SENSORS = ("proximity", "rab")
 MODES = ("drop", "freeze")
 _SPEC = re.compile(r"^(?P<robot>[A-Za-z_][A-Za-z0-9_]*):(?P<kind>[a-z]+)(=(?P<arg>[^@]*))?@(?P<t>[^@]+)$")
@@ -61,12 +96,13 @@ def check(f: Fault, names) -> Fault:
                          f"({names[0]}..{names[-1]})" if names else f"fault {f.robot}: the run has no robots")
     if not (math.isfinite(f.t) and f.t >= 0):
         raise FaultError(f"fault {f.robot}:{f.kind}@{f.t}: the time must be a non-negative number of seconds")
-    if f.kind == "sensor" and (f.sensor not in SENSORS or f.mode not in MODES):
+    kind = KINDS[f.kind]
+    if kind.argument == "sensor" and (f.sensor not in SENSORS or f.mode not in MODES):
         raise FaultError(f"fault {f.robot}:sensor: give sensor=UNIT/MODE with UNIT in {', '.join(SENSORS)} and MODE "
                          f"in {', '.join(MODES)} (e.g. {f.robot}:sensor=rab/drop@{f.t:g})")
-    if f.kind == "join" and f.pose and (len(f.pose) != 3 or not all(math.isfinite(v) for v in f.pose)):
+    if kind.argument == "pose" and f.pose and (len(f.pose) != 3 or not all(math.isfinite(v) for v in f.pose)):
         raise FaultError(f"fault {f.robot}:join: the pose is X,Y,YAW (metres, radians), got {f.pose}")
-    if f.kind not in ("sensor", "join") and (f.sensor or f.mode or f.pose):
+    if not kind.argument and (f.sensor or f.mode or f.pose):
         raise FaultError(f"fault {f.robot}:{f.kind} takes no argument")
     return f
 
@@ -83,17 +119,18 @@ def parse(spec: str, names) -> Fault:
         raise FaultError(f"fault {spec!r}: {m['t']!r} is not a time in seconds") from None
     sensor = mode = ""
     pose: tuple = ()
+    argument = KINDS[kind].argument if kind in KINDS else ""
     if arg is not None:
-        if kind == "sensor":
+        if argument == "sensor":
             sensor, _, mode = arg.partition("/")
-        elif kind == "join":
+        elif argument == "pose":
             try:
                 pose = tuple(float(v) for v in arg.split(","))
             except ValueError:
                 raise FaultError(f"fault {spec!r}: the join pose is X,Y,YAW, got {arg!r}") from None
         else:
             raise FaultError(f"fault {spec!r}: {kind} takes no argument")
-    elif kind == "sensor":
+    elif argument == "sensor":
         raise FaultError(f"fault {spec!r}: a sensor fault needs sensor=UNIT/MODE (e.g. {robot}:sensor=rab/drop@{t:g})")
     return check(Fault(robot, kind, t, sensor, mode, pose), names)
 
@@ -143,21 +180,28 @@ def random_failures(names, rate_per_min: float, duration: float, seed: int) -> l
     return [Fault(n, "stop", round(float(t), 1)) for n, t in zip(names, times) if t < duration]
 
 
+def apply(world, fault: Fault) -> Kind:
+    """Apply ``fault`` to ``world`` now (every loop does it through here); -> its kind."""
+    kind = KINDS[fault.kind]
+    kind.apply(world, fault)
+    return kind
+
+
 def joiners(faults) -> set:
     """Robots that join during the run: absent until their join."""
-    return {f.robot for f in faults if f.kind == "join"}
+    return {f.robot for f in faults if KINDS[f.kind].agent == "join"}
 
 
 def validate_schedule(faults) -> None:
     """Faults that cannot follow each other: a fault on a robot before it joins, two joins of one robot."""
     joins = {}
     for f in faults:
-        if f.kind == "join":
+        if KINDS[f.kind].agent == "join":
             if f.robot in joins:
                 raise FaultError(f"fault {f.describe()}: {f.robot} joins twice")
             joins[f.robot] = f.t
     for f in faults:
-        if f.kind != "join" and f.robot in joins and f.t < joins[f.robot]:
+        if KINDS[f.kind].agent != "join" and f.robot in joins and f.t < joins[f.robot]:
             raise FaultError(f"fault {f.describe()}: {f.robot} only joins at t = {joins[f.robot]:g} s")
 
 

@@ -46,7 +46,7 @@ from swarm_ros_util import (
     to_time_msg,
 )
 
-from . import faults, parameters, scene
+from . import faults, loop, parameters, scene
 from .config import ConfigError, WorldConfig
 from .lockstep import AGENT, EXTERNAL, Barrier
 from .placement import PlacementError, initial_poses
@@ -312,16 +312,14 @@ class SimNode(Node):
         e.tick, e.robot, e.kind, e.detail = self.world.tick, robot, kind, detail
         self.events_pub.publish(e)
 
-    def _apply_faults(self):
-        """The faults due at this tick, before it is sensed (a loop function's PreStep)."""
-        for f in self.faults.due(self.world.t):
-            self.world.apply_fault(f)
-            if f.kind in ("stop", "remove"):
-                self.barrier.fail(f.robot, f"fault: {f.kind}")
-            elif f.kind == "join":
-                self.barrier.join(f.robot, time.monotonic())
-            self.get_logger().info(f"fault: {f.describe()}")
-            self._event(f.robot, f.kind, f.describe())
+    def _struck(self, f, kind):
+        """A fault has struck (the tick loop applied it to the world): the barrier, the log and /swarm/events."""
+        if kind.agent == "fail":
+            self.barrier.fail(f.robot, f"fault: {f.kind}")
+        elif kind.agent == "join":
+            self.barrier.join(f.robot, time.monotonic())
+        self.get_logger().info(f"fault: {f.describe()}")
+        self._event(f.robot, f.kind, f.describe())
 
     def _missing(self, n) -> str:
         """What robot ``n`` still lacks before tick 0 ('' when nothing): its agent, or enough readers.
@@ -400,25 +398,26 @@ class SimNode(Node):
                                       f"{self.state_subscribers} readers of /swarm/state")
 
     def run_lockstep(self, executor) -> int:
+        """The tick loop (:func:`swarm_sim.loop.run`), lockstep: each tick's readings are published, then the
+        simulator waits until every live robot has answered (resending to the silent ones, failing the gone)."""
         self._wait_for_agents(executor)
         self.wall0 = time.monotonic()
         tm = self.timing
-        while rclpy.ok():
-            c0 = time.perf_counter()
-            self._apply_faults()
-            sensed = self.world.sense()
+        mark = [time.perf_counter()]          # end of the last section timed
+
+        def present(sensed):
+            c1 = time.perf_counter()
+            tm["physics_sensors"] += c1 - mark[0]          # the step, the faults, the readings
             self.barrier.begin(self.world.tick, time.monotonic())
             self._future = Future()
-            c1 = time.perf_counter()
             self._publish_tick(sensed)
             rab = [r for r in sensed.readings.get("rab", ()) if r is not None]
             self._rab_readings[0] += sum(map(len, rab))
             self._rab_readings[1] += len(rab)
-            c2 = time.perf_counter()
-            tm["physics_sensors"] += c1 - c0
-            tm["publish"] += c2 - c1
-            if self._finished():
-                break
+            mark[0] = time.perf_counter()
+            tm["publish"] += mark[0] - c1
+
+        def answer(sensed):
             while not self.barrier.complete() and rclpy.ok():
                 executor.spin_until_future_complete(self._future, timeout_sec=self.resend_period)
                 if self.barrier.complete():
@@ -431,13 +430,16 @@ class SimNode(Node):
                 waiting = self.barrier.waiting()
                 if waiting:
                     self._publish_tick(sensed, only=set(waiting))
-            c3 = time.perf_counter()
-            for n, d in self._data_tick.items():
-                self.world.set_rab_data(n, d)
+            said = loop.Answers(data=dict(self._data_tick))      # (the commands are set as they arrive)
             self._data_tick.clear()
-            self.world.step()
-            tm["wait"] += c3 - c2
-            tm["physics_sensors"] += time.perf_counter() - c3
+            c3 = time.perf_counter()
+            tm["wait"] += c3 - mark[0]
+            mark[0] = c3
+            return said
+
+        loop.run(self.world, self.faults, self._finished, present, answer, struck=self._struck,
+                 stopped=lambda: not rclpy.ok())
+        tm["physics_sensors"] += time.perf_counter() - mark[0]
         self._report()
         return 0
 
@@ -474,19 +476,23 @@ class SimNode(Node):
                 json.dump(report, f, indent=2)
 
     def run_realtime(self, executor) -> int:
+        """The tick loop (:func:`swarm_sim.loop.run`) on the wall clock: each robot's latest command holds."""
         period = self.world.config.tick / max(self.rate_factor, 1e-6)
-        nxt = self.wall0 = time.monotonic()
-        while rclpy.ok():
-            if time.monotonic() - nxt > 0.5 * period:
-                self.late_ticks += 1          # this tick starts more than half a period after its wall time
-            self._apply_faults()
-            self._publish_tick(self.world.sense())
-            if self._finished():
-                break
-            nxt += period
-            idle = Future()
-            executor.spin_until_future_complete(idle, timeout_sec=max(0.0, nxt - time.monotonic()))
-            self.world.step()
+        nxt = [time.monotonic()]
+        self.wall0 = nxt[0]
+
+        def present(sensed):
+            if time.monotonic() - nxt[0] > 0.5 * period:
+                self.late_ticks += 1          # this tick is out more than half a period after its wall time
+            self._publish_tick(sensed)
+
+        def answer(sensed):
+            nxt[0] += period
+            executor.spin_until_future_complete(Future(), timeout_sec=max(0.0, nxt[0] - time.monotonic()))
+            return loop.Answers()             # (commands and broadcasts are set as they arrive)
+
+        loop.run(self.world, self.faults, self._finished, present, answer, struck=self._struck,
+                 stopped=lambda: not rclpy.ok())
         self._report()
         return 0
 

@@ -101,7 +101,7 @@ class GroundTruth:
 
 class World:
     def __init__(self, payload: Payload, names, poses, config: WorldConfig | None = None, absent=()):
-        """``absent``: robots not on the field until they join (:meth:`apply_fault`); ``poses`` holds where they
+        """``absent``: robots not on the field until they join (:meth:`join`); ``poses`` holds where they
         join by default."""
         self.config = cfg = config or WorldConfig()
         if cfg.tick <= 0 or cfg.substeps < 1:
@@ -205,29 +205,30 @@ class World:
         self.malicious[i] = True
         self.non_carriers[i] = not attack.carries
 
-    def apply_fault(self, fault) -> None:
-        """Apply a :class:`swarm_sim.faults.Fault` now (see that module for the kinds)."""
-        i = self.index[fault.robot]
-        if fault.kind == "stop":
-            self.set_failed(fault.robot)
-        elif fault.kind == "remove":
-            self.set_failed(fault.robot)
-            if self.present[i]:
-                self.space.remove(*self._parts[i])
-                self.present[i] = False
-        elif fault.kind == "sensor":
-            self.sensor_faults[(i, fault.sensor)] = [fault.mode, None]
-        elif fault.kind == "join":
-            if not self.present[i]:
-                b, c = self.bodies[i], self.controls[i]
-                if fault.pose:
-                    b.position, b.angle = fault.pose[:2], fault.pose[2]
-                    c.position, c.angle = b.position, b.angle
-                self.space.add(*self._parts[i])
-                self.present[i] = True
-                self._geometry = None
-        else:
-            raise ValueError(f"unknown fault kind {fault.kind!r}")
+    # ---- what faults do (swarm_sim.faults.KINDS) ----------------------------------------------------------------
+    def remove(self, name: str) -> None:
+        """Take robot ``name`` off the field: it is no longer seen, heard or simulated."""
+        i = self.index[name]
+        if self.present[i]:
+            self.space.remove(*self._parts[i])
+            self.present[i] = False
+        self._geometry = None
+
+    def join(self, name: str, pose=None) -> None:
+        """Robot ``name``, absent so far, enters at ``pose`` (x, y, yaw; None: its initial pose)."""
+        i = self.index[name]
+        if not self.present[i]:
+            b, c = self.bodies[i], self.controls[i]
+            if pose:
+                b.position, b.angle = pose[:2], pose[2]
+                c.position, c.angle = b.position, b.angle
+            self.space.add(*self._parts[i])
+            self.present[i] = True
+        self._geometry = None
+
+    def set_sensor_fault(self, name: str, sensor: str, mode: str) -> None:
+        """Sensor unit ``sensor`` of robot ``name`` reads nothing (``drop``) or its reading of now (``freeze``)."""
+        self.sensor_faults[(self.index[name], sensor)] = [mode, None]
         self._geometry = None
 
     # ---- time -------------------------------------------------------------------------------------------------
