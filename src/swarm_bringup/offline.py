@@ -17,6 +17,7 @@ from swarm_core.payload import Payload
 from swarm_sim import loop as sim_loop
 from swarm_sim.config import WorldConfig
 from swarm_sim.placement import initial_poses
+from swarm_sim.setup import RunSetup
 from swarm_sim.world import World
 
 from .composition import lane_radius
@@ -66,12 +67,13 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
     tick before the world steps (the tests' invariant checks)."""
     from swarm_sim import faults
     names = run_contract.robot_names(n)
-    plan = [faults.parse(f, names) for f in fault_specs]
-    schedule = faults.Schedule(plan)
     m = methods.get(method)
     if config is None:
         config = WorldConfig(seed=seed, publish_odom=goals is not None or m.needs_odometry)
-    world = World(payload, names, initial_poses(payload, n, placement, seed), config, absent=faults.joiners(plan))
+    run = RunSetup(payload, names, initial_poses(payload, n, placement, seed), config,
+                   [faults.parse(f, names) for f in fault_specs],
+                   {name: attacks.get(a) for name, a in (malicious or {}).items()})
+    world, schedule = run.world(), run.schedule()
     base = params if isinstance(params, dict) else (dict(params.__dict__) if params else {})
     ctrls = []
     for i, name in enumerate(names):
@@ -81,7 +83,6 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
             d.setdefault("lane_radius", lane_radius(payload))
         if malicious and name in malicious:
             d["attack"] = malicious[name]
-            world.set_malicious(name, attacks.get(malicious[name]))
         ctrls.append(m.controller(name, m.params_with(d)))
     desc = slots.plan_description(payload, names, goals, plan_algorithm, seed) if goals is not None else None
     for c in ctrls:

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .bag import load_run, summary, value_at
-from .experiments import launch_run, reusable, run_cases
+from .sweep import launch_run, reusable, run_cases
 
 EVENT_T = 20.0
 DURATION = 120.0

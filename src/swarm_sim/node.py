@@ -27,8 +27,8 @@ from swarm_msgs.msg import AgentStatus, SwarmEvent, SwarmState
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
-from swarm_core import actuators, attacks, cdr, invariants
-from swarm_core.payload import PayloadError, load_payload_file, make_payload, preset, scaled
+from swarm_core import actuators, cdr, invariants
+from swarm_core.payload import PayloadError
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
     LATCHED,
@@ -46,11 +46,11 @@ from swarm_ros_util import (
     to_time_msg,
 )
 
-from . import faults, loop, parameters, scene
-from .config import ConfigError, WorldConfig
+from . import loop, parameters, scene
+from .config import ConfigError
 from .lockstep import AGENT, EXTERNAL, Barrier
-from .placement import PlacementError, initial_poses
-from .world import World
+from .placement import PlacementError
+from .setup import RunSetup, SetupError
 
 WORLD_FIELDS = parameters.WORLD
 
@@ -60,39 +60,13 @@ class SimNode(Node):
         super().__init__("swarm_sim", **kw)
         self.params = declare_table(self, parameters.table())
         g = self.params.__getitem__
-        names = [n for n in g("robots") if n]
-        if not names:
-            if g("num_robots") < 1:
-                raise ParameterError(f"num_robots must be at least 1, got {g('num_robots')}")
-            names = [f"{g('robot_prefix')}{i}" for i in range(g("num_robots"))]
-        if len(set(names)) != len(names):
-            raise ParameterError(f"robot names must be unique: {names}")
-        com = g("com")
-        com = None if len(com) < 2 or any(math.isnan(c) for c in com) else com[:2]
-        payload = load_payload_file(g("payload_file")) if g("payload_file") else preset(g("payload_shape"), com)
-        if com is not None and g("payload_file"):
-            payload = make_payload(payload.vertices, com, payload.name)
-        payload = scaled(payload, g("payload_scale"))
-        if g("tick_rate") <= 0:
-            raise ParameterError("tick_rate must be positive")
-        cfg = WorldConfig(tick=1.0 / g("tick_rate"), seed=g("seed"), **{k: g(k) for k in WORLD_FIELDS})
-        ip = g("initial_poses")
-        placement = g("placement") if len(ip) < 3 or any(math.isnan(x) for x in ip) else \
-            np.asarray(ip, float).reshape(-1, 3)
-        gap = g("near_gap")
-        if len(gap) != 2:
-            raise ParameterError(f"parameter 'near_gap' must be [min, max], got {gap}")
         try:
-            plan = [faults.parse(f, names) for f in g("faults") if f]
-            if g("faults_file"):
-                plan += faults.load_file(g("faults_file"), names)
-            plan += faults.random_failures(names, g("fail_rate"), g("duration") or float("inf"), g("seed"))
-            self.faults = faults.Schedule(plan)
-        except faults.FaultError as exc:
+            run = RunSetup.from_parameters(g, WORLD_FIELDS)
+        except SetupError as exc:
             raise ParameterError(str(exc)) from None
-        absent = faults.joiners(plan)
-        self.world = World(payload, names, initial_poses(payload, len(names), placement, g("seed"), gap), cfg,
-                           absent=absent)
+        self.faults = run.schedule()
+        self.world = run.world()
+        names, payload, cfg, absent = run.names, run.payload, run.config, run.absent
         self.names = names
         self.mode = g("mode")
         if self.mode not in ("lockstep", "realtime"):
@@ -114,18 +88,8 @@ class SimNode(Node):
         self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
         self.late_ticks = 0               # realtime: ticks that could not keep to the wall clock
         self._rab_readings = [0, 0]       # readings published, robot-ticks (for the benchmark's messaging floor)
-        self.malicious = {}
-        for spec in (m for m in g("malicious") if m):
-            try:
-                robot, attack = attacks.parse(spec, names)
-            except ValueError as exc:
-                raise ParameterError(f"parameter 'malicious': {exc}") from None
-            self.malicious[robot] = attack.name
-            self.world.set_malicious(robot, attack)
-        external = {n for n in g("external") if n}
-        if external - set(names):
-            raise ParameterError(f"parameter 'external': no robot {', '.join(sorted(external - set(names)))} in this "
-                                 f"run ({', '.join(names)})")
+        self.malicious = {n: a.name for n, a in run.malicious.items()}
+        external = run.external
         self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"), absent=set(absent), external=external)
         self._future: Future | None = None
         self._data_tick = {}
