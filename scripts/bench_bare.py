@@ -27,6 +27,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from swarm_msgs.msg import Actuation, RabReading, RangeAndBearing, SwarmState
 
+from swarm_core import run as run_contract
 from swarm_core.units import s_to_stamp
 from swarm_ros_util import RELIABLE, make_executor, run_nodes
 
@@ -46,7 +47,7 @@ def tick_of(data: bytes) -> int:
 class BareSim(Node):
     def __init__(self, n: int, readings: int):
         super().__init__("bare_sim")
-        self.names = [f"fb{i}" for i in range(n)]
+        self.names = run_contract.robot_names(n)
         self.clock = self.create_publisher(Clock, "/clock", RELIABLE)
         self.state = self.create_publisher(SwarmState, "/swarm/state", RELIABLE)
         s = SwarmState()

@@ -29,6 +29,7 @@ import numpy as np
 
 from oddrugs_planner import grasp
 from swarm_bringup import dds, launch
+from swarm_core import run as run_contract
 from swarm_core.payload import preset
 from swarm_sim.placement import initial_poses
 from swarm_sim.world import World
@@ -46,7 +47,7 @@ def payload_for(n: int):
 
 def pure_tick_ms(n: int, ticks: int = 50, repeats: int = 3) -> float:
     p = payload_for(n)
-    names = [f"fb{i}" for i in range(n)]
+    names = run_contract.robot_names(n)
     out = []
     for r in range(repeats):
         w = World(p, names, initial_poses(p, n, "cluster", r))
@@ -96,7 +97,7 @@ def floor(n: int, seconds: float, layout: str, readings: int, domain: int) -> di
         report = f.name
     sim = subprocess.Popen([sys.executable, script, "sim", str(n), str(int(round(seconds * 10))), str(readings),
                             report], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    names = [f"fb{i}" for i in range(n)]
+    names = run_contract.robot_names(n)
     agents = [subprocess.Popen([sys.executable, script, "agent", ",".join(names[i:i + k])], env=env,
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for i in range(0, n, k)]
     try:

@@ -100,7 +100,7 @@ class AgentNode(Node):
             self._plan_client = self.create_client(PlanGrasp, "/plan_grasp")
         if tick_rate <= 0:
             raise ParameterError(f"parameter 'tick_rate' must be positive, got {tick_rate}")
-        self.tick = 1.0 / tick_rate
+        self.period = 1.0 / tick_rate    # [s] one tick
         self._pending: dict[int, dict] = {}
         self._answered = -1
         self._answer = None
@@ -111,7 +111,7 @@ class AgentNode(Node):
         self.outlet = Outlet(self, actuators.actuation, actuators.actuation.NAME, raw)
         self.status_pub = self.create_publisher(AgentStatus, "/swarm/status", RELIABLE)
         use_pose = method.needs_odometry or bool(values["goal"])
-        self.inputs = [u for u in sensors.UNITS if u is not sensors.positioning or use_pose]
+        self.inputs = [u for u in sensors.UNITS if not sensors.optional(u) or use_pose]
         for u in self.inputs:
             subscribe(self, u, u.NAME, lambda stamp, value, f=u.FIELD: self._on(f, stamp, value), raw)
         self.need = {u.FIELD for u in self.inputs}
@@ -119,7 +119,7 @@ class AgentNode(Node):
 
     # ---- one tick ---------------------------------------------------------------------------------------------
     def _on(self, field: str, stamp, value):
-        k = tick_of(stamp_to_s(*stamp), self.tick)
+        k = tick_of(stamp_to_s(*stamp), self.period)
         if k <= self._answered:
             if k == self._answered and self._answer is not None:
                 self._publish_answer(*self._answer)   # the simulator resent this tick: our answer was lost

@@ -17,6 +17,8 @@ import re
 import threading
 import time
 
+from swarm_core.run import robot_name
+
 DEFAULT_PORT = 8765
 VIEW_TOPICS = re.compile(r"^(/swarm/(markers|state|status|events)|/tf|/tf_static|/payload/(polygon|com)"
                          r"|/[^/]+/proximity)$")
@@ -136,12 +138,12 @@ def layout(robots: int = LAYOUT_ROBOTS) -> str:
                             timestamp_method="headerStamp")],
         min_y_value=0.0, show_legend=True, y_axis_label="m"))
     shares = L.PlotPanel(title="load shares", config=L.PlotConfig(
-        paths=[L.PlotSeries(value=f"/swarm/state.load_shares[{i}]", label=f"fb{i}", enabled=True,
+        paths=[L.PlotSeries(value=f"/swarm/state.load_shares[{i}]", label=robot_name(i), enabled=True,
                             timestamp_method="headerStamp") for i in range(robots)],
         show_legend=True, legend_display="left"))
     states = L.TablePanel(title="agents (/swarm/status)", config=L.TableConfig(topic_path="/swarm/status"))
     transitions = L.StateTransitionsPanel(title="agent states", config=L.StateTransitionsConfig(paths=[
-        L.StateTransitionsSeries(value=f'/swarm/status{{robot=="fb{i}"}}.state_name', label=f"fb{i}",
+        L.StateTransitionsSeries(value=f'/swarm/status{{robot=="{robot_name(i)}"}}.state_name', label=robot_name(i),
                                  timestamp_method="headerStamp") for i in range(robots)]))
     right = L.SplitContainer(direction="column", items=[
         L.SplitItem(proportion=1, content=err), L.SplitItem(proportion=1, content=shares),

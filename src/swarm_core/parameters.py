@@ -10,6 +10,7 @@ works as it does in ROS 2 launch files.
 from __future__ import annotations
 
 import difflib
+from dataclasses import field
 from functools import lru_cache
 from importlib.metadata import entry_points
 
@@ -17,6 +18,12 @@ GROUP = "swarm.node_parameters"
 # parameters every rclpy node has, and the prefixes of standard ones
 BUILTIN = {"use_sim_time", "start_type_description_service"}
 BUILTIN_PREFIXES = ("qos_overrides.",)
+
+
+def P(default, description: str):
+    """A dataclass field with its description: a parameter of a pure core that a node declares as a ROS parameter,
+    the description its descriptor (the controller's Params, the world's WorldConfig)."""
+    return field(default=default, metadata={"description": description})
 
 
 class ParameterNameError(ValueError):

@@ -6,11 +6,7 @@ from dataclasses import dataclass, field, make_dataclass
 
 from swarm_core import footbot
 from swarm_core import sensors as sensor_units
-
-
-def P(default, description: str):
-    """A configuration field with its description (the simulator's ROS parameter descriptor)."""
-    return field(default=default, metadata={"description": description})
+from swarm_core.parameters import P
 
 
 class ConfigError(ValueError):
@@ -25,7 +21,7 @@ GROUND_FRICTION = 1.0        # default Coulomb coefficient payload-ground (the c
 @dataclass
 class PhysicsConfig:
     """The physical settings; :class:`WorldConfig` adds every sensor unit's settings (:mod:`swarm_core.sensors`)."""
-    tick: float = 0.1                    # control period [s] (10 Hz, like the ARGoS examples)
+    period: float = 0.1                  # control period [s]: one tick (10 Hz, like the ARGoS examples)
     substeps: int = P(10, "physics steps per tick")
     payload_mass: float = P(float("nan"), "payload mass [kg]; NaN = its area times payload_density")
     payload_density: float = P(PAYLOAD_DENSITY, "payload mass per area [kg/m^2] when payload_mass is NaN (40: the "

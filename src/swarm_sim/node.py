@@ -130,7 +130,7 @@ class SimNode(Node):
         self._publish_payload()
         self._params_pub = publish_parameters(self)
         self.get_logger().info(
-            f"{len(names)} robots around '{payload.name}' ({self.mode}, {1 / cfg.tick:g} Hz, seed {cfg.seed})")
+            f"{len(names)} robots around '{payload.name}' ({self.mode}, {1 / cfg.period:g} Hz, seed {cfg.seed})")
 
     # ---- inputs -----------------------------------------------------------------------------------------------
     def _on_actuation(self, name, stamp, value):
@@ -140,7 +140,7 @@ class SimNode(Node):
             self.world.set_command(name, v, w)
             self.world.set_rab_data(name, data)
             return
-        k = tick_of(stamp_to_s(*stamp), self.world.config.tick)
+        k = tick_of(stamp_to_s(*stamp), self.world.config.period)
         if self.barrier.answer(name, AGENT, k, time.monotonic()):
             self.world.set_command(name, v, w)
             # the bytes take effect for the next tick's readings: same for every robot, whatever the arrival order
@@ -154,7 +154,7 @@ class SimNode(Node):
         if self.mode == "realtime":
             self.world.set_command(name, v, w)
             return
-        k = tick_of(stamp_to_s(*stamp), self.world.config.tick)
+        k = tick_of(stamp_to_s(*stamp), self.world.config.period)
         if self.barrier.answer(name, EXTERNAL, k, time.monotonic()):
             self.world.set_command(name, v, w)
             self._check_complete()
@@ -441,7 +441,7 @@ class SimNode(Node):
 
     def run_realtime(self, executor) -> int:
         """The tick loop (:func:`swarm_sim.loop.run`) on the wall clock: each robot's latest command holds."""
-        period = self.world.config.tick / max(self.rate_factor, 1e-6)
+        period = self.world.config.period / max(self.rate_factor, 1e-6)
         nxt = [time.monotonic()]
         self.wall0 = nxt[0]
 

@@ -56,7 +56,7 @@ NODE = {
                            "reader side is ready, and early messages get lost"),
 }
 WORLD = {f.name: (f.default, f.metadata.get("description", "")) for f in fields(WorldConfig)
-         if f.name not in ("tick", "seed")}
+         if f.name not in ("period", "seed")}
 
 
 def table() -> dict:

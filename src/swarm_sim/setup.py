@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarm_core import attacks
+from swarm_core import attacks, run
 from swarm_core.payload import Payload, load_payload_file, make_payload, preset, scaled
 
 from . import faults
@@ -52,7 +52,7 @@ class RunSetup:
         if not names:
             if g("num_robots") < 1:
                 raise SetupError(f"num_robots must be at least 1, got {g('num_robots')}")
-            names = [f"{g('robot_prefix')}{i}" for i in range(g("num_robots"))]
+            names = run.robot_names(g("num_robots"), g("robot_prefix"))
         if len(set(names)) != len(names):
             raise SetupError(f"robot names must be unique: {names}")
         com = g("com")
@@ -63,7 +63,7 @@ class RunSetup:
         payload = scaled(payload, g("payload_scale"))
         if g("tick_rate") <= 0:
             raise SetupError("tick_rate must be positive")
-        cfg = WorldConfig(tick=1.0 / g("tick_rate"), seed=g("seed"), **{k: g(k) for k in world_fields})
+        cfg = WorldConfig(period=1.0 / g("tick_rate"), seed=g("seed"), **{k: g(k) for k in world_fields})
         ip = g("initial_poses")
         placement = g("placement") if len(ip) < 3 or any(math.isnan(x) for x in ip) else \
             np.asarray(ip, float).reshape(-1, 3)

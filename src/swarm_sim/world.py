@@ -104,8 +104,8 @@ class World:
         """``absent``: robots not on the field until they join (:meth:`join`); ``poses`` holds where they
         join by default."""
         self.config = cfg = config or WorldConfig()
-        if cfg.tick <= 0 or cfg.substeps < 1:
-            raise ConfigError("tick must be > 0 and substeps >= 1")
+        if cfg.period <= 0 or cfg.substeps < 1:
+            raise ConfigError("period must be > 0 and substeps >= 1")
         self.payload = payload
         self.names = list(names)
         poses = np.asarray(poses, dtype=float)
@@ -234,13 +234,13 @@ class World:
     # ---- time -------------------------------------------------------------------------------------------------
     @property
     def t(self) -> float:
-        return self.tick * self.config.tick
+        return self.tick * self.config.period
 
     def step(self, commands: dict | None = None) -> None:
         """Apply ``commands`` ({name: (linear, angular)}, others keep their last command) and advance one tick."""
         for name, (v, w) in (commands or {}).items():
             self.set_command(name, v, w)
-        dt = self.config.tick / self.config.substeps
+        dt = self.config.period / self.config.substeps
         # The drive joints (anchors at both bodies' centres, max_bias 0) constrain velocities only, so the control
         # body's pose never matters: per substep only its velocity follows the robot's heading.
         # pymunk.batch reads every body's heading and writes every body's velocity in one call per substep

@@ -3,27 +3,25 @@ direction of its surface, and the :class:`Percept` every state handler gets. Pur
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, make_dataclass
 from typing import NamedTuple
 
 from swarm_core import footbot
+from swarm_core import sensors as sensor_units
+from swarm_core.parameters import P
 from swarm_core.sensors.range_and_bearing import BEACON, Reading
 
 MIN_RANGE = 1e-6          # readings closer than this carry no direction (numerical guard, not a tunable)
 
 
-def P(default, description: str):
-    """A parameter field with its description (the agent node's ROS parameter descriptor)."""
-    return field(default=default, metadata={"description": description})
-
-
-@dataclass
-class Sensors:
-    t: float                                  # sim time of the tick [s]
-    proximity: Sequence[float]                # 24 ARGoS readings in [0, 1], ray i at footbot.PROXIMITY_ANGLES[i]
-    rab: Sequence[Reading]                    # this tick's range-and-bearing readings
-    pose: tuple | None = None                 # (x, y, yaw) from the positioning sensor, planned methods only
+# The controller's input: the tick's sim time [s] and one field per sensor unit (swarm_core.sensors.UNITS, in
+# their order): proximity (24 ARGoS readings in [0, 1], ray i at footbot.PROXIMITY_ANGLES[i]), rab (this tick's
+# range-and-bearing readings), pose ((x, y, yaw) from the positioning sensor, None without it).
+Sensors = make_dataclass("Sensors", [("t", float)] + [
+    (u.FIELD, object, field(default=u.ABSENT)) if sensor_units.optional(u) else (u.FIELD, object)
+    for u in sorted(sensor_units.UNITS, key=sensor_units.optional)])
+Sensors.__module__ = __name__
+Sensors.__doc__ = "One tick's readings of every sensor unit of the robot (swarm_core.sensors.UNITS), and its time."
 
 
 @dataclass

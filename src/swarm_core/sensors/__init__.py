@@ -6,7 +6,11 @@ Every unit module defines:
 ``NAME``
     the topic under the robot's namespace (``/<robot>/<NAME>``)
 ``FIELD``
-    the field of :class:`swarm_agent.controller.Sensors` that the agent fills with it
+    the field of :class:`swarm_agent.controller.Sensors` that the agent fills with it (that class is made from
+    :data:`UNITS`)
+``OPTIONAL`` (and ``ABSENT``)
+    whether an agent may run without it (only the agents whose method needs it subscribe), and then the value its
+    controller gets instead
 ``MSG_TYPE``
     its ROS message type, ``pkg/msg/Type``
 ``SETTINGS``
@@ -49,6 +53,10 @@ class Scene(NamedTuple):
 
 UNITS = (proximity, range_and_bearing, positioning)
 BY_NAME = {u.NAME: u for u in UNITS}
+
+
+def optional(unit) -> bool:
+    return getattr(unit, "OPTIONAL", False)
 
 
 def settings() -> dict:

@@ -10,6 +10,8 @@ from swarm_core import cdr
 
 NAME = "odom"
 FIELD = "pose"
+OPTIONAL = True        # only the agents whose method needs it subscribe (Method.needs_odometry)
+ABSENT = None          # what the controller gets without it
 MSG_TYPE = "nav_msgs/msg/Odometry"
 SETTINGS = {"publish_odom": (False, "run the positioning sensor /<robot>/odom (the planned methods need it)")}
 

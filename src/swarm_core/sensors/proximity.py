@@ -15,6 +15,7 @@ from swarm_core import cdr, footbot
 
 NAME = "proximity"
 FIELD = "proximity"
+OPTIONAL = False
 MSG_TYPE = "sensor_msgs/msg/LaserScan"
 SETTINGS = {"proximity_noise": (0.0, "amplitude of uniform noise added to proximity readings")}
 ANGLES = np.asarray(footbot.PROXIMITY_ANGLES)
@@ -97,12 +98,12 @@ def simulate(scene, cfg, rng) -> list[Ring]:
     prox = readings_from_distances(dist)
     if cfg.proximity_noise > 0:
         prox = np.clip(prox + rng.uniform(-cfg.proximity_noise, cfg.proximity_noise, prox.shape), 0.0, 1.0)
-    return [Ring(d, p, cfg.tick) for d, p in zip(dist, prox)]
+    return [Ring(d, p, cfg.period) for d, p in zip(dist, prox)]
 
 
 def dropped(cfg) -> Ring:
     """What a dead ring reads: nothing on any ray."""
-    return Ring(np.full(len(ANGLES), np.inf), np.zeros(len(ANGLES)), cfg.tick)
+    return Ring(np.full(len(ANGLES), np.inf), np.zeros(len(ANGLES)), cfg.period)
 
 
 def value(reading: Ring):

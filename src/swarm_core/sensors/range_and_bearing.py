@@ -16,6 +16,7 @@ from swarm_core import cdr, footbot
 
 NAME = "rab"
 FIELD = "rab"
+OPTIONAL = False
 MSG_TYPE = "swarm_msgs/msg/RangeAndBearing"
 BEACON = "payload"
 SETTINGS = {
