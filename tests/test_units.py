@@ -107,6 +107,27 @@ def test_a_new_method_is_one_module_and_one_entry(monkeypatch):
     assert np.abs(ends["circle"] - ends["potential"]).max() > 0.05     # the DONE robots slid on
 
 
+def test_a_new_payload_preset_and_fault_kind_are_one_function_and_one_entry_each(monkeypatch):
+    """The newcomer's path for a preset (an outline function, one entry in PRESETS) and for a fault kind (its
+    effect on the world, one entry in faults.KINDS): parsing, the offline loop and the simulator's loop take them."""
+    from swarm_bringup import offline
+    from swarm_core import payload
+    from swarm_sim import faults
+
+    monkeypatch.setitem(payload.PRESETS, "triangle", lambda: [[0.6, 0.0], [-0.3, 0.52], [-0.3, -0.52]])
+
+    def freeze_all(world, f):                      # a dummy kind: every sensor of the robot freezes at once
+        for unit in ("proximity", "rab"):
+            world.set_sensor_fault(f.robot, unit, "freeze")
+    monkeypatch.setitem(faults.KINDS, "numb", faults.Kind("numb", freeze_all))
+
+    p = preset("triangle")
+    assert p.name == "triangle" and abs(p.area - 0.9 * 1.04 / 2) < 1e-9
+    r = offline.run(p, 3, 3.0, placement="ring", fault_specs=["fb1:numb@1"])
+    w = r.world
+    assert ((1, "proximity") in w.sensor_faults and (1, "rab") in w.sensor_faults and not w.failed[1])
+
+
 def test_method_registry_is_what_every_tool_offers():
     from swarm_bringup import experiments, launch
     choices = next(a.choices for a in launch.build_parser()._actions if a.dest == "method")

@@ -35,7 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog=__doc__.split("\n\n", 1)[1])
     src = ap.add_mutually_exclusive_group()
-    src.add_argument("--shape", choices=PRESETS, help="payload preset (default cross)")
+    src.add_argument("--shape", choices=tuple(PRESETS), help="payload preset (default cross)")
     src.add_argument("--payload", metavar="FILE", help="payload outline (JSON/YAML: vertices [m], optional com)")
     src.add_argument("--reference", choices=("circle", "box"),
                      help="the OddRuGS reference code's discretization (implies --grasp vertices)")

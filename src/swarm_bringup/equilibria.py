@@ -232,7 +232,7 @@ def plot(path, presets, robots, b_over_a: float, starts: int, seed: int) -> None
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="swarm-equilibria", description="The settled states of the paper's "
                                  "dispersion (Eq. 1) on the payload presets, and their CoM error.")
-    ap.add_argument("--presets", nargs="+", default=list(PRESETS), choices=PRESETS)
+    ap.add_argument("--presets", nargs="+", default=list(PRESETS), choices=tuple(PRESETS))
     ap.add_argument("--robots", nargs="+", type=int, default=[3, 5, 10])
     ap.add_argument("--ratios", nargs="+", type=float, default=[0.0, 0.1, 0.5, 2.0], help="values of b/a (>= 0)")
     ap.add_argument("--starts", type=int, default=100, help="random starts per row")

@@ -28,7 +28,7 @@ from .bag import BagError, load_run, summary
 from .sweep import launch_run, reusable, run_cases
 
 METHODS = methods.NAMES
-SHAPES = PRESETS
+SHAPES = tuple(PRESETS)
 SIZES = (3, 5, 10)
 DISPERSION_NAMES = tuple(DISPERSIONS)
 PLACEMENT_NAMES = ("cluster", "near")

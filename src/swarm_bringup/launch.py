@@ -54,7 +54,7 @@ class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
 def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0], formatter_class=HelpFormatter)
     src = ap.add_mutually_exclusive_group()
-    src.add_argument("--shape", choices=PRESETS, default="cross", help="payload preset")
+    src.add_argument("--shape", choices=tuple(PRESETS), default="cross", help="payload preset")
     src.add_argument("--payload", metavar="FILE", help="payload outline file (JSON/YAML, metres); overrides --shape")
     ap.add_argument("--scale", default=None, metavar="S|auto",
                     help="enlarge the payload S times (its CoM beacon's range with it); auto: 1 when the robots "

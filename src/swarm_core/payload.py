@@ -23,7 +23,6 @@ class PayloadError(ValueError):
     """A payload description that cannot be used; the message names the problem."""
 
 
-PRESETS = ("circle", "square", "cross", "peanut")
 # how far outside the outline a CoM may lie before a payload *file* is rejected, as a fraction of the outline size
 COM_OUTSIDE_TOLERANCE = 0.05
 
@@ -159,28 +158,40 @@ def beacon_range_for(payload: Payload, rab_range: float, starts=()) -> float:
     return reach
 
 
+def _circle():
+    a = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    return 0.5 * np.c_[np.cos(a), np.sin(a)]
+
+
+def _square():
+    s = 0.4
+    return [[-s, -s], [s, -s], [s, s], [-s, s]]
+
+
+def _cross():
+    L, w = 0.5, 0.15   # half span, half arm width: 1.0 m across, arms 0.3 m wide
+    return [[w, -w], [L, -w], [L, w], [w, w], [w, L], [-w, L], [-w, w], [-L, w], [-L, -w], [-w, -w], [-w, -L], [w, -L]]
+
+
+def _peanut():
+    # two discs of radius 0.3 m, centres 0.5 m apart, joined by their union: non-convex waist
+    a = Point(-0.25, 0).buffer(0.3, quad_segs=16)
+    b = Point(0.25, 0).buffer(0.3, quad_segs=16)
+    return np.asarray(shapely.union(a, b).exterior.coords)[:-1]
+
+
+# preset name -> its outline (payload frame, m): the launcher, the planner CLI and the experiments offer these
+PRESETS: dict = {"circle": _circle, "square": _square, "cross": _cross, "peanut": _peanut}
+
+
 def preset(name: str, com=None, scale: float = 1.0) -> Payload:
-    """The four presets, each sized so that 10 foot-bots fit around it (perimeter 2.9-4 m); ``scale`` enlarges it
-    (:func:`scaled`) for larger swarms."""
+    """A preset (:data:`PRESETS`; the four of the paper are sized so that 10 foot-bots fit around them, perimeter
+    2.9-4 m); ``scale`` enlarges it (:func:`scaled`) for larger swarms."""
     if scale != 1.0:
         return scaled(preset(name, com), scale)
-    if name == "circle":
-        a = np.linspace(0, 2 * np.pi, 64, endpoint=False)
-        v = 0.5 * np.c_[np.cos(a), np.sin(a)]
-    elif name == "square":
-        s = 0.4
-        v = [[-s, -s], [s, -s], [s, s], [-s, s]]
-    elif name == "cross":
-        L, w = 0.5, 0.15   # half span, half arm width: 1.0 m across, arms 0.3 m wide
-        v = [[w, -w], [L, -w], [L, w], [w, w], [w, L], [-w, L], [-w, w], [-L, w], [-L, -w], [-w, -w], [-w, -L], [w, -L]]
-    elif name == "peanut":
-        # two discs of radius 0.3 m, centres 0.5 m apart, joined by their union: non-convex waist
-        a = Point(-0.25, 0).buffer(0.3, quad_segs=16)
-        b = Point(0.25, 0).buffer(0.3, quad_segs=16)
-        v = np.asarray(shapely.union(a, b).exterior.coords)[:-1]
-    else:
+    if name not in PRESETS:
         raise PayloadError(f"unknown payload preset {name!r}; choose one of {', '.join(PRESETS)}")
-    return make_payload(v, com, name=name)
+    return make_payload(PRESETS[name](), com, name=name)
 
 
 def load_payload_file(path) -> Payload:
