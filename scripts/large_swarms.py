@@ -25,11 +25,11 @@ from pathlib import Path
 import numpy as np
 
 from swarm_agent import methods
-from swarm_bringup import offline
 from swarm_core import footbot, support
 from swarm_core.payload import beacon_range_for, load_payload_file
 from swarm_sim.config import WorldConfig
 from swarm_sim.placement import initial_poses
+from swarm_studies import offline
 
 ROOT = Path(__file__).resolve().parents[1]
 FILES = [ROOT / "examples" / "payloads" / f for f in ("convex.yaml", "l_shape.yaml", "offset_com.yaml")]

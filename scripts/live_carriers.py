@@ -10,8 +10,8 @@ from __future__ import annotations
 import argparse
 from multiprocessing import Pool
 
-from swarm_bringup import offline
 from swarm_core.payload import preset
+from swarm_studies import offline
 
 
 def one(job):

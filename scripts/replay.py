@@ -2,7 +2,7 @@
 """Same as `swarm-replay` (run it with the project's venv: .venv/bin/python scripts/replay.py ...)."""
 import sys
 
-from swarm_bringup.replay import main
+from swarm_view.replay import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -126,10 +126,10 @@ def write_files(case: Case, folder: Path) -> tuple[Path, Path]:
 
 
 def run_offline(case: Case, record_every: int = 1):
-    """The case in the pure closed loop (swarm_bringup.offline): -> (OfflineRun, ground truths every
+    """The case in the pure closed loop (swarm_studies.offline): -> (OfflineRun, ground truths every
     ``record_every`` ticks, the last included)."""
-    from swarm_bringup import offline
     from swarm_sim.config import WorldConfig
+    from swarm_studies import offline
     m = __import__("swarm_agent.methods", fromlist=["get"]).get(case.method)
     goals = offline.plan_goals(case.payload, case.robots, seed=case.seed) if m.needs_plan else None
     cfg = WorldConfig(seed=case.seed, publish_odom=goals is not None or m.needs_odometry, **case.sim_params)

@@ -2,8 +2,8 @@
 from mcap.writer import Writer
 from rclpy.serialization import serialize_message
 
-from swarm_bringup.bag import summary
-from swarm_bringup.msgdefs import message_definition
+from swarm_bags.bag import summary
+from swarm_core.msgdefs import message_definition
 
 
 def write_bag(path, ticks, chunk_size=4096):

@@ -181,8 +181,8 @@ def test_contact_has_hysteresis():
 def test_refine_leaves_the_cross_local_minimum_by_exploring():
     """Three robots on the cross: one dispersion leaves them on three arms with the error normal to every side
     (no gradient). Without exploration refinement stays there (about 3.5 cm); with it, it gets under 5 mm."""
-    from swarm_bringup.offline import run
     from swarm_core.payload import preset
+    from swarm_studies.offline import run
     base = dict(loops=0, refine=True)
     stuck = run(preset("cross"), 3, 60.0, "cluster", 0, dict(base, explore_time=0.0))
     freed = run(preset("cross"), 3, 60.0, "cluster", 0, base)

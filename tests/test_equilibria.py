@@ -1,12 +1,12 @@
-"""swarm_bringup.equilibria: the potential is the controller's Eq. 1, and its settled states on the presets."""
+"""swarm_studies.equilibria: the potential is the controller's Eq. 1, and its settled states on the presets."""
 import math
 
 import numpy as np
 import pytest
 
 from swarm_agent.controller import BEACON, Reading, repulsion
-from swarm_bringup import equilibria
 from swarm_core.payload import preset
+from swarm_studies import equilibria
 
 
 def test_minus_gradient_of_the_potential_is_the_controllers_eq1():

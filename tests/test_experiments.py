@@ -1,5 +1,5 @@
-"""swarm_bringup.experiments: the variants of the sweep and the acceptance table from run rows (no runs needed)."""
-from swarm_bringup import experiments
+"""swarm_studies.experiments: the variants of the sweep and the acceptance table from run rows (no runs needed)."""
+from swarm_studies import experiments
 
 
 def _row(method, shape, n, seed, err, viable_after, dispersion="slide", placement="cluster", tv=5.0, e30=0.01):
@@ -47,7 +47,7 @@ def test_acceptance_marks_each_criterion_and_gives_eq1s_bound(tmp_path, monkeypa
 def test_viable_again_counts_from_the_event_to_viability_for_good():
     import numpy as np
 
-    from swarm_bringup.resilience import viable_again
+    from swarm_studies.resilience import viable_again
     t = np.arange(0, 10.0, 1.0)
     v = np.array([0, 1, 1, 0, 0, 1, 0, 1, 1, 1], bool)
     assert viable_again(t, v, 2.0) == 5.0                  # not viable at 3, 4 and 6; for good from 7
@@ -60,7 +60,7 @@ def test_the_offline_resilience_study_writes_both_variants_of_every_case(tmp_pat
     with the adaptation on and one with it off, and the table's cell from them."""
     import csv
 
-    from swarm_bringup import resilience
+    from swarm_studies import resilience
     monkeypatch.setattr(resilience, "OFFLINE_SCENARIOS", ("remove 1",))
     monkeypatch.setattr(resilience, "DURATION", 40.0)
     assert resilience.run_offline(["potential-refine"], ["circle"], 1, 1, tmp_path) == 0
@@ -72,7 +72,7 @@ def test_the_offline_resilience_study_writes_both_variants_of_every_case(tmp_pat
 
 
 def test_a_resilience_cell_says_when_live_robots_do_not_carry():
-    from swarm_bringup.resilience import _cell
+    from swarm_studies.resilience import _cell
     r = {"viable_again_s": 2.0, "com_error_60s_m": 0.01, "com_error_120s_m": 0.0016, "live_not_carrying": 1,
          "live_com_error_120s_m": 0.054}
     assert _cell(r) == "2.0 / 1.00 / 0.16 (1 live not carrying: 5.40 over all live)"

@@ -128,7 +128,7 @@ def test_a_robot_that_joins_is_not_there_before():
 def test_refinement_rebalances_after_a_robot_is_removed():
     """The closed loop without ROS: 10 robots refining on the peanut, fb3 taken off at 20 s; the other nine no
     longer hear it, drop it from their centroid estimate and re-balance (live supports within 5 mm)."""
-    from swarm_bringup import offline
+    from swarm_studies import offline
     r = offline.run(preset("peanut"), 10, 60.0, seed=0, method="potential-refine", fault_specs=["fb3:remove@20"])
     g = r.world.state()
     assert not g.present[3] and g.contact.sum() == 9
@@ -236,7 +236,7 @@ def test_refinement_rebalances_beside_stopped_robots(specs):
     """The closed loop without ROS: the survivors remember the dead bodies (ghosts), do not take them for the
     payload and re-balance among the ones that carry (within 5 mm; with three dead, two survivors stay wedged behind
     dead bodies, off the payload, and know it)."""
-    from swarm_bringup import offline
+    from swarm_studies import offline
     r = offline.run(preset("peanut"), 10, 60.0, seed=0, method="potential-refine", fault_specs=specs)
     g = r.world.state()
     assert g.viable and g.com_error <= 0.005
@@ -375,7 +375,7 @@ def test_every_survivor_computes_the_same_assignment():
 def test_oddrugs_replans_for_the_survivors_of_a_removal():
     """The closed loop without ROS: 10 robots holding OddRuGS slots on the peanut, fb3 taken off at 20 s; the
     nine re-plan and end within 1 cm (without re-planning: 6.4 cm on the graph, docs/results/resilience.md)."""
-    from swarm_bringup import offline
+    from swarm_studies import offline
     p = preset("peanut")
     r = offline.run(p, 10, 60.0, seed=0, method="oddrugs", goals=offline.plan_goals(p, 10, seed=0),
                     fault_specs=["fb3:remove@20"])

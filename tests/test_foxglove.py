@@ -168,7 +168,7 @@ def small_bag(tmp_path_factory):
 def test_replay_serves_a_bag_to_a_foxglove_client(small_bag):
     from tf2_msgs.msg import TFMessage
     from visualization_msgs.msg import MarkerArray
-    got, out, code = watch([sys.executable, "-m", "swarm_bringup.replay", str(small_bag), "--foxglove",
+    got, out, code = watch([sys.executable, "-m", "swarm_view.replay", str(small_bag), "--foxglove",
                             str(free_port()), "--wait", "60", "--rate", "5"], ["/tf", "/swarm/markers"],
                            end_timeout=60)
     frames = {t.child_frame_id for t in decode(TFMessage, got["/tf"]).transforms}
@@ -184,7 +184,7 @@ def test_a_busy_port_is_a_clear_error(small_bag):
         s.bind(("127.0.0.1", 0))
         s.listen()
         port = s.getsockname()[1]
-        r = subprocess.run([sys.executable, "-m", "swarm_bringup.replay", str(small_bag), "--foxglove", str(port)],
+        r = subprocess.run([sys.executable, "-m", "swarm_view.replay", str(small_bag), "--foxglove", str(port)],
                            capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and f"--foxglove {port}: cannot serve on that port" in r.stderr
     assert "Traceback" not in r.stderr
@@ -193,7 +193,7 @@ def test_a_busy_port_is_a_clear_error(small_bag):
 def test_the_layout_file_is_the_one_the_code_writes():
     from pathlib import Path
 
-    from swarm_bringup import foxglove_view
+    from swarm_view import foxglove_view
     path = Path(__file__).parents[1] / "docs" / "foxglove-layout.json"
     assert path.read_text() == foxglove_view.layout()
     text = path.read_text()

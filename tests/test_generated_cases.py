@@ -50,7 +50,7 @@ def test_generated_case_over_dds(tmp_path, seed):
     """The case as a user runs it: its payload file and parameter file through swarm-launch; the bag's every
     /swarm/state keeps the invariants and the exit status is the one its summary implies."""
     from helpers import env_for, fresh_domain
-    from swarm_bringup.bag import load_run
+    from swarm_bags.bag import load_run
     case = scenarios.generate(seed, max_robots=6, durations=(20.0,))
     pf, qf = scenarios.write_files(case, tmp_path)
     domain, bag = fresh_domain(), tmp_path / "run.mcap"

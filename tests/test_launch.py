@@ -192,7 +192,7 @@ def test_bag_has_what_a_viewer_needs(recorded):
 
 
 def test_bag_says_how_it_was_made_and_that_it_is_whole(recorded):
-    from swarm_bringup.bag import metadata, summary
+    from swarm_bags.bag import metadata, summary
     meta = metadata(recorded["bag"])["swarm_run"]
     run = json.loads(meta["run"])
     assert run["robots"] == 3 and run["seed"] == 0 and run["domain_id"] == int(recorded["domain"])
@@ -208,7 +208,7 @@ def test_bag_says_how_it_was_made_and_that_it_is_whole(recorded):
 def test_summary_matches_what_the_simulator_published(recorded):
     live = recorded["live"]
     assert live and live[0].tick == 0, "the listener missed the start of the run"
-    out = subprocess.run([sys.executable, "-m", "swarm_bringup.replay", str(recorded["bag"]), "--summary", "--json"],
+    out = subprocess.run([sys.executable, "-m", "swarm_view.replay", str(recorded["bag"]), "--summary", "--json"],
                          capture_output=True, text=True, timeout=60)
     s = json.loads(out.stdout)
     final = live[-1]
@@ -229,7 +229,7 @@ def test_replay_republishes_in_order_with_scaled_timing(recorded, ros_context):
     listener = StateListener(domain)
     try:
         rate = 4.0
-        out = subprocess.run([sys.executable, "-m", "swarm_bringup.replay", str(recorded["bag"]), "--rate", str(rate),
+        out = subprocess.run([sys.executable, "-m", "swarm_view.replay", str(recorded["bag"]), "--rate", str(rate),
                               "--topics", "/swarm/state", "/clock", "--delay", "4"],
                              env=env_for(domain), capture_output=True, text=True, timeout=120)
         listener.wait_for(lambda ms: ms and ms[-1].tick == 250, timeout=10)
@@ -258,7 +258,7 @@ def test_sigint_mid_run_leaves_a_finalized_bag(tmp_path):
     with AnyReader([bag]) as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
     assert counts["/swarm/state"] > 10
-    from swarm_bringup.bag import summary
+    from swarm_bags.bag import summary
     s = summary(bag)
     assert s["end_reason"] == "interrupted (SIGINT)" and not s["complete"]
     from mcap.reader import make_reader
@@ -327,7 +327,7 @@ def test_a_fault_is_in_the_bag_and_a_bad_one_is_refused(tmp_path):
     a bad specification is one line, exit 2, before anything starts."""
     from swarm_msgs.msg import SwarmState
 
-    from swarm_bringup.bag import iter_messages
+    from swarm_bags.bag import iter_messages
     domain = fresh_domain()
     bad = subprocess.run([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "-n", "3",
                           "--fault", "fb7:stop@2"], env=env_for(domain), capture_output=True, text=True, timeout=60)
@@ -383,7 +383,7 @@ def test_the_planned_survivors_replan_through_the_service(tmp_path):
 
 def _states(bag) -> list:
     """Every /swarm/state of a bag as (tick, poses, contact): what must repeat bit for bit."""
-    from swarm_bringup.bag import iter_messages
+    from swarm_bags.bag import iter_messages
     return [(m.tick, [(p.x, p.y, p.theta) for p in m.poses], list(m.contact))
             for _, _, _, _, m in iter_messages(bag, {"/swarm/state"})]
 

@@ -15,14 +15,19 @@ LAYERS = {
     "swarm_sim": {"swarm_core", "swarm_ros_util"},
     "oddrugs_planner": {"swarm_core", "swarm_ros_util"},
     "swarm_agent": {"swarm_core", "swarm_ros_util", "oddrugs_planner"},   # the agent node asks /plan_grasp
-    "swarm_bringup": {"swarm_core", "swarm_ros_util", "swarm_sim", "oddrugs_planner", "swarm_agent"},
+    "swarm_bags": {"swarm_core", "swarm_ros_util", "swarm_agent"},         # the recorder, bag reading (agent states)
+    "swarm_view": {"swarm_core", "swarm_ros_util", "swarm_agent", "swarm_bags"},    # figures, Foxglove, replay
+    "swarm_bringup": {"swarm_core", "swarm_ros_util", "swarm_sim", "oddrugs_planner", "swarm_agent", "swarm_bags",
+                      "swarm_view"},                                       # launching a run
+    "swarm_studies": {"swarm_core", "swarm_ros_util", "swarm_sim", "oddrugs_planner", "swarm_agent", "swarm_bags",
+                      "swarm_view", "swarm_bringup"},                      # the sweeps, equilibria, the offline loop
 }
 # the modules that may import rclpy (ROS plumbing); every other module is pure
 ROS_MODULES = {
     "swarm_ros_util/__init__.py", "swarm_sim/node.py", "swarm_agent/node.py", "oddrugs_planner/node.py",
     "oddrugs_planner/cli.py", "oddrugs_planner/client.py", "swarm_bringup/launch.py", "swarm_bringup/live.py",
-    "swarm_bringup/graph.py", "swarm_bringup/recorder.py", "swarm_bringup/replay.py",
-    "swarm_bringup/foxglove_bridge.py", "swarm_bringup/experiments.py", "swarm_bringup/demo.py",
+    "swarm_bringup/graph.py", "swarm_bags/recorder.py", "swarm_view/replay.py", "swarm_view/foxglove_bridge.py",
+    "swarm_studies/experiments.py", "swarm_bringup/demo.py",
 }
 
 

@@ -66,8 +66,8 @@ def test_relayed_news_never_gets_fresher_hop_by_hop():
 def test_every_live_robot_carries_after_a_neighbour_dies():
     """Peanut, 10 robots, potential-refine, fb3 stops at 20 s, seed 1: a neighbour ended 2.7 cm off the payload,
     wedged beside the dead body, carrying nothing (the carriers' error 1.6 mm, 54 mm over all live robots)."""
-    from swarm_bringup import offline
     from swarm_core.payload import preset
+    from swarm_studies import offline
     r = offline.run(preset("peanut"), 10, 90.0, seed=1, method="potential-refine", fault_specs=["fb3:stop@20"])
     g = r.world.state()
     idle = [n for n, live, c in zip(g.names, g.live, g.contact) if live and not c]

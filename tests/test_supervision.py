@@ -18,7 +18,7 @@ LAUNCH = [sys.executable, "-m", "swarm_bringup.launch"]
 
 @pytest.mark.slow
 def test_kill_9_of_the_launcher_leaves_no_process_and_a_finalized_bag(tmp_path):
-    from swarm_bringup.bag import summary
+    from swarm_bags.bag import summary
     domain = fresh_domain()
     bag = tmp_path / "killed.mcap"
     proc = start_run(domain, "--shape", "circle", "-n", "4", "--duration", "600", "--record", str(bag), "--quiet")
@@ -51,11 +51,11 @@ def test_the_recorder_records_only_its_own_run(tmp_path, ros_context):
     from rclpy.duration import Duration
     from swarm_msgs.msg import SwarmState
 
-    from swarm_bringup.bag import summary
+    from swarm_bags.bag import summary
     from swarm_ros_util import RELIABLE
     domain = fresh_domain()
     bag = tmp_path / "only-mine.mcap"
-    rec = subprocess.Popen([sys.executable, "-m", "swarm_bringup.recorder", str(bag)], env=env_for(domain),
+    rec = subprocess.Popen([sys.executable, "-m", "swarm_bags.recorder", str(bag)], env=env_for(domain),
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     ctx = rclpy.Context()
     ctx.init(domain_id=int(domain))
@@ -142,8 +142,8 @@ def test_bad_launcher_arguments_are_one_line_and_quick(tmp_path, args, reason):
 @pytest.mark.parametrize("module, prog", [
     ("swarm_bringup.launch", "swarm-launch"), ("swarm_bringup.demo", "swarm-demo"), ("swarm_sim.node", "swarm-sim"),
     ("swarm_agent.node", "swarm-agent"), ("oddrugs_planner.node", "swarm-planner"), ("oddrugs_planner.cli", "swarm-plan"),
-    ("swarm_bringup.recorder", "swarm-record"), ("swarm_bringup.replay", "swarm-replay"),
-    ("swarm_bringup.experiments", "swarm-experiments"), ("swarm_bringup.equilibria", "swarm-equilibria"),
+    ("swarm_bags.recorder", "swarm-record"), ("swarm_view.replay", "swarm-replay"),
+    ("swarm_studies.experiments", "swarm-experiments"), ("swarm_studies.equilibria", "swarm-equilibria"),
 ])
 def test_every_entry_point_has_help_without_starting_anything(module, prog):
     out = subprocess.run([sys.executable, "-m", module, "--help"], env=env_for(fresh_domain()), capture_output=True,
@@ -173,7 +173,7 @@ def test_replay_bad_arguments_are_one_line(tmp_path, args, reason):
     from matplotlib import animation
     if "ffmpeg" in reason and animation.writers.is_available("ffmpeg"):
         pytest.skip("ffmpeg is installed here: .mp4 works")
-    out = subprocess.run([sys.executable, "-m", "swarm_bringup.replay", str(bag), *args], capture_output=True,
+    out = subprocess.run([sys.executable, "-m", "swarm_view.replay", str(bag), *args], capture_output=True,
                          text=True, timeout=60, cwd=tmp_path)
     assert out.returncode == 2 and reason in out.stderr and "Traceback" not in out.stderr, out.stderr
 
@@ -215,8 +215,8 @@ def test_summary_reports_gaps_repeats_and_provenance_as_flat_keys(tmp_path):
     from rclpy.serialization import serialize_message
     from swarm_msgs.msg import SwarmState
 
-    from swarm_bringup.bag import summary
-    from swarm_bringup.msgdefs import message_definition
+    from swarm_bags.bag import summary
+    from swarm_core.msgdefs import message_definition
     bag = tmp_path / "gappy.mcap"
     with open(bag, "wb") as f:
         w = Writer(f)

@@ -39,7 +39,7 @@ def _net_namespaces(domain: str) -> dict:
 
 
 def _states(bag) -> list:
-    from swarm_bringup.bag import iter_messages
+    from swarm_bags.bag import iter_messages
     return [(m.tick, [(p.x, p.y, p.theta) for p in m.poses], list(m.contact))
             for _, _, _, _, m in iter_messages(bag, {"/swarm/state"})]
 

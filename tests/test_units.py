@@ -77,7 +77,7 @@ def test_a_new_method_is_one_module_and_one_entry(monkeypatch):
     group) and one registry entry listing it; the agent, the launcher and the offline loop need nothing else."""
     from swarm_agent.controller import FAMILIES
     from swarm_agent.controller.behaviour import Behaviour
-    from swarm_bringup import offline
+    from swarm_studies import offline
 
     class CircleWhenDone(Behaviour):          # in DONE, keep sliding counter-clockwise along the payload
         NAME = "circle"
@@ -110,9 +110,9 @@ def test_a_new_method_is_one_module_and_one_entry(monkeypatch):
 def test_a_new_payload_preset_and_fault_kind_are_one_function_and_one_entry_each(monkeypatch):
     """The newcomer's path for a preset (an outline function, one entry in PRESETS) and for a fault kind (its
     effect on the world, one entry in faults.KINDS): parsing, the offline loop and the simulator's loop take them."""
-    from swarm_bringup import offline
     from swarm_core import payload
     from swarm_sim import faults
+    from swarm_studies import offline
 
     monkeypatch.setitem(payload.PRESETS, "triangle", lambda: [[0.6, 0.0], [-0.3, 0.52], [-0.3, -0.52]])
 
@@ -129,7 +129,8 @@ def test_a_new_payload_preset_and_fault_kind_are_one_function_and_one_entry_each
 
 
 def test_method_registry_is_what_every_tool_offers():
-    from swarm_bringup import experiments, launch
+    from swarm_bringup import launch
+    from swarm_studies import experiments
     choices = next(a.choices for a in launch.build_parser()._actions if a.dest == "method")
     assert tuple(choices) == methods.NAMES == experiments.METHODS
     assert methods.get("potential-refine").params_with() == Params(

@@ -9,9 +9,9 @@ import yaml
 
 from swarm_bringup import launch
 from swarm_bringup.parameters import ParameterNameError, validate_file
-from swarm_bringup.provenance import UsageError
 from swarm_core import invariants, run
 from swarm_core.payload import load_payload_file, make_payload
+from swarm_core.usage import UsageError
 from swarm_sim.world import World
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "payloads"

@@ -40,7 +40,7 @@ def publishers_appear(domain, topic, timeout):
 
 
 def _states(bag):
-    from swarm_bringup.bag import load_run
+    from swarm_bags.bag import load_run
     return load_run(bag, keep_states=True).states
 
 
@@ -77,7 +77,7 @@ def test_a_run_at_20_hz_works_end_to_end(tmp_path):
     assert proc.returncode in (0, 1), out
     summary = json.loads(bag.with_name("run.summary.json").read_text())
     assert summary["ticks"] == 100 and summary["failed_robots"] == [] and summary["complete"], out
-    from swarm_bringup.bag import metadata
+    from swarm_bags.bag import metadata
     recorded = json.loads(metadata(bag)["swarm_run"]["parameters"])
     rates = {node: p["tick_rate"] for node, p in recorded.items() if "tick_rate" in p}
     assert set(rates.values()) == {20.0} and len(rates) == 4, rates      # the simulator and every agent

@@ -1,1 +1,2 @@
-"""How users run the system: launcher, MCAP recorder, replay, experiments (and a pure offline closed loop)."""
+"""Launching a run: the launcher (:mod:`.launch`, with :mod:`.live`, :mod:`.graph`, :mod:`.composition`,
+:mod:`.supervisor`, :mod:`.dds`), the parameter files (:mod:`.parameters`, ``config/``) and the demo."""

@@ -29,12 +29,13 @@ from swarm_agent import methods
 from swarm_agent.controller import DISPERSIONS
 from swarm_core import attacks, footbot, run, support
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset, scaled
+from swarm_core.usage import UsageError, check_writable
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
+from swarm_view import foxglove_view
 
-from . import composition, dds, foxglove_view, graph, live, provenance
+from . import composition, dds, graph, live, provenance
 from .config import ConfigFileError, resolve_params
 from .parameters import ParameterNameError, validate_file
-from .provenance import UsageError
 from .supervisor import Supervisor
 
 MAX_ROBOTS = 200             # hard limit of one run on one machine
@@ -215,9 +216,9 @@ class Launcher:
         params = composition.parameters(o, self.names, payload, poses, None, recording, meta)
         composition.write_parameters(params, self.params_file)
         if recording:
-            self.sup.spawn("recorder", "swarm_bringup.recorder", [str(self.bag)])
+            self.sup.spawn("recorder", "swarm_bags.recorder", [str(self.bag)])
         if o.foxglove is not None:
-            self.sup.spawn("foxglove", "swarm_bringup.foxglove_bridge",
+            self.sup.spawn("foxglove", "swarm_view.foxglove_bridge",
                            ["--port", str(o.foxglove)] + (["--wait-viewer"] if o.wait_subscribers > 0 else []),
                            essential=False)
             print(f"Foxglove: open ws://127.0.0.1:{o.foxglove} in the Foxglove app (Open connection -> Foxglove "
@@ -272,7 +273,7 @@ class Launcher:
             graph.announce_end(self.node, reason, code, reader=self.bag is not None and
                                any(c.name == "recorder" and c.proc.poll() is None for c in self.sup.children))
         # the recorder finishes by itself once the simulator has left and its backlog is written: let it
-        from .recorder import DRAIN_MAX
+        from swarm_bags.recorder import DRAIN_MAX
         for c in self.sup.children:
             if c.name == "recorder" and c.proc.poll() is None and self.stop_signal is None:
                 try:
@@ -349,7 +350,7 @@ def validate(opts):
                          f"'{payload.name}' (1 cm apart, touching it); a larger --scale S (or --scale auto) "
                          "enlarges it")
     if opts.record and not opts.no_record:
-        provenance.check_writable(opts.record, "--record")
+        check_writable(opts.record, "--record")
     if opts.foxglove is not None:
         foxglove_view.check_port(opts.foxglove)
     from swarm_sim import faults

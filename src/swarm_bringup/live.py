@@ -139,7 +139,7 @@ def report(code: int, live: Live | None, bag, opts) -> int:
         if code == 0 and not last.viable:
             code = 1
     if bag and bag.exists():
-        from .bag import BagError, format_summary, summary
+        from swarm_bags.bag import BagError, format_summary, summary
         try:
             s = summary(bag)
         except BagError as exc:
@@ -148,8 +148,8 @@ def report(code: int, live: Live | None, bag, opts) -> int:
         (bag.parent / f"{bag.stem}.summary.json").write_text(json.dumps(s, indent=2))
         print(format_summary(s))
         if opts.plot:
-            from .bag import load_run
-            from .figures import plot_run
+            from swarm_bags.bag import load_run
+            from swarm_view.figures import plot_run
             png = bag.with_suffix(".png")
             name = opts.shape if not opts.payload else opts.payload
             plot_run(load_run(bag, keep_states=True), png, title=f"{name} / {opts.method} / {opts.robots} robots")

@@ -1,5 +1,5 @@
 """Parameter files (pure: no rclpy): what the launcher checks a file against before it starts anything (every node's
-registered table, :mod:`swarm_core.parameters`), the recorder's table, what the launcher sets for every run, and
+registered table, :mod:`swarm_core.parameters`), what the launcher sets for every run, and
 how the installed ``config/*.yaml`` files are written."""
 from __future__ import annotations
 
@@ -9,23 +9,7 @@ import yaml
 
 from swarm_core.parameters import ParameterNameError, known, tables, unknown_error
 
-__all__ = ["CONFIG_HEADERS", "LAUNCHER_SETS", "RECORDER", "ParameterNameError", "config_text", "recorder_table",
-           "tables", "validate_file"]
-
-RECORDER = {
-    "exclude": ("^/parameter_events$", "regular expression of topics not to record"),
-    "discovery_period": (0.1, "wall seconds between graph scans for new topics"),
-    "chunk_size": (262144, "bytes per MCAP chunk"),
-    "metadata": ("", "JSON stored in the bag's 'swarm_run' metadata (the launcher's run description)"),
-    "stop_with_simulator": (True, "finish the bag when the simulator that was recorded leaves the graph, and when a "
-                                  "new run's tick 0 appears: a recorder records only its own run"),
-}
-
-
-def recorder_table() -> dict:
-    """The recorder node's parameters (registered in pyproject.toml, :mod:`swarm_core.parameters`)."""
-    return dict(RECORDER)
-
+__all__ = ["CONFIG_HEADERS", "LAUNCHER_SETS", "ParameterNameError", "config_text", "tables", "validate_file"]
 
 def _flatten(d: dict, prefix="") -> list:
     out = []

@@ -3,15 +3,10 @@ arguments that need more than argparse (pure: no rclpy; the launcher's look at t
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 import time
 from pathlib import Path
-
-
-class UsageError(ValueError):
-    """A bad argument or a refusal: one line, exit 2."""
 
 
 def version() -> str:
@@ -38,18 +33,3 @@ def run_metadata(opts, domain: int) -> str:
     d.update(command=" ".join([Path(sys.argv[0]).name, *sys.argv[1:]]), version=version(), domain_id=domain,
              started=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
     return json.dumps(d, default=str)
-
-
-def check_writable(path, option: str) -> None:
-    """``path`` (and its folder) can be made and written to: a one-line :class:`UsageError` naming ``option``
-    before anything starts, not a traceback at the end."""
-    path = Path(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        existed = path.exists()
-        with open(path, "ab"):
-            pass
-        if not existed:
-            os.unlink(path)
-    except OSError as exc:
-        raise UsageError(f"{option} {path}: cannot write there ({exc.strerror})") from None

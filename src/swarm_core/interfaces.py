@@ -1,7 +1,7 @@
 """The installed ROS interface definitions (.msg/.srv), found in the ament share folders and parsed with rosidl's
 own parser (``rosidl_adapter.parser``), never with regular expressions. Pure: no rclpy, no DDS.
 
-Used for the MCAP schemas (:mod:`swarm_bringup.msgdefs`) and for the agent states, whose names and numbers are the
+Used for the MCAP schemas (:mod:`swarm_core.msgdefs`) and for the agent states, whose names and numbers are the
 constants of ``swarm_msgs/msg/AgentStatus`` (:mod:`swarm_agent.states`).
 """
 from __future__ import annotations

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .bag import load_run, summary, value_at
+from swarm_bags.bag import load_run, summary, value_at
+
 from .sweep import launch_run, reusable, run_cases
 
 EVENT_T = 20.0
@@ -209,7 +210,7 @@ OFFLINE_COLUMNS = ["method", "scenario", "shape", "seed", "adaptation", "viable_
 
 
 def offline_case(case) -> dict:
-    """One run of the pure closed loop (swarm_bringup.offline): (method, scenario, shape, seed, adapting)."""
+    """One run of the pure closed loop (swarm_studies.offline): (method, scenario, shape, seed, adapting)."""
     from swarm_agent import methods as agent_methods
     from swarm_core.payload import preset
 
@@ -262,7 +263,7 @@ def run_offline(methods, shapes, seeds: int, jobs: int, out: Path) -> int:
         (f"{ROBOTS} robots, {DURATION:g} s, the faults at {EVENT_T:g} s as in resilience.md, every payload, "
              f"{seeds} seed(s) (median). Each cell: the carriers' CoM error at {DURATION:g} s [cm] with the agents' "
              "adaptation as by default / with it off (`ghosts`, `distrust` and `replan` false). This is "
-             "`swarm_bringup.offline` (World and the controllers in one process, the planner's pure core for the "
+             "`swarm_studies.offline` (World and the controllers in one process, the planner's pure core for the "
              "plans), not the ROS graph: the same controller code, for breadth."),
         shapes, methods, OFFLINE_SCENARIOS, cell)
     print(f"{len(rows)} runs; results in {out}/resilience-offline.md and .csv")

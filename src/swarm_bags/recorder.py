@@ -23,10 +23,10 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
+from swarm_core.msgdefs import SchemaError, message_definition
 from swarm_ros_util import PARAMETERS_TOPIC, RUN_END_TOPIC, ParameterError, declare_table, fail, parameter_help
 
-from .msgdefs import SchemaError, message_definition
-from .parameters import RECORDER
+from .parameters import table
 
 
 def import_type(type_name: str):
@@ -69,7 +69,7 @@ DRAIN_MAX = 60.0                       # [s] longest drain of a backlog after th
 class Recorder(Node):
     def __init__(self, path: str, **kw):
         super().__init__("recorder", **kw)
-        p = declare_table(self, RECORDER)
+        p = declare_table(self, table())
         try:
             self.exclude = re.compile(p["exclude"] or "(?!)")
         except re.error as exc:
@@ -81,7 +81,7 @@ class Recorder(Node):
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = open(self.path, "wb")
         self.writer = Writer(self._file, chunk_size=p["chunk_size"], compression=CompressionType.ZSTD)
-        self.writer.start(profile="ros2", library="swarm_bringup.recorder (mcap python)")
+        self.writer.start(profile="ros2", library="swarm_bags.recorder (mcap python)")
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}
         self._subs = []
@@ -220,7 +220,7 @@ def main(args=None):
     argv = sys.argv if args is None else args
     rest = rclpy.utilities.remove_ros_args(argv)
     ap = argparse.ArgumentParser(prog="swarm-record", description="Record every topic to one MCAP file.",
-                                 epilog=parameter_help(RECORDER), formatter_class=argparse.RawDescriptionHelpFormatter)
+                                 epilog=parameter_help(table()), formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("output", help="the .mcap file to write")
     opts = ap.parse_args(rest[1:])
     rclpy.init(args=argv)

@@ -5,7 +5,7 @@ ROS topics a viewer needs (:data:`VIEW_TOPICS`: the scene, the transforms, groun
 events, the payload and every robot's proximity scan), each with its ROS 2 schema (``ros2msg``) and its messages as
 they are on the wire (CDR), so Foxglove decodes them exactly as it decodes a bag.
 
-* live (``swarm-launch --foxglove [PORT]``): the ROS node of :mod:`swarm_bringup.foxglove_bridge` forwards the
+* live (``swarm-launch --foxglove [PORT]``): the ROS node of :mod:`swarm_view.foxglove_bridge` forwards the
   topics through the server and channels made here.
 * bag (``swarm-replay BAG --foxglove [PORT]``): :func:`serve_bag` reads the bag with the mcap library (no ROS) and
   plays it once a viewer subscribes, at the run's pace times ``rate``, with the recorded log times.
@@ -48,7 +48,7 @@ def check_port(port: int, option: str = "--foxglove") -> None:
     """The port can be served on localhost: a one-line error naming it now, not a traceback from the SDK later."""
     import socket
 
-    from .provenance import UsageError
+    from swarm_core.usage import UsageError
     if not 0 <= port <= 65535:
         raise UsageError(f"{option} {port}: not a port number (0-65535)")
     if port == 0:

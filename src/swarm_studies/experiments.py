@@ -3,7 +3,7 @@
 Sweeps variant (method, dispersion, placement) x payload x swarm size x seed, each run through the real launcher and
 node graph and recorded to its own bag; by default ``potential`` runs with both dispersions from both placements
 (the comparison of the paper's reading with the slide), the other methods with their defaults from the cluster;
-every metric is then computed from the bags by :func:`swarm_bringup.bag.summary` (never from memory).
+every metric is then computed from the bags by :func:`swarm_bags.bag.summary` (never from memory).
 Writes ``runs.csv`` (every run), ``summary.md`` (medians and min/max over seeds) and the figures into the output
 folder (default ``docs/results``), plus the planner-only study of the paper beside the exact planner.
 """
@@ -21,10 +21,10 @@ from typing import NamedTuple
 
 from swarm_agent import methods
 from swarm_agent.controller import DISPERSIONS
+from swarm_bags.bag import BagError, load_run, summary
 from swarm_core.payload import PRESETS, preset
 
 from . import equilibria
-from .bag import BagError, load_run, summary
 from .sweep import launch_run, reusable, run_cases
 
 METHODS = methods.NAMES
@@ -236,7 +236,7 @@ def figures(rows, out: Path, shapes, sizes):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .figures import draw_configuration, plot_error
+    from swarm_view.figures import draw_configuration, plot_error
     seed0 = {(variant(r), r["shape"], r["robots"]): r for r in rows if int(r["seed"]) == 0}
     colors = dict(zip(sizes, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
     for v in sorted({variant(r) for r in rows}, key=_variant_order):
@@ -318,11 +318,11 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
     ap.add_argument("--resilience", action="store_true",
-                    help="the resilience study instead (swarm_bringup.resilience): faults and malicious agents at 20 s, "
+                    help="the resilience study instead (swarm_studies.resilience): faults and malicious agents at 20 s, "
                          "10 robots, 120 s; default payloads peanut and cross, one seed")
     ap.add_argument("--offline", action="store_true",
                     help="with --resilience: the adaptation on and off on every payload, in the pure closed loop "
-                         "(swarm_bringup.offline), not the graph")
+                         "(swarm_studies.offline), not the graph")
     ap.add_argument("--scenarios", nargs="+", default=None,
                     help="with --resilience: only these scenarios (names as in the table, e.g. 'stop 3')")
     ap.add_argument("--report-only", action="store_true",

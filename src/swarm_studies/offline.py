@@ -11,6 +11,7 @@ from oddrugs_planner import plan as planner
 from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_agent.controller import Sensors
+from swarm_bringup.composition import lane_radius
 from swarm_core import attacks, footbot
 from swarm_core import run as run_contract
 from swarm_core.payload import Payload
@@ -19,8 +20,6 @@ from swarm_sim.config import WorldConfig
 from swarm_sim.placement import initial_poses
 from swarm_sim.setup import RunSetup
 from swarm_sim.world import World
-
-from .composition import lane_radius
 
 
 def plan_goals(payload: Payload, n: int, placement="cluster", seed: int = 0, algorithm: str = "oddrugs"):

@@ -1,7 +1,7 @@
 """ROS node of the Foxglove live view (``swarm-launch --foxglove [PORT]``, started by the launcher beside the recorder).
 
-It subscribes to the view topics (:data:`swarm_bringup.foxglove_view.VIEW_TOPICS`) as serialized messages and
-forwards the bytes, with each topic's ROS 2 schema, through the channels of :mod:`swarm_bringup.foxglove_view`. With
+It subscribes to the view topics (:data:`swarm_view.foxglove_view.VIEW_TOPICS`) as serialized messages and
+forwards the bytes, with each topic's ROS 2 schema, through the channels of :mod:`swarm_view.foxglove_view`. With
 ``--wait-viewer`` (the launcher's ``--wait-subscribers``) it subscribes to ``/swarm/state`` only once a viewer has
 subscribed to a channel, and the simulator (which waits for that many readers of ``/swarm/state`` before tick 0)
 waits for the viewer.
@@ -17,10 +17,10 @@ import rclpy.utilities
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
+from swarm_core.msgdefs import SchemaError, message_definition
 from swarm_ros_util import LATCHED, RELIABLE, message_class
 
 from .foxglove_view import DEFAULT_PORT, LATCHED_TOPICS, channel, selected, start_server
-from .msgdefs import SchemaError, message_definition
 
 STATE_TOPIC = "/swarm/state"
 

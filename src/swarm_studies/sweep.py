@@ -9,7 +9,7 @@ import sys
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
-from .bag import BagError, summary
+from swarm_bags.bag import BagError, summary
 
 
 def launch_run(args: list, bag: Path, domain: int, duration: float, log_dir: Path) -> None:

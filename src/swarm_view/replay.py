@@ -12,9 +12,10 @@ import signal
 import sys
 import time
 
-from .bag import BagError, format_summary, iter_messages, load_run, summary
+from swarm_bags.bag import BagError, format_summary, iter_messages, load_run, summary
+from swarm_core.usage import UsageError, check_writable
+
 from .foxglove_view import DEFAULT_PORT, check_port
-from .provenance import UsageError, check_writable
 
 
 def build_parser():
@@ -86,7 +87,7 @@ def _channels(path):
 def play(path, rate: float, topics, loop: bool, delay: float) -> int:
     import rclpy
 
-    from .recorder import import_type
+    from swarm_bags.recorder import import_type
     chans = _channels(path)
     stop = {"flag": False}
     rclpy.init()
