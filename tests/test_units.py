@@ -2,6 +2,8 @@
 (from AgentStatus.msg), the method registry (one source for the agent, the launcher and the experiments), the
 launcher's composition, installed parameter files and relative topic names."""
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -126,6 +128,39 @@ def test_a_new_payload_preset_and_fault_kind_are_one_function_and_one_entry_each
     r = offline.run(p, 3, 3.0, placement="ring", fault_specs=["fb1:numb@1"])
     w = r.world
     assert ((1, "proximity") in w.sensor_faults and (1, "rab") in w.sensor_faults and not w.failed[1])
+
+
+SENSOR_DUMMY = """
+import types, math
+from swarm_core import sensors
+compass = types.ModuleType("compass")        # a dummy unit: the robot's heading, as one float
+compass.NAME, compass.FIELD, compass.OPTIONAL, compass.ABSENT = "compass", "heading", True, None
+compass.MSG_TYPE = "std_msgs/msg/Float64"
+compass.SETTINGS = {"compass_on": (True, "run the compass")}
+compass.enabled = lambda cfg: bool(cfg.compass_on)
+compass.simulate = lambda scene, cfg, rng: [float(a) for a in scene.poses[:, 2]]
+compass.value = float
+compass.dropped = lambda cfg: None
+sensors.UNITS = (*sensors.UNITS, compass)    # its line in UNITS (before anything reads them)
+sensors.BY_NAME[compass.NAME] = compass
+from swarm_agent.controller import Controller, Sensors
+from swarm_core.payload import preset
+from swarm_studies import offline
+seen = []
+step = Controller.step
+Controller.step = lambda self, s: (seen.append(s.heading), step(self, s))[1]
+r = offline.run(preset("square"), 2, 1.0, placement="ring")
+assert len(seen) == 20 and all(isinstance(h, float) for h in seen), seen[:3]
+assert abs(seen[-1] - r.world.poses()[1, 2]) < 0.5
+print("ok", Sensors.__dataclass_fields__["heading"].default)
+"""
+
+
+def test_a_new_sensor_is_one_module_and_one_line_in_units():
+    """A sensor unit registered in sensors.UNITS: the world simulates it (its settings are world settings), the
+    controller's Sensors has its field, and the offline loop feeds it (in a fresh process, as at import)."""
+    out = subprocess.run([sys.executable, "-c", SENSOR_DUMMY], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0 and out.stdout.strip() == "ok None", out.stdout + out.stderr
 
 
 def test_method_registry_is_what_every_tool_offers():
