@@ -141,10 +141,16 @@ def test_non_convex_payload_collides_inside_its_notch():
 
 
 def test_heavy_payload_barely_moves():
-    w = world_with([[-0.5 - R - 0.001, 0.0, 0.0]])
-    for _ in range(50):
-        w.step({"fb0": (0.3, 0.0)})
-    assert np.hypot(*w.payload_pose()[:2]) < 1e-3
+    """One foot-bot pushing at full drive does not move the payload (its ground friction is far above a foot-bot's
+    force); the same push on a payload with almost no ground friction does, so the robot really pushed."""
+    moved = {}
+    for name, friction in (("heavy", float("nan")), ("light", 0.5)):
+        w = world_with([[-0.5 - R - 0.001, 0.0, 0.0]], payload_friction_force=friction)
+        for _ in range(50):
+            w.step({"fb0": (0.3, 0.0)})
+        assert w.rim_distances()[0] < 1e-3, name                # it drove into contact and pressed on
+        moved[name] = np.hypot(*w.payload_pose()[:2])
+    assert moved["heavy"] < 1e-3 and moved["light"] > 0.05, moved
 
 
 def run_world(seed):

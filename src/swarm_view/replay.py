@@ -84,6 +84,18 @@ def _channels(path):
             for c in s.channels.values()}
 
 
+def _flush(pubs, timeout: float = 2.0) -> None:
+    """Wait (at most ``timeout`` s) until the readers have acknowledged what was published: a reliable sample still
+    in flight is lost when the process exits."""
+    from rclpy.duration import Duration
+    end = time.monotonic() + timeout
+    for pub in pubs:
+        left = end - time.monotonic()
+        if left <= 0 or not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
+            print("warning: some readers did not acknowledge the last messages in time", file=sys.stderr)
+            return
+
+
 def play(path, rate: float, topics, loop: bool, delay: float) -> int:
     import rclpy
 
@@ -121,7 +133,7 @@ def play(path, rate: float, topics, loop: bool, delay: float) -> int:
                 n += 1
             if not loop:
                 break
-        time.sleep(0.2)   # let the last messages leave
+        _flush(pubs.values())
         print(f"replayed {n} messages on {len(pubs)} topics")
         return 130 if stop["flag"] else 0
     finally:
