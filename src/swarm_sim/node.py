@@ -102,15 +102,15 @@ class SimNode(Node):
         # every enabled sensor unit: one outlet per robot; every actuator unit: one subscription per robot
         self.units = self.world.units
         self.outlets = {(u.NAME, n): Outlet(self, u, f"/{n}/{u.NAME}", raw) for n in names for u in self.units}
+        # what each actuator unit's value does here: an agent's actuation, a foreign controller's wheels and emitter
+        on = {actuators.actuation: self._on_actuation, actuators.wheels: self._on_cmd,
+              actuators.rab_emitter: self._on_data}
         for name in names:
-            if name not in external:
-                subscribe(self, actuators.actuation, f"/{name}/{actuators.actuation.NAME}",
-                          lambda stamp, value, n=name: self._on_actuation(n, stamp, value), raw)
+            units = () if name in external else actuators.UNITS
             if name in external or self.mode == "realtime":
-                subscribe(self, actuators.wheels, f"/{name}/{actuators.wheels.NAME}",
-                          lambda stamp, value, n=name: self._on_cmd(n, stamp, value), raw)
-                subscribe(self, actuators.rab_emitter, f"/{name}/{actuators.rab_emitter.NAME}",
-                          lambda stamp, value, n=name: self._on_data(n, stamp, value), raw)
+                units += actuators.FOREIGN_UNITS
+            for u in units:
+                subscribe(self, u, f"/{name}/{u.NAME}", lambda stamp, value, n=name, f=on[u]: f(n, stamp, value), raw)
         # for viewers: transforms, the scene, the agents' states (colours)
         self.publish_tf = g("publish_tf")
         self.markers_period = g("markers_period")
