@@ -12,7 +12,7 @@ STAMP_MSGS := $(VENV)/.stamp-msgs
 STAMP_PROJ := $(VENV)/.stamp-project
 PYTEST_ARGS ?=
 
-.PHONY: install demo lint test test-fast fuzz bench bench-sim bench-planner experiments experiments-quick equilibria clean distclean
+.PHONY: install demo lint test test-fast config fuzz bench bench-sim bench-planner experiments experiments-quick equilibria clean distclean
 
 install: $(STAMP_PROJ)
 
@@ -45,6 +45,10 @@ lint: install
 
 test: lint
 	$(VPY) -m pytest $(PYTEST_ARGS)
+
+# the installed parameter files (config/agent.yaml, sim.yaml), written from the parameter tables
+config: install
+	$(VPY) -m swarm_bringup.parameters
 
 test-fast: lint
 	SWARM_TEST_NO_DDS=1 $(VPY) -m pytest -m "not slow and not ros" $(PYTEST_ARGS)

@@ -46,7 +46,7 @@ def test_eq2_wheels_by_hand():
 
 
 def test_align_then_approach_then_ready_on_contact():
-    c = Controller("fb0", Params(swarm_size=2))
+    c = Controller("fb0", Params(num_robots=2))
     beacon_left = [Reading("payload", 1.0, 1.0)]
     left, right = c.step(Sensors(0.0, NOTHING, beacon_left))
     assert c.state == ALIGN and right > left                # turning left, towards the beacon
@@ -60,15 +60,15 @@ def test_align_then_approach_then_ready_on_contact():
 
 
 def test_contact_with_a_robot_is_not_contact_with_the_payload():
-    c = Controller("fb0", Params(swarm_size=2))
+    c = Controller("fb0", Params(num_robots=2))
     c.state = APPROACH
     # the front rays see something 1 cm away, but RAB says a robot is right there: not the payload
     c.step(Sensors(0.0, touching(), [Reading("payload", 1.0, 0.0), peer("fb1", 2 * footbot.RADIUS + 0.01, 0.0, APPROACH)]))
     assert c.state == APPROACH
 
 
-def ready_robot(swarm_size=3, **kw):
-    c = Controller("fb0", Params(swarm_size=swarm_size, **kw))
+def ready_robot(num_robots=3, **kw):
+    c = Controller("fb0", Params(num_robots=num_robots, **kw))
     c.state = APPROACH
     c.step(Sensors(0.0, touching(), [Reading("payload", 0.6, 0.0)]))
     assert c.state == READY
@@ -86,17 +86,17 @@ def test_all_ready_starts_dispersion():
 
 
 def test_ready_waits_for_the_swarm_size():
-    c = ready_robot(swarm_size=3)
+    c = ready_robot(num_robots=3)
     rab = [Reading("payload", 0.6, 0.0), peer("fb1", 0.8, 2.0, READY, ready=True)]
     c.step(Sensors(0.1, touching(), rab))
     assert c.state == READY                                   # only 2 of 3 known
 
 
 def test_a_silent_robot_is_no_longer_waited_for():
-    c = ready_robot(swarm_size=2, peer_timeout=2.0)
+    c = ready_robot(num_robots=2, peer_timeout=2.0)
     c.step(Sensors(0.1, touching(), [Reading("payload", 0.6, 0.0), peer("fb1", 0.8, 2.0, APPROACH)]))
     assert c.state == READY
-    # fb1's heartbeat (its RAB emission) stops: after peer_timeout it is gone, and no longer counted in swarm_size
+    # fb1's heartbeat (its RAB emission) stops: after peer_timeout it is gone, and no longer counted in num_robots
     t = 0.2
     while c.state == READY and t < 40:
         c.step(Sensors(t, touching(), [Reading("payload", 0.6, 0.0)]))
@@ -106,7 +106,7 @@ def test_a_silent_robot_is_no_longer_waited_for():
 
 
 def test_missing_robot_never_blocks_ready_forever():
-    c = ready_robot(swarm_size=5, ready_timeout=3.0)
+    c = ready_robot(num_robots=5, ready_timeout=3.0)
     t = 0.1
     # a peer that stays "not ready" forever (e.g. stuck behind others) stops blocking after ready_timeout
     while c.state == READY and t < 10:
@@ -116,7 +116,7 @@ def test_missing_robot_never_blocks_ready_forever():
 
 
 def test_timers_drive_disperse_wall_follow_step_and_done():
-    c = ready_robot(swarm_size=1, disperse_time=1.0, wall_follow_time=0.5, step_time=0.3, loops=1)
+    c = ready_robot(num_robots=1, disperse_time=1.0, wall_follow_time=0.5, step_time=0.3, loops=1)
     seen = []
     t = 0.1
     while c.state != DONE and t < 10:
@@ -134,14 +134,14 @@ def test_timers_drive_disperse_wall_follow_step_and_done():
 
 
 def test_refine_option_ends_in_refine():
-    c = ready_robot(swarm_size=1, disperse_time=0.2, loops=0, refine=True)
+    c = ready_robot(num_robots=1, disperse_time=0.2, loops=0, refine=True)
     for k in range(1, 6):
         c.step(Sensors(0.1 * k, touching(), [Reading("payload", 0.6, 0.0)]))
     assert c.state == REFINE
 
 
 def test_disperse_slides_away_from_a_close_robot():
-    c = Controller("fb0", Params(swarm_size=1))
+    c = Controller("fb0", Params(num_robots=1))
     c.state = DISPERSE
     c.since = 0.0
     # payload on the robot's left (rays around +pi/2), another robot close behind (bearing pi): the tangential
@@ -165,7 +165,7 @@ def test_protocol_round_trip_and_foreign_bytes():
 
 
 def test_contact_has_hysteresis():
-    c = ready_robot(swarm_size=2)
+    c = ready_robot(num_robots=2)
     weaker = [0.0] * 24
     weaker[0] = weaker[23] = 0.4           # below the threshold (0.5) but above the release (0.25): still touching
     c.step(Sensors(0.1, weaker, [Reading("payload", 0.6, 0.0)]))
@@ -193,7 +193,7 @@ def test_refine_leaves_the_cross_local_minimum_by_exploring():
 def test_refine_blocked_by_a_neighbour_makes_room_once_the_swarm_is_stuck():
     """The error says 'go ahead' but a touching neighbour is right ahead: the robot waits; once the estimated error
     has not fallen for explore_after seconds it explores the other way, making room."""
-    c = Controller("fb0", Params(swarm_size=2, refine=True))
+    c = Controller("fb0", Params(num_robots=2, refine=True))
     c.state, c.since, c.contact = REFINE, 0.0, True
     p = [0.0] * 24
     p[5] = p[6] = 1.0                                      # the payload on the robot's left: ccw = straight ahead
@@ -210,7 +210,7 @@ def test_refine_blocked_by_a_neighbour_makes_room_once_the_swarm_is_stuck():
 
 def done_robot(**kw):
     """A robot that has finished (DONE) hearing fb1 and fb2."""
-    c = Controller("fb0", Params(swarm_size=3, disperse_time=0.5, loops=0, **kw))
+    c = Controller("fb0", Params(num_robots=3, disperse_time=0.5, loops=0, **kw))
     c.state, c.since = DISPERSE, 0.0
     rab = [Reading("payload", 0.6, 0.0), peer("fb1", 0.8, 2.0, DISPERSE), peer("fb2", 0.8, -2.0, DISPERSE)]
     t = 0.0
@@ -249,7 +249,7 @@ R2 = 2 * footbot.RADIUS
 
 
 def approaching(**kw):
-    c = Controller("fb0", Params(swarm_size=6, **kw))
+    c = Controller("fb0", Params(num_robots=6, **kw))
     c.state, c.since = APPROACH, 0.0
     return c
 
@@ -282,7 +282,7 @@ def test_detour_takes_a_gap_wide_enough_for_the_robot():
 
 def refining(**kw):
     """A robot in REFINE with the payload on its left (counter-clockwise = straight ahead) and no error along it."""
-    c = Controller("fb0", Params(swarm_size=3, refine=True, **kw))
+    c = Controller("fb0", Params(num_robots=3, refine=True, **kw))
     c.state, c.since, c.contact = REFINE, 0.0, True
     p = [0.0] * 24
     p[5] = p[6] = 1.0

@@ -107,7 +107,7 @@ def test_in_contact_the_part_into_the_payload_is_dropped():
 
 
 def ready_robot(**kw):
-    c = Controller("fb0", Params(swarm_size=1, dispersion="step", **kw))
+    c = Controller("fb0", Params(num_robots=1, dispersion="step", **kw))
     c.state = State.APPROACH
     c.step(Sensors(0.0, touching(), [Reading(BEACON, 0.6, 0.0)]))
     assert c.state == State.READY
@@ -136,7 +136,7 @@ def test_the_loop_order_and_its_timers():
 def test_a_step_that_cannot_be_made_ends_at_step_timeout():
     # the peer behind pushes forwards, but the readings never change (the robot cannot turn in this feed): the
     # STEP state gives up after step_timeout and the loop goes on
-    c = Controller("fb0", Params(swarm_size=1, dispersion="step", step_timeout=1.5, b=0.0))
+    c = Controller("fb0", Params(num_robots=1, dispersion="step", step_timeout=1.5, b=0.0))
     c.state, c.since = State.STEP, 0.0
     peer = Reading("fb1", 0.4, 0.5, protocol.encode(State.STEP, 0, False, True))
     t = 0.0

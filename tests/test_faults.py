@@ -155,7 +155,7 @@ def test_a_pusher_or_dragger_drives_at_full_speed_once_in_contact(attack):
     from swarm_agent.states import State
     prox = [0.0] * 24
     prox[0] = prox[23] = 1.0                                   # the payload straight ahead
-    c = Controller("fb0", Params(attack=attack, swarm_size=1))
+    c = Controller("fb0", Params(attack=attack, num_robots=1))
     c.state, c.since = State.DONE, 0.0
     left, right = c.step(Sensors(0.0, prox, [Reading("payload", 0.6, 0.0)]))
     v, w = footbot.wheels_to_twist(left, right)
@@ -163,7 +163,7 @@ def test_a_pusher_or_dragger_drives_at_full_speed_once_in_contact(attack):
         assert v == pytest.approx(footbot.MAX_WHEEL_SPEED, rel=0.05) and abs(w) < 0.1
     else:                                                      # turning to run along it
         assert abs(w) > 1.0 and math.isfinite(v)
-    honest = Controller("fb0", Params(swarm_size=1))
+    honest = Controller("fb0", Params(num_robots=1))
     honest.state, honest.since = State.DONE, 0.0
     assert honest.step(Sensors(0.0, prox, [Reading("payload", 0.6, 0.0)])) == (0.0, 0.0)
 
@@ -188,7 +188,7 @@ def ghost_after(kind, ghosts=True):
     """fb0's controller hears fb1, fb1 suffers ``kind`` and stays silent past peer_timeout. -> (controller, world)"""
     from swarm_agent.controller import Controller, Params, Sensors
     w = side_by_side_world()
-    c = Controller("fb0", Params(ghosts=ghosts, swarm_size=2))
+    c = Controller("fb0", Params(ghosts=ghosts, num_robots=2))
 
     def tick():
         sensed = w.sense()
@@ -248,7 +248,7 @@ def watch_peer(path, state, t_end=3.0, **params):
     ``path(t)``, for ``t_end`` s of 0.1 s ticks. -> fb0's controller."""
     from swarm_agent import protocol
     from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
-    c = Controller("fb0", Params(swarm_size=2, **params))
+    c = Controller("fb0", Params(num_robots=2, **params))
     data = protocol.encode(state, 0, True, True)
     for k in range(int(round(t_end / 0.1)) + 1):
         t = 0.1 * k
@@ -301,7 +301,7 @@ def test_hold_waits_for_the_others_at_most_hold_timeout():
     from swarm_agent import protocol
     from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
     from swarm_agent.states import State
-    c = Controller("fb0", Params(swarm_size=2, goal=(0.0, 0.0), hold_then_refine=True, hold_timeout=5.0))
+    c = Controller("fb0", Params(num_robots=2, goal=(0.0, 0.0), hold_then_refine=True, hold_timeout=5.0))
     c.enter(State.HOLD, 0.0)
     late = protocol.encode(State.GOTO_SLOT, 0, False, False)                # a peer that never gets to its slot
     states = []
@@ -324,7 +324,7 @@ def hear(c, t, names):
 
 def planned(roster):
     from swarm_agent.controller import Controller, Params
-    c = Controller("fb0", Params(goal=(0.6, 0.0), replan=True, swarm_size=len(roster)))
+    c = Controller("fb0", Params(goal=(0.6, 0.0), replan=True, num_robots=len(roster)))
     c.plan_roster = frozenset(roster)
     return c
 

@@ -200,7 +200,7 @@ def test_bag_says_how_it_was_made_and_that_it_is_whole(recorded):
     assert run["version"] and run["version"] != "unknown"
     params = json.loads(meta["parameters"])
     assert {"/swarm_sim", "/fb0/agent", "/fb1/agent", "/fb2/agent", "/recorder", "/oddrugs_planner"} <= set(params)
-    assert params["/swarm_sim"]["duration"] == 25.0 and params["/fb0/agent"]["swarm_size"] == 3
+    assert params["/swarm_sim"]["duration"] == 25.0 and params["/fb0/agent"]["num_robots"] == 3
     s = summary(recorded["bag"])
     assert s["end_reason"] == "completed" and s["complete"] and s["domain_id"] == int(recorded["domain"])
 

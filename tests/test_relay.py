@@ -29,7 +29,7 @@ def _sensors(t, pose, rab, proximity=None):
 def test_a_relayed_carrier_counts_in_the_estimate_and_drops_out_when_its_news_gets_old():
     """fb0 at the origin hears fb1 (1 m ahead) and the beacon (0.5 m ahead); fb1 relays fb2, a carrier 4 m away that
     fb0 cannot hear: fb0's centroid of (fb0, fb1, fb2) counts it, until the news is older than relay_age."""
-    c = Controller("fb0", Params(relay=True, swarm_size=3, ghosts=True))
+    c = Controller("fb0", Params(relay=True, num_robots=3, ghosts=True))
     c.contact = True
     fb1 = protocol.encode(5, 0, True, True) + protocol.encode_relay((1.0, 0.0), [(2, True, 4.0, 0.0, 0.2)])
     rab = [Reading("fb1", 1.0, 0.0, fb1), Reading(BEACON, 0.5, 0.0, b"")]
@@ -41,7 +41,7 @@ def test_a_relayed_carrier_counts_in_the_estimate_and_drops_out_when_its_news_ge
     assert ex == pytest.approx((0.0 + 1.0 + 4.0) / 3 - 0.5, abs=1e-5) and ey == pytest.approx(0.0, abs=1e-6)
     assert "fb2" not in c.peers.ghosts
     stale = protocol.encode(5, 0, True, True) + protocol.encode_relay((1.0, 0.0), [(2, True, 4.0, 0.0, 20.0)])
-    c2 = Controller("fb0", Params(relay=True, swarm_size=3))
+    c2 = Controller("fb0", Params(relay=True, num_robots=3))
     c2.step(_sensors(0.0, (0.0, 0.0, 0.0), [Reading("fb1", 1.0, 0.0, stale), rab[1]]))
     c2.contact = True
     ex2, _, _ = c2.centroid_error(rab[1], rab[:1])

@@ -193,8 +193,10 @@ def test_installed_config_files_list_every_parameter_with_its_default():
     import re
 
     from swarm_bringup.config import installed
-    from swarm_bringup.parameters import CONFIG_HEADERS, LAUNCHER_SETS, tables
+    from swarm_bringup.parameters import CONFIG_HEADERS, LAUNCHER_SETS, installed_texts, tables
     t = tables()
+    for fname, text in installed_texts().items():         # as 'make config' writes them
+        assert installed()[fname.removesuffix(".yaml")].read_text() == text, f"{fname}: run 'make config'"
     for key, (fname, section, _) in CONFIG_HEADERS.items():
         text = installed()[fname.removesuffix(".yaml")].read_text()
         active = yaml.safe_load(text)[section]["ros__parameters"]

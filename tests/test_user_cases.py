@@ -87,7 +87,7 @@ def test_a_payload_file_keeps_its_size(tmp_path):
     ("/**/agent", {"tick_rate": 5.0}, "--tick-rate"),
     ("swarm_sim", {"num_robots": 4}, "--robots"),
     ("swarm_sim", {"robot_prefix": "r"}, "fb0, fb1"),
-    ("/**/agent", {"swarm_size": 4}, "--robots"),
+    ("/**/agent", {"num_robots": 4}, "--robots"),
     ("swarm_sim", {"seed": 5}, "--seed"),
 ])
 def test_a_run_wide_setting_in_a_parameter_file_is_refused_when_it_contradicts_the_run(tmp_path, section, params,
@@ -117,7 +117,7 @@ def test_the_launcher_gives_the_run_wide_settings_to_every_node():
     launch.validate(o)
     p = composition.parameters(o, run.robot_names(3), preset("cross"), np.zeros((3, 3)), None, False)
     assert p["swarm_sim"]["tick_rate"] == 20.0 and p["/**/agent"]["tick_rate"] == 20.0
-    assert p["swarm_sim"]["num_robots"] == 3 and p["/**/agent"]["swarm_size"] == 3
+    assert p["swarm_sim"]["num_robots"] == 3 and p["/**/agent"]["num_robots"] == 3
     assert p["swarm_sim"]["robot_prefix"] == run.ROBOT_PREFIX
 
 

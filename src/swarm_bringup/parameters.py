@@ -69,8 +69,8 @@ LAUNCHER_SETS = {
     "swarm_sim": {"num_robots", "seed", "duration", "mode", "rate_factor", "executor", "startup_timeout",
                   "initial_poses", "publish_odom", "min_subscribers", "state_subscribers", "wait_for_readers",
                   "payload_file", "payload_shape", "slots", "faults", "faults_file", "fail_rate", "malicious",
-                  "payload_scale", "beacon_range", "external", "tick_rate", "robots", "robot_prefix"},
-    "agent": {"method", "swarm_size", "tick_rate", "lane_radius", "goal", "refine", "loops", "hold_then_refine",
+                  "payload_scale", "beacon_range", "external", "tick_rate", "robot_names", "robot_prefix"},
+    "agent": {"method", "num_robots", "tick_rate", "lane_radius", "goal", "refine", "loops", "hold_then_refine",
               "dispersion", "b", "attack", "ghosts", "replan", "plan", "relay", "detour", "refine_room",
               "refine_push", "refine_max_speed", "ready_timeout"},
 }
@@ -100,9 +100,31 @@ def config_text(node_key: str, table: dict, header: str, managed=()) -> str:
 CONFIG_HEADERS = {
     "agent": ("agent.yaml", "/**/agent", "Every parameter of the agent nodes (swarm_agent), for all robots at once, with its "
               "default.\nUse: swarm-launch --params agent (this installed file, edited) or --params PATH; see\n"
-              "docs/controller.md for why each value. Written by swarm_bringup.parameters.config_text; tests keep it in "
-              "sync."),
+              "docs/controller.md for why each value. Written by 'make config' (swarm_bringup.parameters); a test keeps "
+              "it in sync."),
     "swarm_sim": ("sim.yaml", "swarm_sim", "Every parameter of the simulator node (swarm_sim), with its default; SI units (m, "
                   "rad, s).\nUse: swarm-launch --params sim, or swarm-sim --ros-args --params-file PATH. Written by\n"
-                  "swarm_bringup.parameters.config_text; tests keep it in sync."),
+                  "'make config' (swarm_bringup.parameters); a test keeps it in sync."),
 }
+
+
+def installed_texts() -> dict:
+    """{file name: the text it must hold} of the installed parameter files (``config/agent.yaml``, ``sim.yaml``)."""
+    t = tables()
+    return {fname: config_text(section, t[key], header, LAUNCHER_SETS.get(key, ()))
+            for key, (fname, section, header) in CONFIG_HEADERS.items()}
+
+
+def main() -> int:
+    """``make config``: write the installed parameter files from the parameter tables."""
+    from .config import installed
+    where = installed()
+    for fname, text in installed_texts().items():
+        path = where[fname.removesuffix(".yaml")]
+        path.write_text(text)
+        print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

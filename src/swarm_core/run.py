@@ -28,19 +28,19 @@ def robot_index(name: str, prefix: str = ROBOT_PREFIX) -> int | None:
 
 # node -> {parameter: the launcher option that sets it for every node of the run}
 RUN_WIDE = {
-    "swarm_sim": {"tick_rate": "--tick-rate", "num_robots": "--robots", "robots": "--robots",
+    "swarm_sim": {"tick_rate": "--tick-rate", "num_robots": "--robots", "robot_names": "--robots",
                   "robot_prefix": "(the robots are fb0, fb1, ...)", "seed": "--seed", "duration": "--duration",
                   "mode": "--mode", "rate_factor": "--rate-factor"},
-    "agent": {"tick_rate": "--tick-rate", "swarm_size": "--robots"},
+    "agent": {"tick_rate": "--tick-rate", "num_robots": "--robots"},
 }
 
 
 def run_values(tick_rate: float, robots: int, seed: int, duration: float, mode: str, rate_factor: float) -> dict:
     """{node: {parameter: value}} of the run-wide settings, as the launcher gives them to every node."""
-    return {"swarm_sim": {"tick_rate": float(tick_rate), "num_robots": int(robots), "robots": [""],
+    return {"swarm_sim": {"tick_rate": float(tick_rate), "num_robots": int(robots), "robot_names": [""],
                           "robot_prefix": ROBOT_PREFIX, "seed": int(seed), "duration": float(duration), "mode": mode,
                           "rate_factor": float(rate_factor)},
-            "agent": {"tick_rate": float(tick_rate), "swarm_size": int(robots)}}
+            "agent": {"tick_rate": float(tick_rate), "num_robots": int(robots)}}
 
 
 def _same(a, b) -> bool:

@@ -8,8 +8,8 @@ from dataclasses import fields
 from .config import WorldConfig
 
 NODE = {
-    "robots": ([""], "robot names; [''] = num_robots names '<robot_prefix><i>'"),
-    "num_robots": (3, "number of robots when 'robots' is empty"),
+    "robot_names": ([""], "robot names; [''] = num_robots names '<robot_prefix><i>'"),
+    "num_robots": (3, "number of robots when 'robot_names' is empty"),
     "robot_prefix": ("fb", "prefix of the generated robot names"),
     "payload_shape": ("cross", "payload preset: circle | square | cross | peanut"),
     "payload_file": ("", "JSON/YAML outline; overrides payload_shape"),

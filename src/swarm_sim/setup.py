@@ -48,7 +48,7 @@ class RunSetup:
     @classmethod
     def from_parameters(cls, g, world_fields) -> RunSetup:
         """From the simulator node's parameters (``g(name)`` -> value; ``world_fields``: the WorldConfig ones)."""
-        names = [n for n in g("robots") if n]
+        names = [n for n in g("robot_names") if n]
         if not names:
             if g("num_robots") < 1:
                 raise SetupError(f"num_robots must be at least 1, got {g('num_robots')}")

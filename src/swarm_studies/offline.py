@@ -76,7 +76,7 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
     base = params if isinstance(params, dict) else (dict(params.__dict__) if params else {})
     ctrls = []
     for i, name in enumerate(names):
-        d = dict(base, swarm_size=n)
+        d = dict(base, num_robots=n)
         if goals is not None:           # as the launcher sets them (composition.parameters)
             d["goal"] = tuple(goals[i])
             d.setdefault("lane_radius", lane_radius(payload))

@@ -14,7 +14,7 @@ from .perception import P, Percept
 
 @dataclass
 class ReadyParams:
-    swarm_size: int = P(0, "robots to wait for in READY (0 = every robot heard)")
+    num_robots: int = P(0, "robots to wait for in READY (0 = every robot heard)")
     ready_timeout: float = P(30.0, "[s] longest wait in READY (a robot that cannot reach the payload must not block)")
     make_room_speed: float = P(0.05, "[m/s] top speed of READY robots making room for peers not yet ready")
 
@@ -46,7 +46,7 @@ class Ready(Behaviour):
             if not (d.cycle > c.cycle or (d.cycle == c.cycle and d.ready)):
                 return False
         gone = len(c.peers.last_heard) - len(peers)          # heard once, silent since: no longer waited for
-        return c.p.swarm_size <= 0 or len(peers) + 1 >= c.p.swarm_size - gone
+        return c.p.num_robots <= 0 or len(peers) + 1 >= c.p.num_robots - gone
 
     def _make_room(self, robots, rays, surface, t) -> tuple[float, float]:
         """READY holds contact; while some live peer is still not ready (often blocked behind a row of ready robots

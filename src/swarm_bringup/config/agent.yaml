@@ -1,6 +1,6 @@
 # Every parameter of the agent nodes (swarm_agent), for all robots at once, with its default.
 # Use: swarm-launch --params agent (this installed file, edited) or --params PATH; see
-# docs/controller.md for why each value. Written by swarm_bringup.parameters.config_text; tests keep it in sync.
+# docs/controller.md for why each value. Written by 'make config' (swarm_bringup.parameters); a test keeps it in sync.
 /**/agent:
   ros__parameters:
     # method: potential    # set by swarm-launch (its options, the method); the method this agent runs: potential, potential-refine, oddrugs, hybrid (it sets the defaults of the controller parameters; each one set explicitly overrides it)
@@ -8,25 +8,11 @@
     # tick_rate: 10.0    # set by swarm-launch (its options, the method); ticks per simulated second; must match the simulator's
     # plan: ''    # set by swarm-launch (its options, the method); planned methods with replan: the launch plan as JSON (payload vertices and CoM, the planner's algorithm and seed, every robot's slot), written by the launcher; '' = no re-planning
     raw_io: true    # sensor and actuator topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion
-    # swarm_size: 0    # set by swarm-launch (its options, the method); robots to wait for in READY (0 = every robot heard)
+    # num_robots: 0    # set by swarm-launch (its options, the method); robots to wait for in READY (0 = every robot heard)
+    # ready_timeout: 30.0    # set by swarm-launch (its options, the method); [s] longest wait in READY (a robot that cannot reach the payload must not block)
+    make_room_speed: 0.05    # [m/s] top speed of READY robots making room for peers not yet ready
     # loops: 2    # set by swarm-launch (its options, the method); N: wall-follow excursions; the (N+1)-th dispersion ends in DONE (or REFINE)
     # refine: false    # set by swarm-launch (its options, the method); beyond the paper: decentralized refinement of the support centroid after the loops
-    approach_speed: 0.1    # [m/s] approach speed
-    turn_gain: 2.0    # [rad/s per rad] heading controller gain
-    turn_max_rate: 1.5    # [rad/s] top turn rate when turning in place
-    drive_max_rate: 2.0    # [rad/s] top turn rate while driving
-    search_turn: 1.0    # [rad] heading error used to turn in place while no beacon is heard
-    align_tolerance: 0.2    # [rad] ALIGN ends when the beacon is this close to the front
-    contact_threshold: 0.5    # proximity reading that counts as touching (0.5 = 2 cm from the rim)
-    contact_release: 0.25    # touching ends below this reading (about 4 cm): hysteresis, so that a robot rounding a corner does not flicker in and out of the others' estimate
-    robot_ray_margin: 0.15    # [rad] a proximity ray this close to a heard robot's disc sees that robot, not the payload
-    robot_ray_reach: 0.03    # [m] beyond 2R + the proximity range, a heard robot masks no ray
-    avoid_range: 0.25    # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
-    avoid_weight: 2.0    # weight of the push aside at contact (falls off quadratically to avoid_range)
-    avoid_push: 0.5    # share of the push that points away from the robot ahead (the rest goes round it)
-    # detour: false    # set by swarm-launch (its options, the method); approach: head straight for the beacon (no avoidance at a distance: its push back held robots still behind a row); a robot whose way in a touching body (a robot, a ghost) blocks goes through a gap wide enough for it, else round the crowd's edge on the side with fewer robots heard, until the way in is free (docs/controller.md)
-    detour_gap: 0.03    # [m] detour: a body this close (rim to rim) whose disc lies across the straight way in blocks it
-    detour_keep: 0.01    # [m] detour: rim-to-rim gap kept to the body followed
     a: 1.0    # Eq. 1 robot-robot repulsion gain
     # b: 0.0    # set by swarm-launch (its options, the method); Eq. 1 payload-beacon repulsion gain; its default is the dispersion's (DISPERSIONS; docs/controller.md)
     # dispersion: slide    # set by swarm-launch (its options, the method); how a robot moves under Eq. 1: 'step' (the paper's reading: face F, take a bounded step, come back to the payload) or 'slide' (F projected on the payload's tangent, sliding in contact)
@@ -35,16 +21,35 @@
     force_scale: 1.0    # tangential force that gives 76 % of the top speed
     force_deadband: 0.05    # tangential force below which the robot stays put
     force_release: 0.5    # a moving robot stops below force_release * force_deadband (hysteresis)
+    step_time: 2.0    # slide: the 'another step along the repulsion force' [s]
+    adapt: false    # in DONE, re-disperse when the set of robots this one hears changed (one fell silent for peer_timeout, or a newcomer appeared); off by default: measured, it helps after a removal and hurts beside a stopped robot (docs/controller.md)
+    approach_speed: 0.1    # [m/s] approach speed
+    search_turn: 1.0    # [rad] heading error used to turn in place while no beacon is heard
+    align_tolerance: 0.2    # [rad] ALIGN ends when the beacon is this close to the front
+    avoid_range: 0.25    # [m] rim-to-rim distance below which a robot ahead pushes an approaching one aside
+    avoid_weight: 2.0    # weight of the push aside at contact (falls off quadratically to avoid_range)
+    avoid_push: 0.5    # share of the push that points away from the robot ahead (the rest goes round it)
+    # detour: false    # set by swarm-launch (its options, the method); approach: head straight for the beacon (no avoidance at a distance: its push back held robots still behind a row); a robot whose way in a touching body (a robot, a ghost) blocks goes through a gap wide enough for it, else round the crowd's edge on the side with fewer robots heard, until the way in is free (docs/controller.md)
+    detour_gap: 0.03    # [m] detour: a body this close (rim to rim) whose disc lies across the straight way in blocks it
+    detour_keep: 0.01    # [m] detour: rim-to-rim gap kept to the body followed
+    contact_threshold: 0.5    # proximity reading that counts as touching (0.5 = 2 cm from the rim)
+    contact_release: 0.25    # touching ends below this reading (about 4 cm): hysteresis, so that a robot rounding a corner does not flicker in and out of the others' estimate
+    robot_ray_margin: 0.15    # [rad] a proximity ray this close to a heard robot's disc sees that robot, not the payload
+    robot_ray_reach: 0.03    # [m] beyond 2R + the proximity range, a heard robot masks no ray
+    turn_gain: 2.0    # [rad/s per rad] heading controller gain
+    turn_max_rate: 1.5    # [rad/s] top turn rate when turning in place
+    drive_max_rate: 2.0    # [rad/s] top turn rate while driving
+    slide_gap: 0.005    # [m] rim-to-payload gap kept while sliding (DISPERSE, STEP, REFINE, READY)
+    slide_gap_gain: 20.0    # [rad/m] heading bend per metre of gap error
+    slide_max_bend: 0.5    # [rad] largest heading bend towards or away from the payload
+    slide_turn_first: 0.7    # [rad] sliding: a larger heading error turns in place first
+    blocked_gap: 0.02    # [m] a robot closer than this (rim to rim) right ahead blocks the way
+    blocked_angle: 1.0471975511965976    # [rad] half-width of 'right ahead' for blocked_gap
     outer_speed_cm_s: 3.0    # Eq. 2 v_o [cm/s] (paper: 3 cm/s)
     inner_base_cm_s: 1.0    # the '+1' of Eq. 2 [cm/s]
     turning_coefficient: 15.0    # Eq. 2 c_t [cm/s per unit of reading]
     offset: 0.7    # Eq. 2 o, desired highest reading (0.7 = 1.4 cm from the payload)
     wall_follow_time: 3.0    # t_f [s]
-    slide_gap: 0.005    # [m] rim-to-payload gap kept while sliding (DISPERSE, STEP, REFINE, READY)
-    slide_gap_gain: 20.0    # [rad/m] heading bend per metre of gap error
-    slide_max_bend: 0.5    # [rad] largest heading bend towards or away from the payload
-    slide_turn_first: 0.7    # [rad] sliding: a larger heading error turns in place first
-    step_time: 2.0    # slide: the 'another step along the repulsion force' [s]
     step_length: 0.05    # step: the longest step [m] (the cap of step_gain * |F|)
     step_gain: 0.005    # step: step length per unit of |F| [m]
     step_speed: 0.1    # step: driving speed of a step [m/s]
@@ -52,9 +57,7 @@
     step_timeout: 5.0    # step: the longest STEP state (turn, then the one step) [s]
     step_return: 0.5    # step: after a step, a robot whose highest proximity reading is below this goes back to the payload before the next one (0.5 = contact_threshold: after every step; 0: only once it no longer sees the payload)
     step_turn_rate: 3.0    # step: top turn rate when facing F [rad/s]
-    blocked_gap: 0.02    # [m] a robot closer than this (rim to rim) right ahead blocks the way
-    blocked_angle: 1.0471975511965976    # [rad] half-width of 'right ahead' for blocked_gap
-    adapt: false    # in DONE, re-disperse when the set of robots this one hears changed (one fell silent for peer_timeout, or a newcomer appeared); off by default: measured, it helps after a removal and hurts beside a stopped robot (docs/controller.md)
+    peer_timeout: 2.0    # [s] a robot not heard for this long is no longer waited for
     # ghosts: false    # set by swarm-launch (its options, the method); remember where each peer was last heard (world frame, from the positioning sensor); a peer silent for peer_timeout whose body the proximity ring still sees there is a dead weight: its rays are not payload and it blocks the way; one no longer seen is forgotten (needs the positioning sensor; docs/controller.md)
     # relay: false    # set by swarm-launch (its options, the method); broadcast its own world position and relay where the robots it knows of are (a few per tick, with the age of that knowledge), and count the carriers it cannot hear in its centroid estimate (needs the positioning sensor; for payloads wider than the 3 m range-and-bearing)
     relay_age: 6.0    # [s] relayed knowledge older than this is not counted (a silent robot drops out)
@@ -64,13 +67,6 @@
     honest_speed: 0.15    # [m/s] no honest agent drives faster than this (its fastest: 0.10) over a distrust_window
     still_speed: 0.05    # [m/s] a peer announcing DONE or HOLD moves slower than this over a distrust_window
     distrust_window: 3.0    # [s] the window over which a peer's speed is measured (long enough that noisy readings do not make a still peer look fast: 1 s did, docs/controller.md)
-    # replan: false    # set by swarm-launch (its options, the method); planned methods: when the robots heard change (a peer of the plan silent for peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to the new slot (the agent node asks /plan_grasp; every survivor computes the same assignment)
-    replan_delay: 10.0    # [s] a re-plan's slots take effect this long after the robots heard changed: the same tick for every survivor however long the planner takes (that tick waits up to 3 s wall for a late answer), so a run stays deterministic
-    hold_timeout: 30.0    # [s] hybrid: longest wait in HOLD for the others to hold their slots (a robot that never gets there must not block the rest)
-    # attack: ''    # set by swarm-launch (its options, the method); '' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in contact, drives into the payload at full speed) | drag (once in contact, drives along it at full speed)
-    peer_timeout: 2.0    # [s] a robot not heard for this long is no longer waited for
-    # ready_timeout: 30.0    # set by swarm-launch (its options, the method); [s] longest wait in READY (a robot that cannot reach the payload must not block)
-    make_room_speed: 0.05    # [m/s] top speed of READY robots making room for peers not yet ready
     refine_gain: 1.0    # tangential speed per metre of centroid error along the tangent [1/s]
     # refine_max_speed: 0.03    # set by swarm-launch (its options, the method); [m/s] top refinement speed
     refine_min_speed: 0.004    # [m/s] slowest refinement speed outside the dead band
@@ -106,3 +102,7 @@
     hold_max_speed: 0.01    # [m/s] HOLD creep speed cap
     hold_turn_scale: 0.3    # HOLD heading gain as a share of turn_gain
     # hold_then_refine: false    # set by swarm-launch (its options, the method); hybrid: after every robot holds its slot, refine
+    hold_timeout: 30.0    # [s] hybrid: longest wait in HOLD for the others to hold their slots (a robot that never gets there must not block the rest)
+    # replan: false    # set by swarm-launch (its options, the method); planned methods: when the robots heard change (a peer of the plan silent for peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to the new slot (the agent node asks /plan_grasp; every survivor computes the same assignment)
+    replan_delay: 10.0    # [s] a re-plan's slots take effect this long after the robots heard changed: the same tick for every survivor however long the planner takes (that tick waits up to 3 s wall for a late answer), so a run stays deterministic
+    # attack: ''    # set by swarm-launch (its options, the method); '' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in contact, drives into the payload at full speed) | drag (once in contact, drives along it at full speed)

@@ -1,10 +1,10 @@
 # Every parameter of the simulator node (swarm_sim), with its default; SI units (m, rad, s).
 # Use: swarm-launch --params sim, or swarm-sim --ros-args --params-file PATH. Written by
-# swarm_bringup.parameters.config_text; tests keep it in sync.
+# 'make config' (swarm_bringup.parameters); a test keeps it in sync.
 swarm_sim:
   ros__parameters:
-    # robots: [""]    # set by swarm-launch (its options, the method); robot names; [''] = num_robots names '<robot_prefix><i>'
-    # num_robots: 3    # set by swarm-launch (its options, the method); number of robots when 'robots' is empty
+    # robot_names: [""]    # set by swarm-launch (its options, the method); robot names; [''] = num_robots names '<robot_prefix><i>'
+    # num_robots: 3    # set by swarm-launch (its options, the method); number of robots when 'robot_names' is empty
     # robot_prefix: fb    # set by swarm-launch (its options, the method); prefix of the generated robot names
     # payload_shape: cross    # set by swarm-launch (its options, the method); payload preset: circle | square | cross | peanut
     # payload_file: ''    # set by swarm-launch (its options, the method); JSON/YAML outline; overrides payload_shape
