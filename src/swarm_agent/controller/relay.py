@@ -13,7 +13,7 @@ import math
 
 from swarm_core import run
 
-from . import protocol
+from .. import protocol
 
 
 def world_position(pose, r) -> tuple[float, float]:
