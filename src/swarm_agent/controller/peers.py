@@ -10,9 +10,9 @@ from swarm_core import footbot
 from swarm_core.sensors.range_and_bearing import BEACON, Reading
 
 from .. import protocol
-from .relay import Relay, world_position
 from ..states import State
 from .perception import P, Sensors, wrap
+from .relay import Relay, world_position
 
 
 @dataclass
