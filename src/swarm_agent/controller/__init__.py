@@ -2,7 +2,8 @@
 
 One module per concern: :mod:`.machine` (the state machine), :mod:`.params` (every parameter, one group per
 family), :mod:`.perception` (the input and what it says of the payload), :mod:`.peers` (what the robot knows of the
-others), :mod:`.motion` (turning, driving, sliding), and one module per behaviour family: :mod:`.approach`,
+others; with :mod:`.relay`), :mod:`.behaviour` (the base of a family), :mod:`.motion` (turning, driving, sliding),
+and one module per behaviour family: :mod:`.approach`,
 :mod:`.ready`, :mod:`.dispersion` (Eq. 1, both readings), :mod:`.wall_follow` (Eq. 2), :mod:`.refine`,
 :mod:`.planned`. Design choices where the paper is silent are the parameters' defaults, explained in
 docs/controller.md.
