@@ -55,7 +55,7 @@ def _sim_with_fake(domain, fake_args, *params, timeout=120):
 def test_an_external_robot_answers_lockstep_with_a_foreign_cmd_vel():
     """fb1 is driven by a foreign controller (TwistStamped on cmd_vel, as a nav stack on use_sim_time would stamp
     it): the simulator waits for it every tick like for fb0's agent (Actuation), and neither is failed."""
-    sim, ticks, state = _sim_with_fake(fresh_domain(), ["fb0", "fb1+cmd"], "robots:=[fb0, fb1]", "duration:=3.0",
+    sim, ticks, state = _sim_with_fake(fresh_domain(), ["fb0", "fb1+cmd"], "robot_names:=[fb0, fb1]", "duration:=3.0",
                                        "payload_shape:=square", "placement:=ring", "external:=[fb1]")
     assert sim.returncode == 0, sim.stdout + sim.stderr
     for name in ("fb0", "fb1"):
@@ -87,7 +87,7 @@ def test_agent_that_never_appears_is_failed_and_the_run_goes_on():
                              stderr=subprocess.STDOUT, text=True)
     try:
         sim = subprocess.run(
-            [sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", "robots:=[fb0, ghost]", "-p", "duration:=1.0",
+            [sys.executable, "-m", "swarm_sim.node", "--ros-args", "-p", "robot_names:=[fb0, ghost]", "-p", "duration:=1.0",
              "-p", "startup_timeout:=6.0"],
             env=env_for(domain), capture_output=True, text=True, timeout=120)
     finally:
