@@ -160,3 +160,13 @@ def test_marker_array_matches_rclpy():
         m.markers.append(mk)
     same_wire(cdr.encode_marker_array(STAMP, "world", ours), m)
     same_wire(cdr.encode_marker_array(STAMP, "world", []), MarkerArray())
+
+
+def test_header_stamp_is_read_without_decoding_the_rest():
+    from swarm_msgs.msg import SwarmState
+    m = SwarmState()
+    m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id = 12, 300_000_000, "world"
+    m.robots, m.com_error = ["fb0", "fb1"], 0.25
+    assert cdr.header_stamp(serialize_message(m)) == (12, 300_000_000)
+    with pytest.raises(cdr.CdrError):
+        cdr.header_stamp(b"\x01\x00")

@@ -93,7 +93,9 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
                                                                opts.seed))
         sim["slots"] = [float(v) for g in goals for v in g[:2]]
     # (a later entry of a parameter file overrides an earlier one: "/**" first)
-    out = {"/**": {"use_sim_time": True}, "swarm_sim": sim, "/**/agent": agents}
+    # the planner keeps no time (it answers requests): off /clock, which cost an idle planner 3-7 ms of CPU a tick
+    out = {"/**": {"use_sim_time": True}, "swarm_sim": sim, "/**/agent": agents,
+           "oddrugs_planner": {"use_sim_time": False}}
     if goals is not None:
         for n, g in zip(names, goals):
             out[f"/{n}/agent"] = {"goal": [float(g[0]), float(g[1])]}

@@ -22,6 +22,22 @@ class Live:
     status: dict = field(default_factory=dict)
     last_state: object = None
     end_reason: str = ""
+    raw: bytes | None = None       # the latest /swarm/state as received (decoded only when it is read: refresh)
+    decoded: bytes | None = None
+
+    def refresh(self) -> None:
+        """Decode the latest /swarm/state into the fields the progress line and the summary read."""
+        if self.raw is None or self.raw is self.decoded:
+            return
+        from rclpy.serialization import deserialize_message
+        from swarm_msgs.msg import SwarmState
+        m = deserialize_message(self.raw, SwarmState)
+        self.decoded = self.raw
+        self.last_state = m
+        self.com_error, self.viable = m.com_error, m.viable
+        self.failed = [r for r, f in zip(m.robots, m.failed) if f]
+        self.active = [r for r, st in zip(m.robots, m.status) if st == SwarmState.ACTIVE] if len(m.status) else \
+            [r for r, f in zip(m.robots, m.failed) if not f]
     printed_at: float = -math.inf  # sim time of the last non-TTY progress line
 
 
@@ -32,20 +48,20 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
     from rclpy.executors import SingleThreadedExecutor
     from swarm_msgs.msg import AgentStatus, SwarmState
 
-    from swarm_ros_util import RELIABLE, from_time_msg
+    from swarm_core import cdr
+    from swarm_ros_util import RELIABLE
     live = Live(wall0=time.monotonic())
 
-    def on_state(m):
-        live.last_state = m
-        live.t = from_time_msg(m.header.stamp)
+    def on_state(raw):
+        # every tick: only the stamp; the whole state is decoded when a progress line or the summary reads it
+        live.raw = raw
+        sec, nanosec = cdr.header_stamp(raw)
+        live.t = sec + nanosec * 1e-9
         if live.t0 is None:
             live.t0, live.wall0 = live.t, time.monotonic()
-        live.com_error, live.viable = m.com_error, m.viable
-        live.failed = [r for r, f in zip(m.robots, m.failed) if f]
-        live.active = [r for r, st in zip(m.robots, m.status) if st == SwarmState.ACTIVE] if len(m.status) else \
-            [r for r, f in zip(m.robots, m.failed) if not f]
+            live.refresh()
 
-    node.create_subscription(SwarmState, "/swarm/state", on_state, RELIABLE)
+    node.create_subscription(SwarmState, "/swarm/state", on_state, RELIABLE, raw=True)
     node.create_subscription(AgentStatus, "/swarm/status", lambda m: live.status.__setitem__(m.robot, m), RELIABLE)
     ex = SingleThreadedExecutor()
     ex.add_node(node)
@@ -101,14 +117,17 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
             break
         if tty and now - last_print > 0.25:
             last_print = now
+            live.refresh()
             print("\r" + progress_line(live, opts, now), end="", flush=True)
         elif not tty and not opts.quiet and live.t0 is not None and \
                 live.t >= live.printed_at + opts.progress_every - 1e-9:
             live.printed_at = live.t
+            live.refresh()
             print(progress_line(live, opts, now), flush=True)
     if tty:
         print()
     ex.remove_node(node)
+    live.refresh()
     return code, live
 
 

@@ -62,6 +62,15 @@ class _Writer:
         self.b += np.asarray(values, dtype="<f4").tobytes()
 
 
+def header_stamp(data) -> tuple[int, int]:
+    """The (sec, nanosec) header stamp of any serialized message that begins with a std_msgs/Header, without
+    decoding the rest."""
+    if len(data) < 12 or bytes(data[:2]) != ENCAPSULATION[:2]:
+        raise CdrError("not little-endian CDR (bad encapsulation header)")
+    sec, nanosec, _ = _HEAD.unpack_from(data, 4)
+    return sec, nanosec
+
+
 class _Reader:
     __slots__ = ("m", "p")
 
