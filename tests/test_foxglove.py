@@ -50,12 +50,15 @@ class Viewer:
             subs.append({"id": sid, "channelId": self.channels[t]["id"]})
         self.ws.send(json.dumps({"op": "subscribe", "subscriptions": subs}))
 
-    def first(self, topic):
-        """The first message received on ``topic`` (after subscribing): (log time, CDR bytes)."""
-        while True:
+    def firsts(self, topics):
+        """The first message received on each of ``topics`` (after subscribing), in one pass over what arrives (a
+        message of one topic is never thrown away while waiting for another): {topic: (log time, CDR bytes)}."""
+        out = {}
+        while set(topics) - out.keys():
             got = self._read()
-            if got and got[0] == topic:
-                return got[1], got[2]
+            if got and got[0] in topics and got[0] not in out:
+                out[got[0]] = (got[1], got[2])
+        return out
 
     def close(self):
         self._cm.__exit__(None, None, None)
@@ -85,7 +88,7 @@ def watch(cmd, topics, env=None, end_timeout=120.0):
         viewer = connect(port, proc)
         assert viewer is not None, proc.stdout.read() if proc.poll() is not None else "no server"
         viewer.subscribe(*topics)
-        got = {t: viewer.first(t)[1] for t in topics}
+        got = {t: m[1] for t, m in viewer.firsts(topics).items()}
         viewer.close()
         out, _ = proc.communicate(timeout=end_timeout)
     finally:
