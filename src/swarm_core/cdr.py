@@ -62,15 +62,6 @@ class _Writer:
         self.b += np.asarray(values, dtype="<f4").tobytes()
 
 
-def header_stamp(data) -> tuple[int, int]:
-    """The (sec, nanosec) header stamp of any serialized message that begins with a std_msgs/Header, without
-    decoding the rest."""
-    if len(data) < 12 or bytes(data[:2]) != ENCAPSULATION[:2]:
-        raise CdrError("not little-endian CDR (bad encapsulation header)")
-    sec, nanosec, _ = _HEAD.unpack_from(data, 4)
-    return sec, nanosec
-
-
 class _Reader:
     __slots__ = ("m", "p")
 
@@ -137,6 +128,14 @@ def _decoder(what: str):
 
 
 # ---- sensor_msgs/LaserScan ----------------------------------------------------------------------------------------
+@_decoder("message header")
+def header_stamp(r: _Reader) -> tuple[int, int]:
+    """The (sec, nanosec) header stamp of any serialized message that begins with a std_msgs/Header, without
+    decoding the rest."""
+    sec, nanosec, _ = r.unpack(_HEAD)
+    return sec, nanosec
+
+
 def encode_laser_scan(stamp, frame_id: str, angle_min: float, angle_max: float, angle_increment: float,
                       time_increment: float, scan_time: float, range_min: float, range_max: float,
                       ranges, intensities) -> bytes:

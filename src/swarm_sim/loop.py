@@ -37,8 +37,6 @@ def run(world, schedule: faults.Schedule, finished: Callable[[], bool], present:
         if finished():
             return
         said = answer(sensed)
-        if said is None:            # the loop was stopped while waiting
-            return
         for name, data in said.data.items():
             world.set_rab_data(name, data)
         world.step(said.commands)
