@@ -175,7 +175,7 @@ def _expected_last_tick(run: dict, meta: dict):
     return round(duration * rate) if duration > 0 and meta.get("end_reason") == "completed" else None
 
 
-def _live_mask(state) -> list:
+def live_mask(state) -> list:
     """Per robot of a SwarmState: live (on the field, driven by its honest agent): each of them should carry."""
     if len(getattr(state, "status", ())):
         return [x == 0 for x in state.status]                 # SwarmState.ACTIVE
@@ -202,7 +202,7 @@ def summary(path) -> dict:
     # the payload's CoM in the world frame at the first and last tick (the frame's origin is not the CoM)
     moved = float(math.hypot(f.com.x - d.first.com.x, f.com.y - d.first.com.y))
     turned = invariants.rotation(p0.theta, p1.theta)
-    live = _live_mask(f)
+    live = live_mask(f)
     idle = [r for r, x, c in zip(f.robots, live, contact) if x and not c]
     live_err = invariants.live_com_error([(p.x, p.y) for p, x in zip(f.poses, live) if x], (f.com.x, f.com.y))
     expected = _expected_last_tick(run, meta)
@@ -231,8 +231,7 @@ def summary(path) -> dict:
         "live_not_carrying": idle,
         "final_live_com_error_m": None if not math.isfinite(live_err) else live_err,
         "failed_robots": failed,
-        "live_robots": int(sum(1 for x in f.status if x == 0)) if len(getattr(f, "status", ())) else
-        len(f.robots) - len(failed),                  # (bags from before SwarmState.status: not failed = live)
+        "live_robots": int(sum(live)),
         "events": d.events,
         "real_time_factor": span_sim / span_wall if span_wall and span_wall > 0 else None,
         "message_counts": dict(sorted(d.counts.items())),

@@ -31,13 +31,14 @@ class Live:
             return
         from rclpy.serialization import deserialize_message
         from swarm_msgs.msg import SwarmState
+
+        from swarm_bags.bag import live_mask
         m = deserialize_message(self.raw, SwarmState)
         self.decoded = self.raw
         self.last_state = m
         self.com_error, self.viable = m.com_error, m.viable
         self.failed = [r for r, f in zip(m.robots, m.failed) if f]
-        self.active = [r for r, st in zip(m.robots, m.status) if st == SwarmState.ACTIVE] if len(m.status) else \
-            [r for r, f in zip(m.robots, m.failed) if not f]
+        self.active = [r for r, x in zip(m.robots, live_mask(m)) if x]
     printed_at: float = -math.inf  # sim time of the last non-TTY progress line
 
 
@@ -145,11 +146,12 @@ def report(code: int, live: Live | None, bag, opts) -> int:
     """Print the run's summary (from the bag when there is one); -> the final exit code."""
     last = live.last_state if live else None
     if not bag and last is not None:
+        from swarm_bags.bag import live_mask
         from swarm_ros_util import from_time_msg
         shares = ", ".join(f"{r} {v:.3f}" for r, v, c in zip(last.robots, last.load_shares, last.contact) if c)
         err = "-" if math.isnan(last.com_error) else f"{last.com_error * 100:.2f} cm"
         failed = [r for r, f in zip(last.robots, last.failed) if f]
-        idle = [r for r, st, c in zip(last.robots, last.status, last.contact) if st == 0 and not c]   # ACTIVE
+        idle = [r for r, x, c in zip(last.robots, live_mask(last), last.contact) if x and not c]
         live = "-" if math.isnan(last.live_com_error) else f"{last.live_com_error * 100:.2f} cm"
         print(f"summary (live, not recorded): t {from_time_msg(last.header.stamp):.1f} s, "
               f"final CoM error {err}, viable {last.viable}; load shares {shares or '-'}"
