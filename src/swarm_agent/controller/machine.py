@@ -53,7 +53,7 @@ class Controller:
         self.ready = False
         self.ready_since = 0.0
         self.contact = False
-        self.com_error_estimate = float("nan")
+        self.estimate = (0.0, 0.0, float("nan"))   # this tick's support-centroid error (ex, ey, |e|), base_link
         self.side = 0              # current travel direction along the payload: +1 ccw, -1 cw, 0 none
         self.push = 0              # this tick's broadcast: the way it is blocked from sliding (``refine_push``) ...
         self.room = False          # ... out of reach with a body in the way in (``refine_room``) ...
@@ -104,6 +104,11 @@ class Controller:
         for family in self.families:
             family.entered(state, t)
 
+    @property
+    def com_error_estimate(self) -> float:
+        """|this tick's estimated support-centroid error| (NaN if unknown), as the agent reports it."""
+        return self.estimate[2]
+
     def fail(self) -> None:
         """Stop for good (the node calls this when the controller raised)."""
         self.state = State.FAILED
@@ -142,7 +147,7 @@ class Controller:
         p_max = max((v for _, v in rays), default=0.0)
         self.contact = p_max >= (p.contact_release if self.contact else p.contact_threshold)
         surface = surface_direction(rays)
-        self.com_error_estimate = self.centroid_error(beacon, robots)[2] if beacon else float("nan")
+        self.estimate = self.centroid_error(beacon, robots) if beacon else (0.0, 0.0, float("nan"))
         view = Percept(s, beacon, robots, rays, p_max, surface, s.t - self.since, self.peers.ghost_now)
         self.push, self.room, self.for_room = 0, False, False
         wheels = self._handlers[self.state](view)

@@ -76,7 +76,7 @@ class Refine(Behaviour):
             wheels = self._room_for_outsiders(robots, rays, surface)
             if wheels is not None:
                 return wheels
-        ex, ey, e = c.centroid_error(beacon, robots)
+        ex, ey, e = c.estimate                             # (this tick's, from the same readings)
         g = along(surface, ex, ey)                   # error along the ccw tangent
         if self._explore_since is not None:
             d = self.explore_dir
