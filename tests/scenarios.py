@@ -180,7 +180,9 @@ def recomputed(payload: Payload, pose, poses, live, contact_tolerance: float = 0
         shares[contact] = m.load_shares
     else:
         err, viable = float("nan"), False
-    return contact, com, err, viable, shares, invariants.live_com_error(p[live], com)
+    live_hull = shapely.MultiPoint(p[live]).convex_hull if live.any() else None
+    live_viable = bool(live_hull is not None and live_hull.buffer(1e-9).covers(shapely.Point(*com)))
+    return contact, com, err, viable, shares, (invariants.live_com_error(p[live], com), live_viable)
 
 
 def _close(a, b, tol=1e-6) -> bool:
@@ -190,14 +192,16 @@ def _close(a, b, tol=1e-6) -> bool:
 def check_truth(case: Case, g) -> list[str]:
     """One tick's ground truth against the invariants: no overlap; metrics equal a recomputation from its poses."""
     problems = [f"t {g.t:.1f}: {x}" for x in overlaps(world_polygon(case.payload, g.payload_pose), g.poses, g.present)]
-    contact, com, err, viable, shares, live_err = recomputed(case.payload, g.payload_pose, g.poses, g.live)
+    contact, com, err, viable, shares, (live_err, live_viable) = recomputed(case.payload, g.payload_pose, g.poses,
+                                                                            g.live)
     # a robot right at the contact tolerance may fall either side of it in two computations
     if not np.array_equal(contact, g.contact):
         problems.append(f"t {g.t:.1f}: contact {list(g.contact)} != recomputed {list(contact)}")
     elif not (_close(err, g.com_error) and viable == g.viable and np.allclose(shares, g.load_shares, atol=1e-6)
-              and _close(live_err, g.live_com_error) and np.allclose(com, g.com, atol=1e-9)):
-        problems.append(f"t {g.t:.1f}: metrics ({g.com_error}, {g.viable}, {g.live_com_error}) != recomputed "
-                        f"({err}, {viable}, {live_err})")
+              and _close(live_err, g.live_com_error) and live_viable == g.live_viable
+              and np.allclose(com, g.com, atol=1e-9)):
+        problems.append(f"t {g.t:.1f}: metrics ({g.com_error}, {g.viable}, {g.live_com_error}, {g.live_viable}) != "
+                        f"recomputed ({err}, {viable}, {live_err}, {live_viable})")
     return problems
 
 
@@ -233,11 +237,11 @@ def check_states(case: Case, states) -> list[str]:
         live = [s == 0 for s in m.status]
         present = [s not in (2, 3) for s in m.status]
         problems += [f"tick {m.tick}: {x}" for x in overlaps(world_polygon(case.payload, pose), poses, present)]
-        contact, com, err, viable, shares, live_err = recomputed(case.payload, pose, poses, live)
+        contact, com, err, viable, shares, (live_err, live_viable) = recomputed(case.payload, pose, poses, live)
         if not np.array_equal(contact, np.asarray(m.contact, bool)):
             problems.append(f"tick {m.tick}: contact differs from a recomputation")
         elif not (_close(err, m.com_error) and viable == m.viable and _close(live_err, m.live_com_error)
-                  and np.allclose(shares, m.load_shares, atol=1e-6)):
+                  and live_viable == m.live_viable and np.allclose(shares, m.load_shares, atol=1e-6)):
             problems.append(f"tick {m.tick}: metrics differ from a recomputation ({m.com_error} vs {err})")
     return list(dict.fromkeys(problems))[:10]
 

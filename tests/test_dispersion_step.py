@@ -165,3 +165,58 @@ def test_each_dispersion_has_its_defaults_and_explicit_values_win():
     assert m.params_with({"dispersion": "step", "b": 0.25}).b == 0.25
     with pytest.raises(ValueError, match="unknown dispersion 'hop'"):
         m.params_with({"dispersion": "hop"})
+
+
+def payload_on_the_left():
+    p = [0.0] * 24
+    p[5] = p[6] = 1.0
+    return p
+
+
+def test_the_step_state_steps_from_its_first_tick_never_slides():
+    """t_f over: STEP's first command is the step's own (here, F points straight ahead: drive straight at
+    step_speed), not the slide's tangential drive at the slide's speed (the one-tick slide of the step reading)."""
+    c = Controller("fb0", Params(num_robots=1, dispersion="step", b=0.0, wall_follow_time=0.5))
+    c.state, c.since, c.contact = State.WALL_FOLLOW, 0.0, True
+    behind = Reading("fb1", 0.3, math.pi, protocol.encode(State.WALL_FOLLOW, 0, True, True))
+    left, right = c.step(Sensors(0.6, payload_on_the_left(), [Reading(BEACON, 0.6, math.pi / 2), behind]))
+    assert c.state == State.STEP
+    assert (left, right) == pytest.approx(footbot.twist_to_wheels(c.p.step_speed, 0.0))
+
+
+def test_the_step_turns_at_the_wheels_limit():
+    """Facing F: the rest of the turn in one 10 Hz tick, up to the wheels' limit (0.30 m/s each way)."""
+    c = Controller("fb0", Params(dispersion="step"))
+    left, right = c.dispersion.turn(math.pi / 2)
+    assert (left, right) == pytest.approx((-footbot.MAX_WHEEL_SPEED, footbot.MAX_WHEEL_SPEED), abs=1e-3)
+    _, w = footbot.wheels_to_twist(*c.dispersion.turn(0.3))
+    assert w == pytest.approx(0.3 / 0.1)
+
+
+@pytest.mark.parametrize("reading, moves", [("slide", True), ("step", False)])
+def test_ready_robots_make_room_only_in_the_slide(reading, moves):
+    """READY while a peer is still on its way: the slide's robots slide aside to make room (this project's), the
+    step's wait still, as the paper's do."""
+    c = methods.get("potential").controller("fb0", methods.get("potential").params_with(
+        {"dispersion": reading, "num_robots": 2}))
+    c.state = State.APPROACH
+    rab = [Reading(BEACON, 0.6, math.pi / 2), Reading("fb1", 0.3, math.pi, protocol.encode(State.APPROACH, 0, False,
+                                                                                          False))]
+    c.step(Sensors(0.0, payload_on_the_left(), rab))
+    assert c.state == State.READY
+    left, right = c.step(Sensors(0.1, payload_on_the_left(), rab))
+    assert c.state == State.READY and ((left, right) != (0.0, 0.0)) == moves
+
+
+def test_the_continuous_reading_disperses_on_contact_and_never_stops_to_rearrange():
+    """continuous: no wait in READY (a peer still on its way), then DISPERSE for good: no wall-follow, no DONE."""
+    m = methods.get("potential")
+    c = m.controller("fb0", m.params_with({"dispersion": "continuous", "num_robots": 3}))
+    c.state = State.APPROACH
+    on_its_way = Reading("fb1", 0.8, 2.0, protocol.encode(State.APPROACH, 0, False, False))
+    seen, t = set(), 0.0
+    while t < 60:
+        c.step(Sensors(t, touching(), [Reading(BEACON, 0.6, 0.0), on_its_way]))
+        seen.add(c.state)
+        t += 0.1
+    assert seen == {State.READY, State.DISPERSE} and c.state == State.DISPERSE

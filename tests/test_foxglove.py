@@ -201,3 +201,4 @@ def test_the_layout_file_is_the_one_the_code_writes():
     assert path.read_text() == foxglove_view.layout()
     text = path.read_text()
     assert "/swarm/markers" in text and "/swarm/state.com_error" in text and "/swarm/status" in text
+    assert "/swarm/state.live_com_error" in text                     # the paper's metric beside ours

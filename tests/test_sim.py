@@ -1,15 +1,18 @@
 """swarm_sim core: sensors against hand-computed geometry, the foot-bot model, collisions, determinism, lockstep."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from swarm_core import footbot
-from swarm_core.payload import make_payload, preset
+from swarm_core.payload import PRESETS, make_payload, preset
 from swarm_sim import placement
 from swarm_sim.config import WorldConfig
 from swarm_sim.lockstep import Barrier
 from swarm_sim.world import World
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "payloads"
 
 R = footbot.RADIUS
 SQUARE = make_payload([[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]], name="sq")
@@ -240,3 +243,32 @@ def test_near_placement_is_the_papers_set_up(shape):
     assert not np.array_equal(poses, placement.initial_poses(p, 10, "near", seed=5))
     with pytest.raises(placement.PlacementError, match="0 <= min <= max"):
         placement.initial_poses(p, 10, "near", seed=4, near_gap=(0.5, 0.2))
+
+
+@pytest.mark.parametrize("shape, n, seed", [("circle", 3, 0), ("square", 5, 1), ("cross", 10, 2), ("peanut", 10, 3),
+                                            ("l_shape", 20, 4)])
+def test_around_placement_puts_one_robot_in_each_sector(shape, n, seed):
+    """around (the paper's Fig. 2): robot k's bearing from the outline's centroid lies in the middle half of the
+    k-th sector of 360/n degrees (the sectors turned by one random offset), its rim 0.2-0.5 m from the payload, no two
+    overlapping; on presets and on a user's L-shaped file alike."""
+    import shapely
+
+    from swarm_core.payload import load_payload_file
+    p = preset(shape) if shape in PRESETS else load_payload_file(EXAMPLES / f"{shape}.yaml")
+    poses = placement.initial_poses(p, n, "around", seed)
+    rim = shapely.distance(p.polygon, shapely.points(poses[:, :2])) - footbot.RADIUS
+    assert np.all((rim >= 0.2 - 1e-6) & (rim <= 0.5 + 1e-6)), rim
+    d = np.hypot(*(poses[:, None, :2] - poses[None, :, :2]).transpose(2, 0, 1))[np.triu_indices(n, 1)]
+    assert d.min() >= 2 * footbot.RADIUS + 0.02 - 1e-9
+    c = p.centroid
+    ang = np.arctan2(poses[:, 1] - c[1], poses[:, 0] - c[0])
+    width = 2 * np.pi / n
+    # each within a quarter sector of its sector's middle, so robot k lies k sectors on from robot 0, give or take half
+    rel = np.remainder(ang - ang[0], 2 * np.pi)
+    assert np.all(np.abs(rel - np.arange(n) * width) <= width / 2 + 1e-6), np.degrees(rel)
+    assert np.array_equal(poses, placement.initial_poses(p, n, "around", seed))
+
+
+def test_around_placement_refuses_more_robots_than_fit_round_the_payload():
+    with pytest.raises(placement.PlacementError, match="one per sector"):
+        placement.initial_poses(preset("circle"), 60, "around", 0)

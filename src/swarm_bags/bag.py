@@ -18,7 +18,7 @@ from mcap.reader import NonSeekingReader, make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from swarm_agent.states import State
-from swarm_core import invariants, support
+from swarm_core import invariants, support, timeline
 from swarm_core.units import stamp_to_s
 
 
@@ -82,6 +82,8 @@ class RunData:
     t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     com_error: np.ndarray = field(default_factory=lambda: np.zeros(0))
     viable: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    live_com_error: np.ndarray = field(default_factory=lambda: np.zeros(0))   # the paper's metric (timeline)
+    live_viable: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
     wall: np.ndarray = field(default_factory=lambda: np.zeros(0))
     final: object = None          # the last SwarmState
     first: object = None          # the first SwarmState
@@ -93,12 +95,9 @@ class RunData:
     events: list = field(default_factory=list)   # /swarm/events: faults and agent failures, as dicts
 
 
-PAPER_CHECK_S = 30.0     # the paper's figures read the CoM error at 30 s from the experiment's start
-
-
 def load_run(path, keep_states=False) -> RunData:
     d = RunData()
-    t, err, via, wall = [], [], [], []
+    t, err, via, wall, lerr, lvia = [], [], [], [], [], []
     wanted = {"/swarm/state", "/swarm/status", "/payload/polygon", "/swarm/events"}
     for topic, _, _log_t, pub_t, m in iter_messages(path, decode=wanted):
         d.counts[topic] = d.counts.get(topic, 0) + 1
@@ -106,6 +105,8 @@ def load_run(path, keep_states=False) -> RunData:
             t.append(stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec))
             err.append(m.com_error)
             via.append(bool(m.viable))
+            lerr.append(m.live_com_error)
+            lvia.append(bool(getattr(m, "live_viable", False)))
             wall.append(pub_t * 1e-9)
             d.ticks.append(int(m.tick))
             if d.first is None:
@@ -122,30 +123,11 @@ def load_run(path, keep_states=False) -> RunData:
         elif topic == "/payload/polygon":
             d.polygon = np.array([[p.x, p.y] for p in m.polygon.points])
     order = np.argsort(t, kind="stable")
-    d.t, d.com_error, d.viable, d.wall = (np.asarray(x)[order] for x in (t, err, via, wall))
+    d.t, d.com_error, d.viable, d.wall, d.live_com_error, d.live_viable = (
+        np.asarray(x)[order] for x in (t, err, via, wall, lerr, lvia))
     d.viable = d.viable.astype(bool)
+    d.live_viable = d.live_viable.astype(bool)
     return d
-
-
-def _first(t, mask):
-    idx = np.flatnonzero(mask)
-    return float(t[idx[0]]) if len(idx) else None
-
-
-def value_at(t, values, when):
-    """The value at the last tick at or before ``when`` (None if the run is shorter or the value is undefined)."""
-    if not len(t) or t[-1] < when - 1e-9:
-        return None
-    v = float(values[np.searchsorted(t, when + 1e-9) - 1])
-    return v if math.isfinite(v) else None
-
-
-def _settled(t, mask):
-    """First time after which ``mask`` holds until the end."""
-    if not len(mask) or not mask[-1]:
-        return None
-    bad = np.flatnonzero(~mask)
-    return float(t[bad[-1] + 1]) if len(bad) else float(t[0])
 
 
 def tick_continuity(ticks) -> tuple[int, int]:
@@ -190,8 +172,6 @@ def summary(path) -> dict:
     f = d.final
     contact = np.asarray(f.contact, bool)
     shares = np.asarray(f.load_shares, float)
-    err = np.where(np.isfinite(d.com_error), d.com_error, np.inf)
-    tv = _first(d.t, d.viable)
     p0, p1 = d.first.payload_pose, f.payload_pose
     span_wall = float(d.wall[-1] - d.wall[0]) if len(d.wall) > 1 else float("nan")
     span_sim = float(d.t[-1] - d.t[0]) if len(d.t) > 1 else 0.0
@@ -204,7 +184,6 @@ def summary(path) -> dict:
     turned = invariants.rotation(p0.theta, p1.theta)
     live = live_mask(f)
     idle = [r for r, x, c in zip(f.robots, live, contact) if x and not c]
-    live_err = invariants.live_com_error([(p.x, p.y) for p, x in zip(f.poses, live) if x], (f.com.x, f.com.y))
     expected = _expected_last_tick(run, meta)
     end_reason = meta.get("end_reason", "unknown (no end recorded: the recorder was killed, or an older bag)")
     return {
@@ -213,14 +192,8 @@ def summary(path) -> dict:
         "duration_s": float(d.t[-1]),
         "ticks": int(f.tick),
         "dispersion_start_s": None if not math.isfinite(d.disperse_t) else d.disperse_t,
-        "time_to_viable_s": tv,
-        "viable_after_dispersion_s": None if tv is None or not math.isfinite(d.disperse_t)
-        else max(0.0, tv - d.disperse_t),
-        "com_error_30s_m": value_at(d.t, d.com_error, PAPER_CHECK_S),
-        "time_to_1cm_s": _first(d.t, err <= 0.01),
-        "settled_1cm_s": _settled(d.t, err <= 0.01),
-        "final_com_error_m": None if not math.isfinite(f.com_error) else float(f.com_error),
-        "final_viable": bool(f.viable),
+        # the carriers' metrics (this project's criterion) and the paper's (live_: every live robot)
+        **timeline.both(d.t, d.com_error, d.viable, d.live_com_error, d.live_viable, d.disperse_t),
         "final_stability_margin_m": None if not math.isfinite(f.stability_margin) else float(f.stability_margin),
         "robots_in_contact": int(contact.sum()),
         "final_load_shares": {r: float(s) for r, s, c in zip(f.robots, shares, contact) if c},
@@ -229,7 +202,6 @@ def summary(path) -> dict:
         "payload_rotation_rad": turned,
         "payload_moved": invariants.drift_exceeded(moved, turned),
         "live_not_carrying": idle,
-        "final_live_com_error_m": None if not math.isfinite(live_err) else live_err,
         "failed_robots": failed,
         "live_robots": int(sum(live)),
         "events": d.events,
@@ -259,16 +231,19 @@ def format_summary(s: dict) -> str:
         return "never" if x is None else f"{x * scale:.2f} {unit}"
     def nosup(x, unit, scale):      # an undefined CoM error: no robot touches the payload then
         return "- (no support)" if x is None else f(x, unit, scale)
+    def at30(key):
+        return "- (shorter run)" if s["duration_s"] < timeline.PAPER_CHECK_S else nosup(s[key], "cm", 100)
     shares = ", ".join(f"{r} {v:.3f}" for r, v in s["final_load_shares"].items())
     spread = "-" if s["load_share_spread"] is None else f"{s['load_share_spread']:.4f}"
     rtf = s["real_time_factor"]
     lines = [
         "summary (from the bag):",
         f"  time to viable   {f(s['time_to_viable_s'])} (after dispersion starts: {f(s['viable_after_dispersion_s'])})",
-        f"  CoM error        {'- (shorter run)' if s['duration_s'] < PAPER_CHECK_S else nosup(s['com_error_30s_m'], 'cm', 100)}"
-        " at 30 s, "
-        f"{nosup(s['final_com_error_m'], 'cm', 100)} at "
-        f"the end; within 1 cm from {f(s['settled_1cm_s'])} on",
+        f"  CoM error        {at30('com_error_30s_m')} at 30 s, {nosup(s['final_com_error_m'], 'cm', 100)} at "
+        f"the end; within 1 cm from {f(s['settled_1cm_s'])} on (robots carrying)",
+        f"  paper's metric   viable {f(s['live_time_to_viable_s'])}; {at30('live_com_error_30s_m')} at 30 s, "
+        f"{nosup(s['final_live_com_error_m'], 'cm', 100)} at the end; within 1 cm from "
+        f"{f(s['live_settled_1cm_s'])} on (every live robot, touching or not)",
         f"  load shares      {shares or '-'} (spread {spread})",
     ]
     if s.get("live_not_carrying"):

@@ -71,10 +71,11 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
                          "bounded step, back to the payload) or slide (F along the payload's tangent, in contact); "
                          "default: the agents' (docs/controller.md)")
     ap.add_argument("--placement", choices=PLACEMENTS, default="cluster",
-                    help="start: cluster (side by side beside the payload), ring (random, 0.3-0.8 m round it) or "
-                         "near (the paper's set-up: random, --near-gap m outside it, all round it)")
+                    help="start: cluster (side by side beside the payload), ring (random, 0.3-0.8 m round it), "
+                         "near (random, --near-gap m outside it; robots may bunch on one side) or around (the "
+                         "paper's Fig. 2: one robot per sector of 360/n degrees, jittered, --near-gap m outside it)")
     ap.add_argument("--near-gap", type=float, nargs=2, default=list(NEAR_GAP), metavar=("MIN", "MAX"),
-                    help="near placement: rim-to-payload distance range [m]")
+                    help="near and around placements: rim-to-payload distance range [m]")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds")
     ap.add_argument("--tick-rate", type=float, default=run.DEFAULT_TICK_RATE, metavar="HZ",
                     help="ticks per simulated second, for every node of the run (the simulator's and the agents' "

@@ -154,9 +154,10 @@ def report(code: int, live: Live | None, bag, opts) -> int:
         idle = [r for r, x, c in zip(last.robots, live_mask(last), last.contact) if x and not c]
         live = "-" if math.isnan(last.live_com_error) else f"{last.live_com_error * 100:.2f} cm"
         print(f"summary (live, not recorded): t {from_time_msg(last.header.stamp):.1f} s, "
-              f"final CoM error {err}, viable {last.viable}; load shares {shares or '-'}"
+              f"final CoM error {err}, viable {last.viable} (robots carrying); paper's metric (every live robot) "
+              f"{live}, viable {last.live_viable}; load shares {shares or '-'}"
               + (f"; failed {', '.join(failed)}" if failed else "")
-              + (f"; NOT CARRYING {', '.join(idle)} (CoM error over every live robot {live})" if idle else ""))
+              + (f"; NOT CARRYING {', '.join(idle)}" if idle else ""))
         if code == 0 and not last.viable:
             code = 1
     if bag and bag.exists():

@@ -40,3 +40,9 @@ def live_com_error(live_positions, com) -> float:
     CoM error exactly when every live robot carries; a live robot that does not carry makes it larger."""
     pts = np.asarray(live_positions, float).reshape(-1, 2)
     return support.com_error(pts, com) if len(pts) else float("nan")
+
+
+def live_viable(live_positions, com) -> bool:
+    """The paper's viability: the CoM lies in the convex hull of every live robot's position, touching or not."""
+    pts = np.asarray(live_positions, float).reshape(-1, 2)
+    return support.is_viable(pts, com) if len(pts) else False

@@ -220,6 +220,7 @@ class SimNode(Node):
         m.stability_margin = float(g.metrics.stability_margin) if g.metrics else float("nan")
         m.load_shares = [float(s) for s in g.load_shares]
         m.live_com_error = float(g.live_com_error)
+        m.live_viable = bool(g.live_viable)
         moved, turned = self.world.payload_drift()
         m.payload_drift = moved
         self.state_pub.publish(m)

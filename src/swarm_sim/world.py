@@ -89,6 +89,7 @@ class GroundTruth:
     present: np.ndarray | None = None   # n bool: on the field (not removed, not waiting to join)
     live: np.ndarray | None = None      # n bool: on the field, not stopped, not malicious: each should carry
     live_com_error: float = float("nan")  # CoM error over every live robot, touching or not (invariants)
+    live_viable: bool = False            # the CoM inside the hull of every live robot (the paper's viability)
 
     @property
     def com_error(self) -> float:
@@ -346,4 +347,5 @@ class World:
             shares[contact] = metrics.load_shares
         return GroundTruth(self.t, self.tick, self.names, poses, contact, self.failed.copy(), self.payload_pose(),
                            com, metrics, shares, self.present.copy(), live,
-                           invariants.live_com_error(poses[live, :2], com))
+                           invariants.live_com_error(poses[live, :2], com),
+                           invariants.live_viable(poses[live, :2], com))

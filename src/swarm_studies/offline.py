@@ -5,14 +5,17 @@ Same inputs as the graph: each controller sees only its robot's readings of the 
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+
+import numpy as np
 
 from oddrugs_planner import plan as planner
 from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_agent.controller import Sensors
 from swarm_bringup.composition import lane_radius
-from swarm_core import attacks, footbot
+from swarm_core import attacks, footbot, invariants, support, timeline
 from swarm_core import run as run_contract
 from swarm_core.payload import Payload
 from swarm_sim import loop as sim_loop
@@ -49,6 +52,8 @@ class OfflineRun:
     t: list = field(default_factory=list)
     com_error: list = field(default_factory=list)
     viable: list = field(default_factory=list)
+    live_com_error: list = field(default_factory=list)    # the paper's metric (every live robot)
+    live_viable: list = field(default_factory=list)
     states: list = field(default_factory=list)
     world: World | None = None
     controllers: list = field(default_factory=list)
@@ -108,8 +113,26 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
         out.t.append(g.t)
         out.com_error.append(g.com_error)
         out.viable.append(g.viable)
+        out.live_com_error.append(g.live_com_error)
+        out.live_viable.append(g.live_viable)
         out.states.append([c.state for c in ctrls])
         return said
 
     sim_loop.run(world, schedule, lambda: world.t >= duration - 1e-9, lambda sensed: None, answer)
     return out
+
+
+def summary(r: OfflineRun) -> dict:
+    """The run's metrics as the bag summary names them (swarm_bags.bag.summary), from the same implementations
+    (swarm_core.timeline, support, invariants): both metrics' series, the final load-share spread, the drift."""
+    from swarm_agent.states import State
+    g = r.world.state()
+    disperse = next((t for t, states in zip(r.t, r.states) if State.DISPERSE in states), math.nan)
+    contact = np.asarray(g.contact, bool)
+    moved, turned = r.world.payload_drift()
+    return {**timeline.both(r.t, r.com_error, r.viable, r.live_com_error, r.live_viable, disperse),
+            "dispersion_start_s": None if not math.isfinite(disperse) else disperse,
+            "load_share_spread": support.load_spread(g.load_shares[contact]) if contact.any() else None,
+            "payload_drift_m": moved, "payload_moved": invariants.drift_exceeded(moved, turned),
+            "live_not_carrying": [n for n, x, c in zip(g.names, g.live, contact) if x and not c],
+            "failed_robots": [n for n, f in zip(g.names, g.failed) if f]}

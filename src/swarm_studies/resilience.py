@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from swarm_bags.bag import load_run, summary, value_at
+from swarm_bags.bag import load_run, summary
+from swarm_core.timeline import value_at
 
 from .sweep import launch_run, reusable, run_cases
 

@@ -83,8 +83,14 @@ def plot_run(d, path, title=""):
 
 
 def plot_error(ax, d, label=None, color=None):
+    """The CoM error over time, both metrics: the robots carrying (solid) and the paper's, every live robot
+    (dashed, same colour)."""
     err = np.where(np.isfinite(d.com_error), d.com_error, np.nan) * 100
-    ax.plot(d.t, err, color=color, label=label, lw=1.2)
+    line, = ax.plot(d.t, err, color=color, label=f"{label}, carrying" if label else "robots carrying", lw=1.2)
+    live = getattr(d, "live_com_error", np.zeros(0))
+    if len(live) == len(d.t):
+        ax.plot(d.t, np.where(np.isfinite(live), live, np.nan) * 100, color=line.get_color(), ls="--", lw=0.9,
+                label=f"{label}, paper's (every live robot)" if label else "paper's metric (every live robot)")
     if label is None:
         v = d.viable
         if v.any():

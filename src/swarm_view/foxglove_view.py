@@ -134,8 +134,10 @@ def layout(robots: int = LAYOUT_ROBOTS) -> str:
         topics={"/swarm/markers": L.BaseRendererRosMarkerTopicSettings(visible=True),
                 "/payload/polygon": L.BaseRendererRosPolygonTopicSettings(visible=False), **scans}))
     err = L.PlotPanel(title="CoM error [m] (1 cm, 3 cm)", config=L.PlotConfig(
-        paths=[L.PlotSeries(value="/swarm/state.com_error", label="CoM error", enabled=True,
-                            timestamp_method="headerStamp")],
+        paths=[L.PlotSeries(value="/swarm/state.com_error", label="CoM error (robots carrying)", enabled=True,
+                            timestamp_method="headerStamp"),
+               L.PlotSeries(value="/swarm/state.live_com_error", label="paper's metric (every live robot)",
+                            enabled=True, timestamp_method="headerStamp")],
         min_y_value=0.0, show_legend=True, y_axis_label="m"))
     shares = L.PlotPanel(title="load shares", config=L.PlotConfig(
         paths=[L.PlotSeries(value=f"/swarm/state.load_shares[{i}]", label=robot_name(i), enabled=True,

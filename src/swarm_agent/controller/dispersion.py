@@ -6,6 +6,8 @@ to robot i and ``v_ji`` from robot j to robot i, all from range-and-bearing read
 
 - ``slide`` (:class:`SlideDispersion`): F projected on the payload's tangent, sliding in contact.
 - ``step`` (:class:`StepDispersion`, the paper's reading): face F, take a bounded step, come back to the payload.
+- ``continuous`` (:class:`ContinuousDispersion`, the paper's future work): the slide from first contact to the
+  end, without READY's wait, wall-follow excursions or cycles.
 """
 from __future__ import annotations
 
@@ -18,8 +20,8 @@ from swarm_core.sensors.range_and_bearing import BEACON, Reading
 
 from ..states import State
 from .behaviour import Behaviour
-from .motion import along
-from .perception import MIN_RANGE, P, Percept
+from .motion import along, tangent
+from .perception import MIN_RANGE, P, Percept, wrap
 
 
 @dataclass
@@ -30,8 +32,9 @@ class DispersionParams:
     b: float = P(0.0, "Eq. 1 payload-beacon repulsion gain; its default is the dispersion's (DISPERSIONS; "
                       "docs/controller.md)")
     dispersion: str = P("slide", "how a robot moves under Eq. 1: 'step' (the paper's reading: face F, take a bounded "
-                                 "step, come back to the payload) or 'slide' (F projected on the payload's tangent, "
-                                 "sliding in contact)")
+                                 "step, come back to the payload), 'slide' (F projected on the payload's tangent, "
+                                 "sliding in contact) or 'continuous' (the slide from first contact to the end, no "
+                                 "stops: the paper's future work)")
     disperse_time: float = P(10.0, "t_d [s] (paper: 10 s)")
     disperse_max_speed: float = P(0.10, "[m/s] speed = max * tanh(|F_t| / force_scale)")
     force_scale: float = P(1.0, "tangential force that gives 76 % of the top speed")
@@ -44,6 +47,9 @@ class DispersionParams:
                            "removal and hurts beside a stopped robot (docs/controller.md)")
 
 
+WHEELS_TURN_RATE = 2 * footbot.MAX_WHEEL_SPEED / footbot.WHEEL_SEPARATION   # the fastest turn in place [rad/s]
+
+
 @dataclass
 class StepParams:
     step_length: float = P(0.05, "step: the longest step [m] (the cap of step_gain * |F|)")
@@ -54,7 +60,12 @@ class StepParams:
     step_return: float = P(0.5, "step: after a step, a robot whose highest proximity reading is below this goes back "
                                 "to the payload before the next one (0.5 = contact_threshold: after every step; "
                                 "0: only once it no longer sees the payload)")
-    step_turn_rate: float = P(3.0, "step: top turn rate when facing F [rad/s]")
+    step_turn_rate: float = P(round(WHEELS_TURN_RATE, 3), "step: top turn rate when facing F [rad/s] (default: "
+                                                          "the wheels' limit, 2 x 0.30 m/s over the 0.14 m axle)")
+    step_turn_gain: float = P(10.0, "step: turn rate per radian still to turn when facing F [1/s] (10: the rest "
+                                    "of the turn in one 10 Hz tick, up to step_turn_rate)")
+    step_orient: bool = P(False, "step: before Eq. 2's wall-follow, face along the payload the way F pushes, so "
+                                "the wall-follow goes that way (off: it goes the way the proximity sums say)")
 
 
 def repulsion(rab: Sequence[Reading], a: float, b: float) -> tuple[float, float]:
@@ -154,6 +165,10 @@ class StepDispersion(SlideDispersion):
             if c.cycle >= p.loops:
                 c.enter(State.REFINE if p.refine else State.DONE, v.t)
                 return 0.0, 0.0
+            if p.step_orient and self.phase != "oriented":
+                turn = self._orient(v)
+                if turn is not None:
+                    return turn
             c.enter(State.WALL_FOLLOW, v.t)
             return c.wall_follow.wall_follow(v.rays, v.beacon)
         if self.phase == "back":
@@ -181,6 +196,25 @@ class StepDispersion(SlideDispersion):
                 fx, fy = fx - inward * nx, fy - inward * ny
         return fx, fy
 
+    def _orient(self, v: Percept):
+        """Before Eq. 2: turn in place to face along the payload the way F's tangential part pushes; -> the turn,
+        or None once facing it (or when F is too weak to say which way)."""
+        p = self.c.p
+        if v.surface is not None:
+            f_t = along(v.surface, *self.step_force(v))
+            if abs(f_t) >= p.force_deadband:
+                error = wrap(tangent(v.surface, 1 if f_t > 0 else -1))
+                if abs(error) > p.face_tolerance:
+                    return self.turn(error)
+        self.phase = "oriented"
+        return None
+
+    def turn(self, heading: float) -> tuple[float, float]:
+        """Turn in place towards ``heading`` (base_link): the rest of the angle in about one tick, at most
+        step_turn_rate."""
+        p = self.c.p
+        return footbot.twist_to_wheels(0.0, max(-p.step_turn_rate, min(p.step_turn_rate, p.step_turn_gain * heading)))
+
     def step_length(self, force: float) -> float:
         """The length of a step under a force of magnitude ``force``: step_gain * |F|, at most step_length."""
         return min(self.c.p.step_length, self.c.p.step_gain * force)
@@ -200,11 +234,22 @@ class StepDispersion(SlideDispersion):
             return 0.0, 0.0
         heading = math.atan2(fy, fx)
         if abs(heading) > p.face_tolerance:
-            w = max(-p.step_turn_rate, min(p.step_turn_rate, p.turn_gain * heading))
-            return footbot.twist_to_wheels(0.0, w)
+            return self.turn(heading)
         self.phase = "go"
         self._go_until = v.t + self.step_length(force) / p.step_speed
         return footbot.twist_to_wheels(p.step_speed, 0.0)
+
+
+class ContinuousDispersion(SlideDispersion):
+    """The continuous method the paper names as future work ("continuous instead of a step-wise method ... the
+    robots can test out multiple configurations continuously instead of stopping and rearranging"): the slide
+    without its stops. A robot starts sliding under Eq. 1 as soon as it touches the payload (no wait in READY) and
+    keeps doing so for the whole run: no wall-follow excursions, no further cycles, no DONE; it rests while the
+    tangential force is inside the deadband and moves again when a newcomer or a departure changes it."""
+    HANDLERS = {**SlideDispersion.HANDLERS, State.DISPERSE: "on_continuous"}
+
+    def on_continuous(self, v: Percept):
+        return self.disperse(v.beacon, v.robots, v.rays, v.surface)
 
 
 @dataclass(frozen=True)
@@ -217,5 +262,7 @@ class Dispersion:
 
 DISPERSIONS: dict[str, Dispersion] = {
     "slide": Dispersion(SlideDispersion),
-    "step": Dispersion(StepDispersion, {"b": 0.3}),    # measured: the best b > 0 over the 12 cases (docs/controller.md)
+    # the paper's reading: b measured (docs/controller.md); READY robots wait still, as in the paper
+    "step": Dispersion(StepDispersion, {"b": 0.3, "make_room_speed": 0.0}),
+    "continuous": Dispersion(ContinuousDispersion, {"ready_timeout": 0.0}),   # no wait for the others
 }

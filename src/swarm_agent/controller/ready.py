@@ -16,7 +16,8 @@ from .perception import P, Percept
 class ReadyParams:
     num_robots: int = P(0, "robots to wait for in READY (0 = every robot heard)")
     ready_timeout: float = P(30.0, "[s] longest wait in READY (a robot that cannot reach the payload must not block)")
-    make_room_speed: float = P(0.05, "[m/s] top speed of READY robots making room for peers not yet ready")
+    make_room_speed: float = P(0.05, "[m/s] top speed of READY robots making room for peers not yet ready (0: they "
+                                     "wait still; the step's default, as in the paper)")
 
 
 class Ready(Behaviour):
@@ -52,7 +53,7 @@ class Ready(Behaviour):
         """READY holds contact; while some live peer is still not ready (often blocked behind a row of ready robots
         in a cluster start), ready robots slide slowly along the repulsion so the row opens up for it."""
         c = self.c
-        if surface is None or c.p.goal:
+        if surface is None or c.p.goal or c.p.make_room_speed <= 0:
             return 0.0, 0.0
         waiting = any(p.data is not None and p.data.cycle == c.cycle and not p.data.ready
                       for p in c.peers.live(t).values())

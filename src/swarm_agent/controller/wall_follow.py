@@ -39,8 +39,8 @@ class WallFollow(Behaviour):
     def on_wall_follow(self, v: Percept):
         c = self.c
         if v.elapsed >= c.p.wall_follow_time:
-            c.enter(State.STEP, v.t)
-            return c.dispersion.disperse(v.beacon, v.robots, v.rays, v.surface)
+            c.enter(State.STEP, v.t)       # the dispersion's own STEP from its first tick (no slide in the step)
+            return c.handler(State.STEP)(v._replace(elapsed=0.0))
         return self.wall_follow(v.rays, v.beacon)
 
     def wall_follow(self, rays, beacon) -> tuple[float, float]:

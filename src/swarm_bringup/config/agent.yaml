@@ -10,12 +10,12 @@
     raw_io: true    # sensor and actuator topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion
     # num_robots: 0    # set by swarm-launch (its options, the method); robots to wait for in READY (0 = every robot heard)
     # ready_timeout: 30.0    # set by swarm-launch (its options, the method); [s] longest wait in READY (a robot that cannot reach the payload must not block)
-    make_room_speed: 0.05    # [m/s] top speed of READY robots making room for peers not yet ready
+    make_room_speed: 0.05    # [m/s] top speed of READY robots making room for peers not yet ready (0: they wait still; the step's default, as in the paper)
     # loops: 2    # set by swarm-launch (its options, the method); N: wall-follow excursions; the (N+1)-th dispersion ends in DONE (or REFINE)
     # refine: false    # set by swarm-launch (its options, the method); beyond the paper: decentralized refinement of the support centroid after the loops
     a: 1.0    # Eq. 1 robot-robot repulsion gain
     # b: 0.0    # set by swarm-launch (its options, the method); Eq. 1 payload-beacon repulsion gain; its default is the dispersion's (DISPERSIONS; docs/controller.md)
-    # dispersion: slide    # set by swarm-launch (its options, the method); how a robot moves under Eq. 1: 'step' (the paper's reading: face F, take a bounded step, come back to the payload) or 'slide' (F projected on the payload's tangent, sliding in contact)
+    # dispersion: slide    # set by swarm-launch (its options, the method); how a robot moves under Eq. 1: 'step' (the paper's reading: face F, take a bounded step, come back to the payload), 'slide' (F projected on the payload's tangent, sliding in contact) or 'continuous' (the slide from first contact to the end, no stops: the paper's future work)
     disperse_time: 10.0    # t_d [s] (paper: 10 s)
     disperse_max_speed: 0.1    # [m/s] speed = max * tanh(|F_t| / force_scale)
     force_scale: 1.0    # tangential force that gives 76 % of the top speed
@@ -56,7 +56,9 @@
     face_tolerance: 0.15    # step: a step starts once F is this close to the front [rad]
     step_timeout: 5.0    # step: the longest STEP state (turn, then the one step) [s]
     step_return: 0.5    # step: after a step, a robot whose highest proximity reading is below this goes back to the payload before the next one (0.5 = contact_threshold: after every step; 0: only once it no longer sees the payload)
-    step_turn_rate: 3.0    # step: top turn rate when facing F [rad/s]
+    step_turn_rate: 4.286    # step: top turn rate when facing F [rad/s] (default: the wheels' limit, 2 x 0.30 m/s over the 0.14 m axle)
+    step_turn_gain: 10.0    # step: turn rate per radian still to turn when facing F [1/s] (10: the rest of the turn in one 10 Hz tick, up to step_turn_rate)
+    step_orient: false    # step: before Eq. 2's wall-follow, face along the payload the way F pushes, so the wall-follow goes that way (off: it goes the way the proximity sums say)
     peer_timeout: 2.0    # [s] a robot not heard for this long is no longer waited for
     # ghosts: false    # set by swarm-launch (its options, the method); remember where each peer was last heard (world frame, from the positioning sensor); a peer silent for peer_timeout whose body the proximity ring still sees there is a dead weight: its rays are not payload and it blocks the way; one no longer seen is forgotten (needs the positioning sensor; docs/controller.md)
     # relay: false    # set by swarm-launch (its options, the method); broadcast its own world position and relay where the robots it knows of are (a few per tick, with the age of that knowledge), and count the carriers it cannot hear in its centroid estimate (needs the positioning sensor; for payloads wider than the 3 m range-and-bearing)

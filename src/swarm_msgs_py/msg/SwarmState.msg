@@ -17,5 +17,6 @@ float64 com_error                   # distance from the CoM to the support centr
 bool viable                         # the CoM lies inside the convex hull of the robots in contact
 float64 stability_margin            # signed distance from the CoM to that hull's boundary (positive inside) [m]; NaN if undefined
 float64[] load_shares               # per robot (same order): fraction of the payload weight it carries (0 if not in contact)
-float64 live_com_error              # CoM error over every live robot (status ACTIVE: on the field, not stopped, not malicious; touching or not) [m]: equals com_error when every live robot carries (and no malicious one does); NaN if none is live
+float64 live_com_error              # the paper's metric: CoM error over every live robot (status ACTIVE: on the field, not stopped, not malicious; touching or not) [m]: equals com_error when every live robot carries (and no malicious one does); NaN if none is live
+bool live_viable                    # the CoM lies inside the convex hull of every live robot's position (the paper's viability)
 float64 payload_drift               # how far the payload's CoM moved since tick 0 [m]; before transport nothing should move it
