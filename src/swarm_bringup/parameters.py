@@ -72,7 +72,7 @@ LAUNCHER_SETS = {
                   "payload_scale", "beacon_range", "external", "tick_rate", "robot_names", "robot_prefix"},
     "agent": {"method", "num_robots", "tick_rate", "lane_radius", "goal", "refine", "loops", "hold_then_refine",
               "dispersion", "b", "attack", "ghosts", "replan", "plan", "relay", "detour", "refine_room",
-              "refine_push", "refine_max_speed", "ready_timeout"},
+              "refine_push", "refine_max_speed", "ready_timeout", "make_room_speed"},
 }
 
 

@@ -16,7 +16,7 @@ NODE = {
     "payload_scale": (1.0, "enlarge the payload (preset or file) this many times about its frame's origin, for "
                            "swarms larger than the presets' 10-20 robots"),
     "com": ([float("nan")], "[x, y] CoM in the payload frame; NaN = area centroid / the file's value"),
-    "placement": ("cluster", "initial placement: cluster | ring | near (the paper's set-up)"),
+    "placement": ("cluster", "initial placement: cluster | ring | near | around (the paper's Fig. 2: one robot per sector)"),
     "near_gap": ([0.2, 0.5], "[min, max] rim-to-payload distance [m] of the near placement"),
     "initial_poses": ([float("nan")], "explicit [x0, y0, yaw0, x1, ...] (overrides placement)"),
     "seed": (0, "random seed of placement and sensor noise"),

@@ -10,7 +10,7 @@
     raw_io: true    # sensor and actuator topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion
     # num_robots: 0    # set by swarm-launch (its options, the method); robots to wait for in READY (0 = every robot heard)
     # ready_timeout: 30.0    # set by swarm-launch (its options, the method); [s] longest wait in READY (a robot that cannot reach the payload must not block)
-    make_room_speed: 0.05    # [m/s] top speed of READY robots making room for peers not yet ready (0: they wait still; the step's default, as in the paper)
+    # make_room_speed: 0.05    # set by swarm-launch (its options, the method); [m/s] top speed of READY robots making room for peers not yet ready (0: they wait still; the step's default, as in the paper)
     # loops: 2    # set by swarm-launch (its options, the method); N: wall-follow excursions; the (N+1)-th dispersion ends in DONE (or REFINE)
     # refine: false    # set by swarm-launch (its options, the method); beyond the paper: decentralized refinement of the support centroid after the loops
     a: 1.0    # Eq. 1 robot-robot repulsion gain

@@ -10,7 +10,7 @@ swarm_sim:
     # payload_file: ''    # set by swarm-launch (its options, the method); JSON/YAML outline; overrides payload_shape
     # payload_scale: 1.0    # set by swarm-launch (its options, the method); enlarge the payload (preset or file) this many times about its frame's origin, for swarms larger than the presets' 10-20 robots
     com: [.nan]    # [x, y] CoM in the payload frame; NaN = area centroid / the file's value
-    placement: cluster    # initial placement: cluster | ring | near (the paper's set-up)
+    placement: cluster    # initial placement: cluster | ring | near | around (the paper's Fig. 2: one robot per sector)
     near_gap: [0.2, 0.5]    # [min, max] rim-to-payload distance [m] of the near placement
     # initial_poses: [.nan]    # set by swarm-launch (its options, the method); explicit [x0, y0, yaw0, x1, ...] (overrides placement)
     # seed: 0    # set by swarm-launch (its options, the method); random seed of placement and sensor noise
