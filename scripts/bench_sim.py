@@ -4,8 +4,9 @@
 For 10, 50, 100 and 200 robots (the launcher's defaults: cross, scaled up until they fit, cluster placement, full
 sensors, lockstep, ``--no-record``):
 1. the pure tick: physics, proximity rays, range-and-bearing and ground-truth metrics in one process, no ROS;
-2. the real graph through ``swarm-launch``, with its default agent layout (one process per core) and with one process
-   per robot (``--agents-per-process 1``): the simulator's own ticks per wall second from tick 0 (start-up excluded);
+2. the real graph through ``swarm-launch``, with its default agent layout (one process per core, the lockstep traffic
+   in bundles), the same on per-robot topics (``--transport topics``) and with one process per robot
+   (``--agents-per-process 1``): the simulator's own ticks per wall second from tick 0 (start-up excluded);
 3. the messaging floor of the same design and layout (scripts/bench_bare.py: the same topics, types, QoS, executor and
    processes with trivial nodes, as many range-and-bearing readings per message as the real run had on average).
 Median and range of repeated runs; this machine (2 cores) is shared, so single runs are noisy.
@@ -62,7 +63,7 @@ def pure_tick_ms(n: int, ticks: int = 50, repeats: int = 3) -> float:
 
 
 def per_process(n: int, layout: str) -> int:
-    opts = argparse.Namespace(agents_per_process="auto" if layout == "default" else "1", robots=n)
+    opts = argparse.Namespace(agents_per_process="1" if layout == "per-robot" else "auto", robots=n)
     return launch.agents_per_process(opts)
 
 
@@ -76,8 +77,10 @@ def real(n: int, seconds: float, layout: str, extra=()) -> dict | None:
         cmd = [sys.executable, "-m", "swarm_bringup.launch", "--robots", str(n), "--shape", "cross",
                "--duration", str(seconds), "--no-record", "--quiet", "--params", str(params),
                "--runs-dir", d, "--startup-timeout", "600"]
-        if layout != "default":
+        if layout == "per-robot":
             cmd += ["--agents-per-process", "1"]
+        elif layout == "topics":         # the default layout on per-robot topics instead of bundles
+            cmd += ["--transport", "topics"]
         cmd += list(extra)
         try:
             subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=1800)
@@ -144,7 +147,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--robots", type=int, nargs="*", default=[10, 50, 100, 200])
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--layouts", nargs="+", default=["default", "per-robot"], choices=("default", "per-robot"))
+    ap.add_argument("--layouts", nargs="+", default=["default", "topics", "per-robot"],
+                    choices=("default", "topics", "per-robot"),
+                    help="default: the launcher's (one agent process per core, bundles); topics: the same on "
+                         "per-robot topics (--transport topics); per-robot: one agent process per robot")
     ap.add_argument("--seconds", type=float, help="simulated seconds per run (default: 40 s at 10 robots to 10 s "
                                                   "at 200)")
     ap.add_argument("--quick", action="store_true", help="1 repeat, 10 robots, default layout")
@@ -193,7 +199,8 @@ def main():
         print("|---|---|---|---|---|---|---|")
         for n, layout, k, rm, rr, fm, fr, _, pure in rows:
             procs = -(-n // k)
-            what = f"{procs} x {k} (default)" if layout == "default" else f"{procs} x 1"
+            what = {"default": f"{procs} x {k}, bundles (default)", "topics": f"{procs} x {k}, per-robot topics"}.get(
+                layout, f"{procs} x 1")
             print(f"| {n} | {what} | {rm:.1f} {rr} | {rm / 10:.2f}x ({TARGET.get(n, 0):g}x) | {fm:.1f} {fr} | "
                   f"{rm / fm:.0%} | {pure:.1f} ms |")
 

@@ -51,8 +51,11 @@ REPLAN_HOLD = 3.0           # [s, wall clock] longest a tick waits for it (the s
 
 
 class AgentNode(Node):
-    def __init__(self, robot: str | None = None, **kw):
+    def __init__(self, robot: str | None = None, hub=None, **kw):
+        """``hub``: the process's :class:`BundleHub` when its robots' traffic travels in bundles (lockstep), else
+        None (this node's own topics)."""
         super().__init__("agent", namespace=f"/{robot}" if robot else None, **kw)
+        self.hub = hub
         self.robot = robot or self.get_namespace().strip("/") or "fb0"
         table = parameters.table()
         name = table["method"][0]
@@ -112,7 +115,7 @@ class AgentNode(Node):
         self.status_pub = self.create_publisher(AgentStatus, "/swarm/status", RELIABLE)
         use_pose = method.needs_odometry or bool(values["goal"])
         self.inputs = [u for u in sensors.UNITS if not sensors.optional(u) or use_pose]
-        for u in self.inputs:
+        for u in self.inputs if hub is None else ():     # (bundled: the hub hands this node its robot's packets)
             subscribe(self, u, u.NAME, lambda stamp, value, f=u.FIELD: self._on(f, stamp, value), raw)
         self.need = {u.FIELD for u in self.inputs}
         self._params_pub = publish_parameters(self)
@@ -224,7 +227,13 @@ class AgentNode(Node):
 
     def _publish_answer(self, stamp, twist, data):
         """The actuation of the tick of ``stamp`` (sec, nanosec): wheels and broadcast in one message."""
-        self.outlet.publish(stamp, self.robot, (twist[0], twist[1], data))
+        if self.hub is None:
+            self.outlet.publish(stamp, self.robot, (twist[0], twist[1], data))
+            return
+        raw = actuators.actuation.encode(stamp, self.robot, (twist[0], twist[1], data))
+        self.hub.answer(stamp, (self.outlet.publisher.topic_name, actuators.actuation.MSG_TYPE, raw))
+        if self.outlet.get_subscription_count():        # someone reads this robot's own topic: it gets it too
+            self.outlet.publisher.publish(raw)
 
     def _publish_status(self, stamp, t):
         c = self.controller
@@ -242,6 +251,67 @@ class AgentNode(Node):
         self._last_status, self._last_state = t, c.state
 
 
+class BundleHub:
+    """An agent process's end of its bundle pair (swarm_core.bundles): each tick's readings bundle is split into
+    its robots' packets, each handed to that robot's node only (as its own subscriptions would), and the answers
+    the nodes give while it is handled go back as one bundle. An answer given later (a tick that waited for a
+    re-plan) goes at once, in a bundle of its own."""
+
+    def __init__(self, group: str, readers: int = 1):
+        self.group = group
+        self.readers = readers      # the answers' readers to be matched before the first answer: simulator, recorder
+        self.nodes: dict = {}
+        self._batch = None          # the answers of the bundle being handled
+        self.link = None
+
+    def attach(self, node: Node, agents: list) -> None:
+        from swarm_core import bundles
+        from swarm_ros_util.bundle import BundleLink
+        self.nodes = {a.robot: a for a in agents}
+        self.link = BundleLink(node, self.group, bundles.answers_topic(self.group),
+                               bundles.readings_topic(self.group), self._deliver, self._flush)
+        self._batch = []
+
+    def _deliver(self, topic, type_name, data):
+        from swarm_core.cdr import CdrError
+        from swarm_ros_util.bundle import split_topic
+        self._handling = True
+        robot, unit_name = split_topic(topic)
+        node, unit = self.nodes.get(robot), sensors.BY_NAME.get(unit_name)
+        if node is None or unit is None or unit not in node.inputs:
+            return
+        try:
+            stamp, value = unit.decode(data)
+        except CdrError as exc:
+            node.get_logger().warning(f"{topic} in a bundle: dropped a malformed message ({exc})",
+                                      throttle_duration_sec=5.0)
+            return
+        node._on(unit.FIELD, stamp, value)
+
+    def answer(self, stamp, packet) -> None:
+        if self._batch is None:
+            return
+        if not self._matched:
+            # the recorder must hear this process before its first answer (the simulator sees its reader on the
+            # answers topic as soon as it exists, before this process does): an answer dropped now is given again
+            # when the simulator resends the tick
+            self._matched = self.link.publisher.get_subscription_count() >= self.readers
+            if not self._matched:
+                return
+        self._batch.append((stamp, packet))
+        if not self._handling:
+            self._flush()
+
+    _handling = False
+    _matched = False
+
+    def _flush(self):
+        self._handling = False
+        batch, self._batch = self._batch, []
+        if batch:
+            self.link.send(batch[0][0], [p for _, p in batch])
+
+
 def main(args=None):
     argv = sys.argv if args is None else args
     ros_args = rclpy.utilities.remove_ros_args(argv)
@@ -252,11 +322,25 @@ def main(args=None):
                                                  "(default: one robot, named by the node namespace)")
     ap.add_argument("--executor", default="events", choices=("single", "events"),
                     help="rclpy executor: events (EventsExecutor, faster) or single (SingleThreadedExecutor)")
+    ap.add_argument("--bundle-readers", type=int, default=1, metavar="N",
+                    help="--bundle: readers of the answers (the simulator, and the recorder when one records) to "
+                         "be matched before the first answer")
+    ap.add_argument("--bundle", default="", metavar="GROUP",
+                    help="lockstep: these robots' readings and answers travel in one bundle per tick each way "
+                         "(/swarm/bundle/GROUP/readings and /answers: the simulator's 'bundles' parameter names the "
+                         "same robots); needs --robots")
     opts = ap.parse_args(ros_args[1:])
-    rclpy.init(args=argv)
     names = [n for n in opts.robots.split(",") if n] or [None]
+    if opts.bundle and (names == [None] or "/" in opts.bundle):
+        fail("swarm_agent: --bundle needs --robots (the robots of the bundle) and a group name without '/'")
+    rclpy.init(args=argv)
+    hub = BundleHub(opts.bundle, opts.bundle_readers) if opts.bundle else None
     try:
-        nodes = [AgentNode(n) for n in names]
+        nodes = [AgentNode(n, hub) for n in names]
+        if hub is not None:
+            link = Node(f"bundle_{opts.bundle}", use_global_arguments=False)    # (keeps no time: off /clock)
+            hub.attach(link, nodes)
+            nodes.append(link)
     except ParameterError as exc:
         rclpy.try_shutdown()
         fail(f"swarm_agent: {exc}")

@@ -6,6 +6,9 @@ NODE = {
     "discovery_period": (0.1, "wall seconds between graph scans for new topics"),
     "chunk_size": (262144, "bytes per MCAP chunk"),
     "metadata": ("", "JSON stored in the bag's 'swarm_run' metadata (the launcher's run description)"),
+    "bundled_topics": ([""], "per-robot topics that travel in lockstep bundles (/swarm/bundle/*): written from the "
+                             "bundles' packets into their own channels (the same bytes), not subscribed; the bundle "
+                             "topics themselves are not written (the launcher sets this)"),
     "stop_with_simulator": (True, "finish the bag when the simulator that was recorded leaves the graph, and when a "
                                   "new run's tick 0 appears: a recorder records only its own run"),
 }

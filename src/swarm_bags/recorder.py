@@ -61,6 +61,7 @@ def qos_yaml(profiles) -> str:
 
 
 STATE_TOPIC = "/swarm/state"
+BUNDLE_TYPE = "swarm_msgs/msg/Bundle"
 SIM_GONE_GRACE = 2.0                   # [s] after the simulator left: wait this long for the run's end, then finish
 QUIET = 0.5                            # [s] ... but only once nothing has arrived for this long (the backlog is in)
 DRAIN_MAX = 60.0                       # [s] longest drain of a backlog after the simulator left
@@ -77,6 +78,7 @@ class Recorder(Node):
         if p["chunk_size"] <= 0 or p["discovery_period"] <= 0:
             raise ParameterError("parameters 'chunk_size' and 'discovery_period' must be positive")
         self.stop_with_simulator = p["stop_with_simulator"]
+        self.bundled = {t for t in p["bundled_topics"] if t}
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = open(self.path, "wb")
@@ -131,9 +133,17 @@ class Recorder(Node):
     def _scan(self):
         self._watch_simulator()
         for topic, types in self.get_topic_names_and_types():
-            if topic in self._channels or topic in self._skipped or self.exclude.search(topic):
+            if topic in self._channels or topic in self._skipped or self.exclude.search(topic) or \
+                    topic in self.bundled:
                 continue
             type_name = types[0]
+            if type_name == BUNDLE_TYPE and self.bundled:
+                self._skipped.add(topic)      # read, not written: its packets go to the robots' own channels
+                self._subs.append(self.create_subscription(
+                    import_type(type_name), topic, lambda data, info: self._on_bundle(data, info),
+                    QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE),
+                    raw=True))
+                continue
             try:
                 msg_type = import_type(type_name)
                 schema = message_definition(type_name)
@@ -150,17 +160,47 @@ class Recorder(Node):
             qos = QoSProfile(depth=1000 if not latched else 10, history=HistoryPolicy.KEEP_LAST,
                              reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
-            if type_name not in self._schemas:
-                self._schemas[type_name] = self.writer.register_schema(type_name, "ros2msg", schema.encode())
-            meta = {"offered_qos_profiles": qos_yaml(profiles)}
-            hashes = {str(i.topic_type_hash) for i in infos if getattr(i, "topic_type_hash", None) is not None}
-            if hashes:
-                meta["topic_type_hash"] = str(next(iter(hashes)))
-            cid = self.writer.register_channel(topic, "cdr", self._schemas[type_name], meta)
-            self._channels[topic] = cid
-            self.counts[topic] = 0
+            cid = self._channel(topic, type_name, schema, infos)
             self._subs.append(self.create_subscription(
                 msg_type, topic, lambda data, info, c=cid, t=topic: self._on(c, t, data, info), qos, raw=True))
+
+    def _channel(self, topic: str, type_name: str, schema: str, infos) -> int:
+        """Register ``topic``'s channel as rosbag2 does: its schema and its publishers' QoS and type hash."""
+        if type_name not in self._schemas:
+            self._schemas[type_name] = self.writer.register_schema(type_name, "ros2msg", schema.encode())
+        meta = {"offered_qos_profiles": qos_yaml([i.qos_profile for i in infos])}
+        hashes = {str(i.topic_type_hash) for i in infos if getattr(i, "topic_type_hash", None) is not None}
+        if hashes:
+            meta["topic_type_hash"] = str(next(iter(hashes)))
+        cid = self.writer.register_channel(topic, "cdr", self._schemas[type_name], meta)
+        self._channels[topic] = cid
+        self.counts[topic] = 0
+        return cid
+
+    def _on_bundle(self, data: bytes, info):
+        """A lockstep bundle: each packet into its robot's own channel, as if recorded off that topic."""
+        if self._closed or self.stop_requested:
+            return
+        from swarm_core.bundles import decode_bundle
+        from swarm_core.cdr import CdrError
+        try:
+            _, _, packets = decode_bundle(data)
+        except CdrError as exc:
+            self.get_logger().warning(f"dropped a malformed bundle ({exc})", throttle_duration_sec=5.0)
+            return
+        for topic, type_name, raw in packets:
+            cid = self._channels.get(topic)
+            if cid is None:
+                if topic not in self.bundled:
+                    continue                  # only the topics the launcher said travel in bundles
+                try:
+                    schema = message_definition(type_name)
+                except (SchemaError, ValueError) as exc:
+                    self._skipped.add(topic)
+                    self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
+                    continue
+                cid = self._channel(topic, type_name, schema, self.get_publishers_info_by_topic(topic))
+            self._on(cid, topic, raw, info)
 
     def _on(self, cid, topic, data: bytes, info):
         if self._closed or self.stop_requested:

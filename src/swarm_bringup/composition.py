@@ -14,7 +14,7 @@ import yaml
 
 from oddrugs_planner import slots
 from swarm_agent import methods
-from swarm_core import footbot, run
+from swarm_core import actuators, bundles, footbot, run, sensors
 from swarm_core.payload import Payload, beacon_range_for
 
 
@@ -25,22 +25,39 @@ class Process:
     args: list = field(default_factory=list)
     ros_args: list = field(default_factory=list)
     essential: bool = True    # its death ends the run
+    robots: list = field(default_factory=list)   # an agent process: its robots
+    bundle: str = ""          # an agent process whose lockstep traffic travels in bundles: its group
 
 
-def agent_groups(names: list, per_process: int) -> list[Process]:
-    """Agent processes: ``per_process`` agent nodes each (1: one namespaced node per process)."""
+def agent_groups(names: list, per_process: int, bundle: bool = False) -> list[Process]:
+    """Agent processes: ``per_process`` agent nodes each (1: one namespaced node per process). ``bundle``: the
+    processes of several agents exchange one bundle per tick each way with the simulator (group g0, g1, ...)."""
     k = max(1, per_process)
     out = []
-    for i in range(0, len(names), k):
+    for j, i in enumerate(range(0, len(names), k)):
         group = names[i:i + k]
         if k == 1:
             out.append(Process(f"agent-{group[0]}", "swarm_agent.node", ros_args=["-r", f"__ns:=/{group[0]}"],
-                               essential=False))
+                               essential=False, robots=group))
         else:
             label = group[0] if len(group) == 1 else f"{group[0]}..{group[-1]}"     # (a file name: kept short)
-            out.append(Process(f"agent-{label}", "swarm_agent.node", args=["--robots", ",".join(group)],
-                               essential=False))
+            tag = f"g{j}" if bundle else ""
+            out.append(Process(f"agent-{label}", "swarm_agent.node",
+                               args=["--robots", ",".join(group)] + (["--bundle", tag] if tag else []),
+                               essential=False, robots=group, bundle=tag))
     return out
+
+
+def bundle_readers(procs: list[Process], recording: bool) -> None:
+    """The bundled agent processes wait, before their first answer, for the simulator's reader and the recorder's."""
+    for p in procs:
+        if p.bundle:
+            p.args += ["--bundle-readers", str(2 if recording else 1)]
+
+
+def bundle_groups(procs: list[Process]) -> dict:
+    """{group: robots} of the agent processes that use bundles."""
+    return {p.bundle: list(p.robots) for p in procs if p.bundle}
 
 
 def lane_radius(payload: Payload) -> float:
@@ -49,8 +66,9 @@ def lane_radius(payload: Payload) -> float:
 
 
 def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, recording: bool,
-               metadata: str = "") -> dict:
-    """Every node's ROS parameters for this run, as a ``ros__parameters`` mapping keyed by node name."""
+               metadata: str = "", groups: dict | None = None) -> dict:
+    """Every node's ROS parameters for this run, as a ``ros__parameters`` mapping keyed by node name; ``groups``:
+    the bundle groups ({group: robots}) of the agent processes."""
     method = methods.get(opts.method)
     contract = run.run_values(getattr(opts, "tick_rate", run.DEFAULT_TICK_RATE), opts.robots, opts.seed,
                               opts.duration, opts.mode, opts.rate_factor)
@@ -102,8 +120,13 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
     for spec in getattr(opts, "malicious", None) or []:
         robot, _, attack = spec.partition(":")
         out.setdefault(f"/{robot}/agent", {})["attack"] = attack
+    if groups:
+        sim["bundles"] = bundles.format_groups(groups)
     if recording:
         out["recorder"] = {"metadata": metadata}
+        if groups:               # the recorder writes these from the bundles, into the robots' own channels
+            units = [u.NAME for u in sensors.UNITS] + [actuators.actuation.NAME]
+            out["recorder"]["bundled_topics"] = [f"/{r}/{u}" for rs in groups.values() for r in rs for u in units]
     return out
 
 

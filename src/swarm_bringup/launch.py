@@ -27,7 +27,7 @@ from oddrugs_planner import grasp
 from oddrugs_planner.client import PlanningError
 from swarm_agent import methods
 from swarm_agent.controller import DISPERSIONS
-from swarm_core import attacks, footbot, run, support
+from swarm_core import attacks, bundles, footbot, run, support
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset, scaled
 from swarm_core.usage import UsageError, check_writable
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
@@ -100,6 +100,10 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
                     help="start the agent processes behind this command, which must exec the rest where the agents "
                          "are to run (e.g. 'nsenter -t PID -n -m': another network namespace; "
                          "scripts/two_hosts.sh); with --discovery SUBNET")
+    ap.add_argument("--transport", choices=bundles.TRANSPORTS, default="bundle",
+                    help="lockstep traffic between the simulator and the agents: bundle (one message per agent "
+                         "process and tick each way; the robots' own topics are still served to anyone who reads "
+                         "them and recorded as they are) or topics (one message per robot and topic)")
     ap.add_argument("--agents-per-process", default="auto", metavar="K|auto",
                     help="agent nodes per OS process; auto: one process per CPU core (1: full process isolation)")
     ap.add_argument("--executor", choices=("single", "events"), default="events", help="rclpy executor of sim/agents")
@@ -204,7 +208,10 @@ class Launcher:
         method = methods.get(o.method)
         recording = self.bag is not None
         k = agents_per_process(o)
-        agent_procs = composition.agent_groups([n for n in self.names if n not in o.external], k)
+        bundled = o.transport == "bundle" and o.mode == "lockstep"
+        agent_procs = composition.agent_groups([n for n in self.names if n not in o.external], k, bundled)
+        groups = composition.bundle_groups(agent_procs)
+        composition.bundle_readers(agent_procs, recording)
         # launcher, simulator, planner, recorder, viewer bridge and the agents' processes
         participants = len(agent_procs) + 5
         self.dds_env = dds.environment(participants, o.discovery, self.logs)
@@ -214,7 +221,7 @@ class Launcher:
         env.update(self.dds_env)
         self.sup = Supervisor(self.logs, env, [self.params_file, *([o.params] if o.params else [])])
         meta = provenance.run_metadata(o, self.domain)
-        params = composition.parameters(o, self.names, payload, poses, None, recording, meta)
+        params = composition.parameters(o, self.names, payload, poses, None, recording, meta, groups)
         composition.write_parameters(params, self.params_file)
         if recording:
             self.sup.spawn("recorder", "swarm_bags.recorder", [str(self.bag)])
@@ -246,7 +253,7 @@ class Launcher:
             print(f"plan ({res.algorithm}): CoM error {res.com_error * 100:.2f} cm, supported {res.supported}, "
                   f"{res.message}")
             composition.write_parameters(composition.parameters(o, self.names, payload, poses, goals, recording,
-                                                                meta), self.params_file)
+                                                                meta, groups), self.params_file)
         # the simulator before the agents: in LOCALHOST discovery only the first 32 participants on the machine
         # are announced to, and every agent must find the simulator (agents need not find each other); with
         # 50 agent processes started first, the simulator could come 51st and some agents never found it

@@ -402,3 +402,51 @@ def _tail(w):
 # happens there, so the tail depends only on the position mod 4)
 _MARKER_MIDDLE = _constant(_middle)
 _MARKER_TAIL = [_constant(_tail, k) for k in range(4)]
+
+
+# ---- swarm_msgs/Bundle --------------------------------------------------------------------------------------------
+def encode_bundle(stamp, group: str, topics, types, packets) -> bytes:
+    """Packets (serialized messages) of one tick in one swarm_msgs/Bundle; ``topics``/``types``: one per packet."""
+    w = _Writer()
+    w.header(stamp, group)
+    b = w.b
+    for names in (topics, types):
+        b += zeros_to(len(b), 4)
+        b += _U32.pack(len(names))
+        for s in names:
+            b += zeros_to(len(b), 4)
+            b += _cdr_string(s)
+    b += zeros_to(len(b), 4)
+    ends, end = [], 0
+    for p in packets:
+        end += len(p)
+        ends.append(end)
+    b += _U32.pack(len(ends))
+    b += struct.pack(f"<{len(ends)}I", *ends)
+    b += _U32.pack(end)
+    b += b"".join(packets)
+    return bytes(b)
+
+
+def zeros_to(n: int, align: int) -> bytes:
+    """The padding that aligns an encoder's buffer of ``n`` bytes (the 4-byte encapsulation header included)."""
+    return _ZEROS[(-(n - 4)) % align]
+
+
+@_decoder("Bundle")
+def decode_bundle(r: _Reader):
+    """-> (stamp, group, [(topic, type, packet bytes), ...])."""
+    stamp, group = r.header()
+    r.align(4)
+    topics = [r.string() for _ in range(r.unpack(_U32)[0])]
+    r.align(4)
+    types = [r.string() for _ in range(r.unpack(_U32)[0])]
+    r.align(4)
+    (n,) = r.unpack(_U32)
+    ends = struct.unpack_from(f"<{n}I", r.m, r.p)
+    r.p += 4 * n
+    data = r.octets()
+    if len(topics) != n or len(types) != n or (n and ends[-1] != len(data)) or list(ends) != sorted(ends):
+        raise CdrError("bad Bundle: packet table does not match its data")
+    starts = (0, *ends[:-1])
+    return stamp, group, [(t, ty, data[a:b]) for t, ty, a, b in zip(topics, types, starts, ends)]

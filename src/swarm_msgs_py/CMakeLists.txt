@@ -35,6 +35,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/RangeAndBearing.msg"
   "msg/RabData.msg"
   "msg/Actuation.msg"
+  "msg/Bundle.msg"
   "msg/AgentStatus.msg"
   "msg/SwarmState.msg"
   "msg/SwarmEvent.msg"

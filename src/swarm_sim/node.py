@@ -27,7 +27,7 @@ from swarm_msgs.msg import AgentStatus, SwarmEvent, SwarmState
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
-from swarm_core import actuators, cdr, invariants
+from swarm_core import actuators, bundles, cdr, invariants
 from swarm_core.payload import PayloadError
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
@@ -45,6 +45,7 @@ from swarm_ros_util import (
     tick_of,
     to_time_msg,
 )
+from swarm_ros_util.bundle import BundleLink, split_topic
 
 from . import loop, parameters, scene
 from .config import ConfigError
@@ -102,11 +103,22 @@ class SimNode(Node):
         # every enabled sensor unit: one outlet per robot; every actuator unit: one subscription per robot
         self.units = self.world.units
         self.outlets = {(u.NAME, n): Outlet(self, u, f"/{n}/{u.NAME}", raw) for n in names for u in self.units}
+        # lockstep bundles: one per agent process and direction (swarm_core.bundles); their robots' own topics are
+        # published only while someone else reads them
+        try:
+            groups = bundles.parse_groups(g("bundles"), names) if self.mode == "lockstep" else {}
+        except ValueError as exc:
+            raise ParameterError(str(exc)) from None
+        if set(external) & {r for m in groups.values() for r in m}:
+            raise ParameterError("bundles: an external robot answers on its own cmd_vel, it cannot be in a bundle")
+        self.group_of = {r: grp for grp, members in groups.items() for r in members}
+        self.links = {grp: BundleLink(self, grp, bundles.readings_topic(grp), bundles.answers_topic(grp),
+                                      self._on_packet) for grp in groups}
         # what each actuator unit's value does here: an agent's actuation, a foreign controller's wheels and emitter
         on = {actuators.actuation: self._on_actuation, actuators.wheels: self._on_cmd,
               actuators.rab_emitter: self._on_data}
         for name in names:
-            units = () if name in external else actuators.UNITS
+            units = () if name in external or name in self.group_of else actuators.UNITS
             if name in external or self.mode == "realtime":
                 units += actuators.FOREIGN_UNITS
             for u in units:
@@ -146,6 +158,19 @@ class SimNode(Node):
             # the bytes take effect for the next tick's readings: same for every robot, whatever the arrival order
             self._data_tick[name] = data
             self._check_complete()
+
+    def _on_packet(self, topic, type_name, data):
+        """One robot's answer out of its agent process's bundle: the bytes of its actuation message."""
+        robot, unit = split_topic(topic)
+        if unit != actuators.actuation.NAME or self.group_of.get(robot) is None:
+            return
+        try:
+            stamp, value = actuators.actuation.decode(data)
+        except cdr.CdrError as exc:
+            self.get_logger().warning(f"{topic} in a bundle: dropped a malformed actuation ({exc})",
+                                      throttle_duration_sec=5.0)
+            return
+        self._on_actuation(robot, stamp, value)
 
     def _on_cmd(self, name, stamp, twist):
         """A foreign controller's TwistStamped: in realtime the latest holds; in lockstep (an ``external`` robot)
@@ -193,11 +218,22 @@ class SimNode(Node):
         raw_stamp = (stamp.sec, stamp.nanosec)
         if only is None:
             self.clock_pub.publish(Clock(clock=stamp))
+        packets = {grp: [] for grp in self.links}
         for i, name in enumerate(self.names):
             if self.world.failed[i] or not self.world.present[i] or (only is not None and name not in only):
                 continue
+            grp = self.group_of.get(name)
             for u in self.units:
-                self.outlets[(u.NAME, name)].publish(raw_stamp, name, sensed.readings[u.NAME][i])
+                outlet = self.outlets[(u.NAME, name)]
+                if grp is None:
+                    outlet.publish(raw_stamp, name, sensed.readings[u.NAME][i])
+                    continue
+                data = u.encode(raw_stamp, name, sensed.readings[u.NAME][i])
+                packets[grp].append((outlet.publisher.topic_name, u.MSG_TYPE, data))
+                if outlet.get_subscription_count():         # a viewer, a foreign node: its own topic too
+                    outlet.publisher.publish(data)
+        for grp, link in self.links.items():
+            link.send(raw_stamp, packets[grp])
         if only is None:
             self._publish_state(stamp)
 
@@ -299,6 +335,14 @@ class SimNode(Node):
         acts = [self._answer_topic(n)]
         if self.count_publishers(acts[0]) == 0:
             return "no agent appeared" if not external else f"nobody publishes {acts[0]}"
+        grp = self.group_of.get(n)
+        if grp is not None:          # its agent process reads the group's readings, the recorder both bundles
+            t = bundles.readings_topic(grp)
+            short = [f"{t} has {c} of {k} readers" for c in [self.links[grp].publisher.get_subscription_count()]
+                     if c < k]
+            short += [f"{acts[0]} has {c} of {k - 1} readers" for c in [self.count_subscribers(acts[0]) - 1]
+                      if c < k - 1]
+            return "; ".join(short)
         counts = {f"/{n}/{u.NAME}": self.outlets[(u.NAME, n)].get_subscription_count() for u in self.units}
         if external and self.wait_for_readers:     # count the named readers (the recorder), not the controller
             counts = {t: len({i.node_name for i in self.get_subscriptions_info_by_topic(t)}
@@ -310,6 +354,8 @@ class SimNode(Node):
         return "; ".join(short)
 
     def _answer_topic(self, n: str) -> str:
+        if n in self.group_of:
+            return bundles.answers_topic(self.group_of[n])
         unit = actuators.wheels if n in self.barrier.external else actuators.actuation
         return f"/{n}/{unit.NAME}"
 
@@ -320,7 +366,8 @@ class SimNode(Node):
         topics = ["/clock", "/swarm/state", "/swarm/events", "/payload/polygon", "/payload/com"]
         topics += (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"] if self.markers_period >= 0
                                                                         else [])
-        topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units]
+        topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units if n not in self.group_of]
+        topics += [t for grp in self.links for t in (bundles.readings_topic(grp), bundles.answers_topic(grp))]
         out = []
         for t in topics:
             readers = {i.node_name for i in self.get_subscriptions_info_by_topic(t)}
@@ -413,7 +460,7 @@ class SimNode(Node):
         lost when its writer's process exits, and the bag would miss the end of the run."""
         from rclpy.duration import Duration
         pubs = [self.clock_pub, self.state_pub, self.events_pub, self.tf_pub, self.markers_pub,
-                *(o.publisher for o in self.outlets.values())]
+                *(o.publisher for o in self.outlets.values()), *(k.publisher for k in self.links.values())]
         end = time.monotonic() + timeout
         for pub in pubs:
             left = end - time.monotonic()

@@ -1,0 +1,108 @@
+"""The lockstep bundle transport (issue #26): its codec against rclpy's own, its contract, and a run over DDS that
+records the same per-robot bytes and the same /swarm/state as the per-robot transport."""
+import subprocess
+import sys
+import threading
+
+import pytest
+
+from helpers import env_for, fresh_domain
+from swarm_core import bundles, cdr
+
+
+def test_a_bundle_decodes_with_rclpy_and_back():
+    from rclpy.serialization import deserialize_message
+    from swarm_msgs.msg import Bundle
+    packets = [b"\x00\x01\x00\x00abc", b"", b"\x00\x01\x00\x00" + bytes(range(37))]
+    raw = bundles.encode_bundle((12, 300), "g1", ["/fb0/proximity", "/fb0/rab", "/fb9/odom"],
+                                ["sensor_msgs/msg/LaserScan", "swarm_msgs/msg/RangeAndBearing", "nav_msgs/msg/Odometry"],
+                                packets)
+    m = deserialize_message(raw, Bundle)
+    assert (m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id) == (12, 300, "g1")
+    assert list(m.topics) == ["/fb0/proximity", "/fb0/rab", "/fb9/odom"] and m.types[2] == "nav_msgs/msg/Odometry"
+    assert bytes(m.data) == b"".join(packets) and list(m.ends) == [7, 7, 48]
+    assert bundles.decode_bundle(raw) == ((12, 300), "g1", [(t, ty, p) for t, ty, p in
+                                                            zip(m.topics, m.types, packets)])
+    with pytest.raises(cdr.CdrError, match="Bundle"):
+        bundles.decode_bundle(raw[:-5])
+
+
+def test_the_groups_parameter_names_its_problems():
+    assert bundles.parse_groups(["g0=fb0,fb1", "", "g1=fb2"], ["fb0", "fb1", "fb2"]) == {"g0": ["fb0", "fb1"],
+                                                                                         "g1": ["fb2"]}
+    for bad, why in ((["g0"], "GROUP=ROBOT"), (["g0=fb7"], "'fb7'"), (["g0=fb0", "g1=fb0"], "two groups")):
+        with pytest.raises(ValueError, match=why):
+            bundles.parse_groups(bad, ["fb0", "fb1"])
+
+
+def _channels(path):
+    """{topic: [message bytes in order]} and {topic: (schema name, offered QoS)} read back by the mcap library."""
+    from mcap.reader import make_reader
+    data, meta = {}, {}
+    with open(path, "rb") as f:
+        r = make_reader(f)
+        summary = r.get_summary()
+        for c in summary.channels.values():
+            meta[c.topic] = (summary.schemas[c.schema_id].name, c.metadata.get("offered_qos_profiles"))
+        for _, ch, m in r.iter_messages():
+            data.setdefault(ch.topic, []).append(m.data)
+    return data, meta
+
+
+class Viewer:
+    """A plain rclpy subscriber of one robot's scan on ``domain`` (what RViz or a user's node would be)."""
+
+    def __init__(self, domain: str, topic: str):
+        import rclpy
+        from sensor_msgs.msg import LaserScan
+        self.heard, self.alive = [], True
+        self.ctx = rclpy.Context()
+        self.ctx.init(domain_id=int(domain))
+        self.node = rclpy.create_node("viewer", context=self.ctx)
+        self.node.create_subscription(LaserScan, topic, self.heard.append, 10)
+        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self.th = threading.Thread(target=self._spin, daemon=True)
+        self.th.start()
+
+    def _spin(self):
+        while self.alive and self.ctx.ok():
+            self.ex.spin_once(timeout_sec=0.05)
+
+    def close(self):
+        self.alive = False
+        self.th.join(5)
+        self.ex.shutdown()
+        self.node.destroy_node()
+        self.ctx.try_shutdown()
+
+
+@pytest.mark.slow
+def test_bundles_record_the_per_robot_bytes_and_the_same_run(tmp_path, ros_context):
+    """The same run with --transport bundle and topics (two agent processes of two robots): every robot's channel
+    (proximity, rab, actuation) holds the same bytes in the same order with the same schema and QoS, /swarm/state is
+    the same byte for byte, and no bundle topic is in the bag; meanwhile a plain subscriber of one robot's scan (a
+    viewer) gets it from the bundled run."""
+    runs = {}
+    for transport in ("topics", "bundle"):
+        domain = fresh_domain()
+        bag = tmp_path / f"{transport}.mcap"
+        viewer = Viewer(domain, "/fb1/proximity") if transport == "bundle" else None
+        try:
+            r = subprocess.run([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "--shape",
+                                "circle", "-n", "4", "--agents-per-process", "2", "--duration", "8", "--transport",
+                                transport, "--record", str(bag), "--quiet"], env=env_for(domain),
+                               capture_output=True, text=True, timeout=300)
+        finally:
+            if viewer is not None:
+                viewer.close()
+        assert r.returncode in (0, 1), r.stdout + r.stderr
+        runs[transport] = _channels(bag)
+        if viewer is not None:
+            assert viewer.heard and viewer.heard[-1].header.frame_id == "fb1/base_link", "no /fb1/proximity heard"
+    (a, ma), (b, mb) = runs["topics"], runs["bundle"]
+    robots = [t for t in a if t.split("/")[-1] in ("proximity", "rab", "actuation")]
+    assert len(robots) == 12 and not [t for t in b if t.startswith("/swarm/bundle")]
+    for t in robots + ["/swarm/state"]:
+        assert len(a[t]) == 81 and a[t] == b[t], t
+        assert ma[t] == mb[t], t
