@@ -61,6 +61,8 @@ def test_generated_case_over_dds(tmp_path, seed):
     assert proc.returncode in (0, 1), case.describe() + "\n" + proc.stdout + proc.stderr
     summary = json.loads(bag.with_name("run.summary.json").read_text())
     assert proc.returncode == (0 if summary["final_viable"] else 1), summary
-    assert summary["complete"] and not summary["payload_moved"], summary
+    assert summary["complete"] and not summary["payload_moved"], (
+        {k: summary[k] for k in ("end_reason", "tick_gaps", "tick_repeats", "missing_end_ticks", "payload_moved",
+                                 "failed_robots", "events")}, proc.stdout[-2000:])
     problems = scenarios.check_states(case, load_run(bag, keep_states=True).states)
     assert not problems, case.describe() + "\n" + "\n".join(problems)

@@ -19,6 +19,7 @@ swarm_sim:
     # rate_factor: 1.0    # set by swarm-launch (its options, the method); realtime: simulated seconds per wall second
     # duration: 0.0    # set by swarm-launch (its options, the method); simulated seconds to run; 0 = until stopped
     # external: [""]    # set by swarm-launch (its options, the method); robots driven by a foreign controller (teleop, a navigation stack) on /<robot>/cmd_vel (geometry_msgs/TwistStamped) instead of an agent's /<robot>/actuation; in lockstep the simulator waits for their cmd_vel stamped with each tick (a controller on use_sim_time answering each sensor message); in realtime every robot accepts cmd_vel
+    bundles: [""]    # lockstep: robots whose readings and answers travel in one swarm_msgs/Bundle per tick and agent process, each GROUP=ROBOT,ROBOT,... (topics /swarm/bundle/GROUP/readings and /answers; their own topics are still published whenever someone reads them); '' = per-robot topics
     agent_timeout: 5.0    # lockstep: wall seconds an agent may stay silent before it is failed
     # startup_timeout: 60.0    # set by swarm-launch (its options, the method); lockstep: wall seconds to wait for agents to appear and first answer
     resend_period: 0.5    # lockstep: wall seconds before sensors are resent to silent agents
