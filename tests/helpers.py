@@ -2,6 +2,7 @@
 import itertools
 import os
 import subprocess
+import threading
 import time
 
 _next = itertools.count(1)
@@ -48,3 +49,44 @@ def wait_until(condition, timeout: float, step: float = 0.05) -> bool:
             return False
         time.sleep(step)
     return True
+
+
+class Listener:
+    """One topic's messages heard in this process, on an rclpy context of its own on ``domain`` (what a viewer or
+    a user's node would be); ``wait_for`` is woken by each message."""
+
+    def __init__(self, domain: str, msg_type, topic: str, qos=10, name: str = "test_listener"):
+        import rclpy
+        self.ctx = rclpy.Context()
+        self.ctx.init(domain_id=int(domain))
+        self.node = rclpy.create_node(name, context=self.ctx)
+        self.msgs, self.wall = [], []
+        self.arrived = threading.Condition()
+        self.node.create_subscription(msg_type, topic, self._on, qos)
+        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self.alive = True
+        self.th = threading.Thread(target=self._spin, daemon=True)
+        self.th.start()
+
+    def _on(self, m):
+        with self.arrived:
+            self.msgs.append(m)
+            self.wall.append(time.monotonic())
+            self.arrived.notify_all()
+
+    def _spin(self):
+        while self.alive and self.ctx.ok():
+            self.ex.spin_once(timeout_sec=0.05)
+
+    def wait_for(self, condition, timeout: float) -> bool:
+        """Wait (at most ``timeout`` s) until ``condition(messages)`` holds."""
+        with self.arrived:
+            return self.arrived.wait_for(lambda: condition(self.msgs), timeout=timeout)
+
+    def close(self):
+        self.alive = False
+        self.th.join(5)
+        self.ex.shutdown()
+        self.node.destroy_node()
+        self.ctx.try_shutdown()

@@ -2,11 +2,10 @@
 records the same per-robot bytes and the same /swarm/state as the per-robot transport."""
 import subprocess
 import sys
-import threading
 
 import pytest
 
-from helpers import env_for, fresh_domain
+from helpers import Listener, env_for, fresh_domain
 from swarm_core import bundles, cdr
 
 
@@ -49,45 +48,18 @@ def _channels(path):
     return data, meta
 
 
-class Viewer:
-    """A plain rclpy subscriber of one robot's scan on ``domain`` (what RViz or a user's node would be)."""
-
-    def __init__(self, domain: str, topic: str):
-        import rclpy
-        from sensor_msgs.msg import LaserScan
-        self.heard, self.alive = [], True
-        self.ctx = rclpy.Context()
-        self.ctx.init(domain_id=int(domain))
-        self.node = rclpy.create_node("viewer", context=self.ctx)
-        self.node.create_subscription(LaserScan, topic, self.heard.append, 10)
-        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.ex.add_node(self.node)
-        self.th = threading.Thread(target=self._spin, daemon=True)
-        self.th.start()
-
-    def _spin(self):
-        while self.alive and self.ctx.ok():
-            self.ex.spin_once(timeout_sec=0.05)
-
-    def close(self):
-        self.alive = False
-        self.th.join(5)
-        self.ex.shutdown()
-        self.node.destroy_node()
-        self.ctx.try_shutdown()
-
-
 @pytest.mark.slow
 def test_bundles_record_the_per_robot_bytes_and_the_same_run(tmp_path, ros_context):
     """The same run with --transport bundle and topics (two agent processes of two robots): every robot's channel
     (proximity, rab, actuation) holds the same bytes in the same order with the same schema and QoS, /swarm/state is
     the same byte for byte, and no bundle topic is in the bag; meanwhile a plain subscriber of one robot's scan (a
     viewer) gets it from the bundled run."""
+    from sensor_msgs.msg import LaserScan
     runs = {}
     for transport in ("topics", "bundle"):
         domain = fresh_domain()
         bag = tmp_path / f"{transport}.mcap"
-        viewer = Viewer(domain, "/fb1/proximity") if transport == "bundle" else None
+        viewer = Listener(domain, LaserScan, "/fb1/proximity", name="viewer") if transport == "bundle" else None
         try:
             r = subprocess.run([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "--shape",
                                 "circle", "-n", "4", "--agents-per-process", "2", "--duration", "8", "--transport",
@@ -99,7 +71,7 @@ def test_bundles_record_the_per_robot_bytes_and_the_same_run(tmp_path, ros_conte
         assert r.returncode in (0, 1), r.stdout + r.stderr
         runs[transport] = _channels(bag)
         if viewer is not None:
-            assert viewer.heard and viewer.heard[-1].header.frame_id == "fb1/base_link", "no /fb1/proximity heard"
+            assert viewer.msgs and viewer.msgs[-1].header.frame_id == "fb1/base_link", "no /fb1/proximity heard"
     (a, ma), (b, mb) = runs["topics"], runs["bundle"]
     robots = [t for t in a if t.split("/")[-1] in ("proximity", "rab", "actuation")]
     assert len(robots) == 12 and not [t for t in b if t.startswith("/swarm/bundle")]

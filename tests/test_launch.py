@@ -4,13 +4,11 @@ import os
 import signal
 import subprocess
 import sys
-import threading
-import time
 from pathlib import Path
 
 import pytest
 
-from helpers import env_for, fresh_domain
+from helpers import Listener, env_for, fresh_domain
 
 pytestmark = pytest.mark.slow
 
@@ -31,40 +29,14 @@ def leftovers(domain: str) -> list:
     return out
 
 
-class StateListener:
+class StateListener(Listener):
     """Collects /swarm/state in this process (its own context on the run's domain)."""
 
     def __init__(self, domain):
-        import rclpy
         from swarm_msgs.msg import SwarmState
 
         from swarm_ros_util import RELIABLE
-        self.ctx = rclpy.Context()
-        self.ctx.init(domain_id=int(domain))
-        self.node = rclpy.create_node("test_listener", context=self.ctx)
-        self.msgs, self.wall = [], []
-        self.arrived = threading.Condition()
-        self.node.create_subscription(SwarmState, "/swarm/state", self._on, RELIABLE)
-        self.ex = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.ex.add_node(self.node)
-        self.alive = True
-        self.th = threading.Thread(target=self._spin, daemon=True)
-        self.th.start()
-
-    def _on(self, m):
-        with self.arrived:
-            self.msgs.append(m)
-            self.wall.append(time.monotonic())
-            self.arrived.notify_all()
-
-    def _spin(self):
-        while self.alive and self.ctx.ok():
-            self.ex.spin_once(timeout_sec=0.05)
-
-    def wait_for(self, condition, timeout: float) -> bool:
-        """Wait (at most ``timeout`` s) until ``condition(messages)`` holds; woken by each message."""
-        with self.arrived:
-            return self.arrived.wait_for(lambda: condition(self.msgs), timeout=timeout)
+        super().__init__(domain, SwarmState, "/swarm/state", RELIABLE)
 
     def explain(self, proc) -> str:
         """Why a run did not get going: what the launcher printed (it is stopped first)."""
@@ -76,13 +48,6 @@ class StateListener:
             proc.kill()
             out, _ = proc.communicate()
         return f"{len(self.msgs)} states heard; the launcher (exit {proc.returncode}) said:\n{out}"
-
-    def close(self):
-        self.alive = False
-        self.th.join(5)
-        self.ex.shutdown()
-        self.node.destroy_node()
-        self.ctx.try_shutdown()
 
 
 def launch(domain, *args, **kw):
