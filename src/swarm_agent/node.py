@@ -261,7 +261,8 @@ class BundleHub:
         self.group = group
         self.readers = readers      # the answers' readers to be matched before the first answer: simulator, recorder
         self.nodes: dict = {}
-        self._batch = None          # the answers of the bundle being handled
+        self._batch = None          # the answers of the bundle being handled, by topic (a resent tick that a robot
+        #                             hears on two sensors is answered once)
         self.link = None
 
     def attach(self, node: Node, agents: list) -> None:
@@ -270,7 +271,18 @@ class BundleHub:
         self.nodes = {a.robot: a for a in agents}
         self.link = BundleLink(node, self.group, bundles.answers_topic(self.group),
                                bundles.readings_topic(self.group), self._deliver, self._flush)
-        self._batch = []
+        self._batch = {}
+        self._poll = node.create_timer(0.01, self._check_matched)
+
+    def _check_matched(self) -> None:
+        """Start-up handshake: once the simulator's and the recorder's readers have matched the answers' publisher,
+        say hello (an empty bundle); the simulator starts tick 0 only after every bundled process has. The graph lists
+        a reader before this process's publisher has matched it (1.5 s later, measured, on an idle machine), and an
+        answer sent before then is lost to that reader: the tick is resent and the bag differs from the run's."""
+        if self.link.publisher.get_subscription_count() >= self.readers:
+            self._matched = True
+            self.link.hello()
+            self._poll.cancel()
 
     def _deliver(self, topic, type_name, data):
         from swarm_core.cdr import CdrError
@@ -292,13 +304,8 @@ class BundleHub:
         if self._batch is None:
             return
         if not self._matched:
-            # the recorder must hear this process before its first answer (the simulator sees its reader on the
-            # answers topic as soon as it exists, before this process does): an answer dropped now is given again
-            # when the simulator resends the tick
-            self._matched = self.link.publisher.get_subscription_count() >= self.readers
-            if not self._matched:
-                return
-        self._batch.append((stamp, packet))
+            return              # (before the handshake: the simulator resends the tick)
+        self._batch[packet[0]] = (stamp, packet)
         if not self._handling:
             self._flush()
 
@@ -307,9 +314,9 @@ class BundleHub:
 
     def _flush(self):
         self._handling = False
-        batch, self._batch = self._batch, []
+        batch, self._batch = self._batch, {}
         if batch:
-            self.link.send(batch[0][0], [p for _, p in batch])
+            self.link.send(next(iter(batch.values()))[0], [p for _, p in batch.values()])
 
 
 def main(args=None):

@@ -26,6 +26,10 @@ class BundleLink:
             topics, types, data = zip(*packets)
             self.publisher.publish(bundles.encode_bundle(stamp, self.group, topics, types, data))
 
+    def hello(self) -> None:
+        """An empty bundle: 'every reader I wait for has matched my publisher' (the start-up handshake)."""
+        self.publisher.publish(bundles.encode_bundle((0, 0), self.group, (), (), ()))
+
     def _on(self, raw: bytes) -> None:
         try:
             _, _, packets = bundles.decode_bundle(raw)

@@ -113,7 +113,8 @@ class SimNode(Node):
             raise ParameterError("bundles: an external robot answers on its own cmd_vel, it cannot be in a bundle")
         self.group_of = {r: grp for grp, members in groups.items() for r in members}
         self.links = {grp: BundleLink(self, grp, bundles.readings_topic(grp), bundles.answers_topic(grp),
-                                      self._on_packet) for grp in groups}
+                                      self._on_packet, lambda g=grp: self._hello.add(g)) for grp in groups}
+        self._hello: set = set()          # groups whose agent process said its answers' readers have matched
         # what each actuator unit's value does here: an agent's actuation, a foreign controller's wheels and emitter
         on = {actuators.actuation: self._on_actuation, actuators.wheels: self._on_cmd,
               actuators.rab_emitter: self._on_data}
@@ -342,6 +343,8 @@ class SimNode(Node):
                      if c < k]
             short += [f"{acts[0]} has {c} of {k - 1} readers" for c in [self.count_subscribers(acts[0]) - 1]
                       if c < k - 1]
+            if grp not in self._hello:      # (swarm_agent.node.BundleHub: its readers have matched its publisher)
+                short.append(f"{acts[0]}: its agent process has not said hello (its readers are not matched yet)")
             return "; ".join(short)
         counts = {f"/{n}/{u.NAME}": self.outlets[(u.NAME, n)].get_subscription_count() for u in self.units}
         if external and self.wait_for_readers:     # count the named readers (the recorder), not the controller
