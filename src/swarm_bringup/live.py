@@ -46,11 +46,11 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
     """Spin ``node`` until the simulator exits, an essential child dies or ``stop_requested()`` returns a signal;
     print progress meanwhile. -> (exit code so far, what was seen)."""
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.task import Future
     from swarm_msgs.msg import AgentStatus, SwarmState
 
     from swarm_core import cdr
-    from swarm_ros_util import RELIABLE
+    from swarm_ros_util import RELIABLE, make_executor
     live = Live(wall0=time.monotonic())
 
     def on_state(raw):
@@ -64,8 +64,11 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
 
     node.create_subscription(SwarmState, "/swarm/state", on_state, RELIABLE, raw=True)
     node.create_subscription(AgentStatus, "/swarm/status", lambda m: live.status.__setitem__(m.robot, m), RELIABLE)
-    ex = SingleThreadedExecutor()
+    # the events executor, in slices of 0.1 s: one spin_once per message of a SingleThreadedExecutor, and the
+    # child checks after each, cost the launcher 3.7 ms of CPU a tick at 50 robots (py-spy: its wait set)
+    ex = make_executor("events")
     ex.add_node(node)
+    never = Future()
     tty = sys.stdout.isatty() and not opts.quiet
     last_print = 0.0
     reported = set()
@@ -76,7 +79,7 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
     while True:
         sig = None
         try:
-            ex.spin_once(timeout_sec=0.1)
+            ex.spin_until_future_complete(never, timeout_sec=0.1)
         except rclpy.executors.ExternalShutdownException:
             sig = signal.SIGINT
         sig = stop_requested() or sig
