@@ -170,3 +170,24 @@ def test_header_stamp_is_read_without_decoding_the_rest():
     assert cdr.header_stamp(serialize_message(m)) == (12, 300_000_000)
     with pytest.raises(cdr.CdrError):
         cdr.header_stamp(b"\x01\x00")
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_range_and_bearing_in_one_pass_is_the_per_reading_encoding(seed):
+    """The simulator's numpy encoder of a tick's readings (range_and_bearing.encode_many) writes, for any names,
+    broadcast lengths, drops and beacon, the bytes of the per-reading encoder, robot by robot (None stays None)."""
+    from swarm_core.sensors import range_and_bearing as rab
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 40))
+    names = [f"fb{i}" + "x" * int(rng.integers(0, 4)) for i in range(n)]
+    data = [bytes(rng.integers(0, 255, int(rng.integers(0, 11)), dtype=np.uint8)) for _ in range(n)]
+    poses = np.column_stack([rng.uniform(-1, 1, (n, 2)), rng.uniform(-3, 3, n)])
+    rows = rab.rows(names, poses, rng.random(n) > 0.2, data, (0.1, 0.2), np.random.default_rng(seed),
+                    float(rng.uniform(0.01, 3)), drop=0.2 if seed % 3 == 0 else 0.0,
+                    beacon_range=float(rng.uniform(0.01, 2)))
+    if seed % 4 == 0:
+        rows[0] = None
+    robots = [f"r{i}" * int(rng.integers(1, 4)) for i in range(n)]
+    expected = [None if r is None else cdr.encode_range_and_bearing(STAMP, f"{robot}/base_link", list(r))
+                for robot, r in zip(robots, rows)]
+    assert rab.encode_many(STAMP, robots, rows) == expected

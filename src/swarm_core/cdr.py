@@ -172,6 +172,20 @@ def _cdr_string(s: str) -> bytes:
     return out
 
 
+def cdr_string(s: str) -> bytes:
+    """A CDR string (u32 length with the NUL, the bytes, NUL), unaligned."""
+    return _cdr_string(s)
+
+
+def range_and_bearing_head(stamp, frame_id: str, count: int) -> bytes:
+    """A RangeAndBearing message up to its readings: encapsulation, header, the readings' count."""
+    w = _Writer()
+    w.header(stamp, frame_id)
+    w.align(4)
+    w.b += _U32.pack(count)
+    return bytes(w.b)
+
+
 def encode_range_and_bearing(stamp, frame_id: str, readings) -> bytes:
     """``readings``: (sender, range, bearing, data) tuples or objects with those attributes in that order.
 

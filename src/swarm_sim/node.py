@@ -80,7 +80,7 @@ class SimNode(Node):
             raise ParameterError(f"executor must be events or single, got {self.executor_kind!r}")
         if self.rate_factor <= 0:
             raise ParameterError(f"rate_factor must be positive, got {self.rate_factor}")
-        raw = g("raw_io")
+        raw = self.raw_io = g("raw_io")
         self.min_subscribers = g("min_subscribers")
         self.state_subscribers = g("state_subscribers")
         self.wait_for_readers = [n for n in g("wait_for_readers") if n]
@@ -220,16 +220,26 @@ class SimNode(Node):
         if only is None:
             self.clock_pub.publish(Clock(clock=stamp))
         packets = {grp: [] for grp in self.links}
+        send = [not self.world.failed[i] and self.world.present[i] and (only is None or name in only)
+                for i, name in enumerate(self.names)]
+        # a unit that encodes a tick's readings in one pass (range-and-bearing: numpy, no step per reading)
+        encoded = {u.NAME: u.encode_many(raw_stamp, self.names, [r if ok else None for r, ok in
+                                                                 zip(sensed.readings[u.NAME], send)])
+                   for u in self.units if hasattr(u, "encode_many") and (self.raw_io or self.links)}
         for i, name in enumerate(self.names):
-            if self.world.failed[i] or not self.world.present[i] or (only is not None and name not in only):
+            if not send[i]:
                 continue
             grp = self.group_of.get(name)
             for u in self.units:
                 outlet = self.outlets[(u.NAME, name)]
-                if grp is None:
+                if grp is None and not self.raw_io:
                     outlet.publish(raw_stamp, name, sensed.readings[u.NAME][i])
                     continue
-                data = u.encode(raw_stamp, name, sensed.readings[u.NAME][i])
+                got = encoded.get(u.NAME)
+                data = got[i] if got is not None else u.encode(raw_stamp, name, sensed.readings[u.NAME][i])
+                if grp is None:
+                    outlet.publisher.publish(data)
+                    continue
                 packets[grp].append((outlet.publisher.topic_name, u.MSG_TYPE, data))
                 if outlet.get_subscription_count():         # a viewer, a foreign node: its own topic too
                     outlet.publisher.publish(data)

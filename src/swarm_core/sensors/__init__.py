@@ -24,6 +24,8 @@ Every unit module defines:
     what the controller gets from a reading without the wire (the closed loop without ROS)
 ``encode(stamp, robot, reading) -> bytes`` / ``decode(data) -> (stamp, value)``
     the serialized CDR wire format (:mod:`swarm_core.cdr`), used with ``raw_io``
+``encode_many(stamp, robots, readings) -> list`` (optional)
+    every robot's message of one tick at once (None where the reading is None), byte for byte ``encode``'s
 ``to_message(stamp, robot, reading)`` / ``from_message(msg) -> (stamp, value)``
     the same with rclpy message objects
 
