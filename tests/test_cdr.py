@@ -191,3 +191,34 @@ def test_range_and_bearing_in_one_pass_is_the_per_reading_encoding(seed):
     expected = [None if r is None else cdr.encode_range_and_bearing(STAMP, f"{robot}/base_link", list(r))
                 for robot, r in zip(robots, rows)]
     assert rab.encode_many(STAMP, robots, rows) == expected
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 3, 7])
+@pytest.mark.parametrize("frame", ["world", "w", "abcd"])
+def test_swarm_state_matches_rclpy(n, frame):
+    from geometry_msgs.msg import Pose2D
+    from swarm_msgs.msg import SwarmState
+    rng = np.random.default_rng(n)
+    names = [f"fb{i}" * (i % 3 + 1) for i in range(n)]
+    poses = rng.normal(size=(n, 3))
+    contact, failed = rng.random(n) < 0.5, rng.random(n) < 0.3
+    status = rng.integers(0, 5, n)
+    shares = rng.random(n)
+    pp, com = (0.1, -0.2, 0.3), (0.4, 0.5)
+    m = header(SwarmState(), frame)
+    m.tick, m.robots = 12345678901, names
+    m.poses = [Pose2D(x=float(x), y=float(y), theta=float(a)) for x, y, a in poses]
+    m.contact, m.failed, m.status = [bool(c) for c in contact], [bool(f) for f in failed], [int(s) for s in status]
+    m.payload_pose = Pose2D(x=pp[0], y=pp[1], theta=pp[2])
+    m.com.x, m.com.y = com
+    m.com_error, m.viable, m.stability_margin = 0.01, True, float("nan")
+    m.load_shares = shares.tolist()
+    m.live_com_error, m.live_viable, m.payload_drift = 0.02, False, 0.003
+    ours = cdr.encode_swarm_state(STAMP, frame, m.tick, names, poses, contact, failed, status, pp, com, 0.01, True,
+                                  float("nan"), shares, 0.02, False, 0.003)
+    theirs = serialize_message(m)
+    assert len(ours) == len(theirs)
+    got = deserialize_message(ours, SwarmState)
+    assert math.isnan(got.stability_margin)
+    got.stability_margin = m.stability_margin = 0.0      # (NaN is not equal to itself)
+    assert got == m

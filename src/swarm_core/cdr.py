@@ -320,6 +320,68 @@ def decode_odometry(r: _Reader):
     return stamp, frame, child, v[0:3], v[3:7], v[43:46], v[46:49]
 
 
+# ---- swarm_msgs/SwarmState ---------------------------------------------------------------------------------------
+_NAMES: dict = {}        # (robot names, start offset mod 8) -> their string[] bytes: the same every tick of a run
+
+
+def _string_array(w: _Writer, names) -> None:
+    w.align(4)
+    key = (tuple(names), (len(w.b) - 4) % 8)
+    got = _NAMES.get(key)
+    if got is None:
+        sub = _Writer()
+        sub.b = bytearray(b"\x00" * (4 + key[1]))        # the same alignment as where it goes
+        sub.b += _U32.pack(len(names))
+        for n in names:
+            sub.string(n)
+        got = bytes(sub.b[4 + key[1]:])
+        if len(_NAMES) > 64:
+            _NAMES.clear()
+        _NAMES[key] = got
+    w.b += got
+
+
+def _octet_array(w: _Writer, values) -> None:
+    w.align(4)
+    v = np.asarray(values, dtype=np.uint8)
+    w.b += _U32.pack(len(v))
+    w.b += v.tobytes()
+
+
+def encode_swarm_state(stamp, frame_id: str, tick: int, robots, poses, contact, failed, status, payload_pose, com,
+                       com_error: float, viable: bool, stability_margin: float, load_shares, live_com_error: float,
+                       live_viable: bool, payload_drift: float) -> bytes:
+    """swarm_msgs/SwarmState (every tick on /swarm/state): ``poses`` n x 3 (x, y, theta), ``payload_pose`` (x, y,
+    theta), ``com`` (x, y); the rest as the message names them."""
+    w = _Writer()
+    w.header(stamp, frame_id)
+    w.align(8)
+    w.b += struct.pack("<Q", tick)
+    _string_array(w, robots)
+    w.align(4)
+    p = np.asarray(poses, dtype="<f8").reshape(-1, 3)
+    w.b += _U32.pack(len(p))
+    w.align(8)
+    w.b += p.tobytes()
+    _octet_array(w, contact)
+    _octet_array(w, failed)
+    _octet_array(w, status)
+    w.align(8)
+    w.b += struct.pack("<6dd?", *map(float, payload_pose), float(com[0]), float(com[1]), 0.0, com_error, viable)
+    w.align(8)
+    w.b += struct.pack("<d", stability_margin)
+    w.align(4)
+    shares = np.asarray(load_shares, dtype="<f8")
+    w.b += _U32.pack(len(shares))
+    w.align(8)
+    w.b += shares.tobytes()
+    w.align(8)
+    w.b += struct.pack("<d?", live_com_error, live_viable)
+    w.align(8)
+    w.b += struct.pack("<d", payload_drift)
+    return bytes(w.b)
+
+
 # ---- tf2_msgs/TFMessage -------------------------------------------------------------------------------------------
 _TRANSFORM = struct.Struct("<7d")
 

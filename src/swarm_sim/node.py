@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import Point32, PointStamped, PolygonStamped, Pose2D
+from geometry_msgs.msg import Point32, PointStamped, PolygonStamped
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
@@ -250,27 +250,16 @@ class SimNode(Node):
 
     def _publish_state(self, stamp):
         g = self.world.state()
-        m = SwarmState()
-        m.header.stamp, m.header.frame_id = stamp, "world"
-        m.tick = g.tick
-        m.robots = list(g.names)
-        m.poses = [Pose2D(x=float(x), y=float(y), theta=float(a)) for x, y, a in g.poses]
-        m.contact = [bool(c) for c in g.contact]
-        m.failed = [bool(f) for f in g.failed]
-        m.status = [SwarmState.ABSENT if not p and n in self.barrier.absent else SwarmState.REMOVED if not p else
-                    SwarmState.FAILED if f else SwarmState.MALICIOUS if n in self.malicious else SwarmState.ACTIVE
-                    for n, p, f in zip(g.names, g.present, g.failed)]
-        m.payload_pose = Pose2D(x=float(g.payload_pose[0]), y=float(g.payload_pose[1]), theta=float(g.payload_pose[2]))
-        m.com.x, m.com.y = float(g.com[0]), float(g.com[1])
-        m.com_error = float(g.com_error)
-        m.viable = bool(g.viable)
-        m.stability_margin = float(g.metrics.stability_margin) if g.metrics else float("nan")
-        m.load_shares = [float(s) for s in g.load_shares]
-        m.live_com_error = float(g.live_com_error)
-        m.live_viable = bool(g.live_viable)
+        status = [SwarmState.ABSENT if not p and n in self.barrier.absent else SwarmState.REMOVED if not p else
+                  SwarmState.FAILED if f else SwarmState.MALICIOUS if n in self.malicious else SwarmState.ACTIVE
+                  for n, p, f in zip(g.names, g.present, g.failed)]
         moved, turned = self.world.payload_drift()
-        m.payload_drift = moved
-        self.state_pub.publish(m)
+        # serialized here (swarm_core.cdr): the rclpy message objects cost more than the metrics in it
+        self.state_pub.publish(cdr.encode_swarm_state(
+            (stamp.sec, stamp.nanosec), "world", g.tick, g.names, g.poses, g.contact, g.failed, status,
+            g.payload_pose, g.com, float(g.com_error), bool(g.viable),
+            float(g.metrics.stability_margin) if g.metrics else float("nan"), g.load_shares,
+            float(g.live_com_error), bool(g.live_viable), float(moved)))
         self.last_state = g
         if not self._drift_flagged and invariants.drift_exceeded(moved, turned):
             self._drift_flagged = True        # nothing should move the payload before transport: say so, loudly
