@@ -25,6 +25,7 @@ from .config import GRAVITY, ConfigError, WorldConfig
 _F = pymunk.batch.BodyFields
 _ID = _F.BODY_ID
 _ANGLE_VEL = _F.ANGLE | _F.VELOCITY | _F.ANGULAR_VELOCITY     # records [angle, vx, vy, w]
+_POSE = _F.POSITION | _F.ANGLE                                 # records [angle, x, y]
 
 
 def payload_physics(payload: Payload, cfg) -> tuple[float, float, float]:
@@ -127,6 +128,7 @@ class World:
         self.units = [u for u in sensor_units.UNITS if u.enabled(cfg)]
 
         self._buffer = pymunk.batch.Buffer()
+        self._row_cache = None
         self.space = space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.collision_slop = cfg.collision_slop
@@ -213,7 +215,7 @@ class World:
         if self.present[i]:
             self.space.remove(*self._parts[i])
             self.present[i] = False
-        self._geometry = None
+        self._geometry = self._row_cache = None
 
     def join(self, name: str, pose=None) -> None:
         """Robot ``name``, absent so far, enters at ``pose`` (x, y, yaw; None: its initial pose)."""
@@ -225,7 +227,7 @@ class World:
                 c.position, c.angle = b.position, b.angle
             self.space.add(*self._parts[i])
             self.present[i] = True
-        self._geometry = None
+        self._geometry = self._row_cache = None
 
     def set_sensor_fault(self, name: str, sensor: str, mode: str) -> None:
         """Sensor unit ``sensor`` of robot ``name`` reads nothing (``drop``) or its reading of now (``freeze``)."""
@@ -247,11 +249,7 @@ class World:
         # pymunk.batch reads every body's heading and writes every body's velocity in one call per substep
         # (per-body property access cost 2N Python calls per substep); the other bodies' angles and velocities
         # are written back as read.
-        ids = np.frombuffer(self._batch_get(_ID).int_buf(), dtype=np.uintp).tolist()
-        row = dict(zip(ids, range(len(ids))))
-        here = np.flatnonzero(self.present)
-        robot_rows = np.array([row[self.bodies[i].id] for i in here], dtype=np.intp)
-        ctrl_rows = np.array([row[self.controls[i].id] for i in here], dtype=np.intp)
+        here, robot_rows, ctrl_rows = self._rows()
         v, w = self._cmd[here, 0], self._cmd[here, 1]
         for _ in range(self.config.substeps):
             buf = self._batch_get(_ANGLE_VEL)
@@ -264,6 +262,18 @@ class World:
             self.space.step(dt)
         self.tick += 1
 
+    def _rows(self):
+        """(robots on the field, their bodies' rows, their control bodies' rows) in pymunk.batch's records: the
+        space's order, which changes only when a body enters or leaves (faults), so it is kept until then."""
+        key = self.present.tobytes()           # (remove() and join() drop it too: a body re-added goes last)
+        if self._row_cache is None or self._row_cache[0] != key:
+            ids = np.frombuffer(self._batch_get(_ID).int_buf(), dtype=np.uintp).tolist()
+            row = dict(zip(ids, range(len(ids))))
+            here = np.flatnonzero(self.present)
+            self._row_cache = (key, here, np.array([row[self.bodies[i].id] for i in here], dtype=np.intp),
+                               np.array([row[self.controls[i].id] for i in here], dtype=np.intp))
+        return self._row_cache[1:]
+
     def _batch_get(self, fields) -> pymunk.batch.Buffer:
         """Every body's ``fields``, in the space's own order, into the one reused buffer."""
         buf = self._buffer
@@ -273,8 +283,16 @@ class World:
 
     # ---- readings ---------------------------------------------------------------------------------------------
     def poses(self) -> np.ndarray:
-        return np.array([(b.position.x, b.position.y, math.atan2(math.sin(b.angle), math.cos(b.angle)))
-                         for b in self.bodies]).reshape(-1, 3)
+        """n x 3 (x, y, yaw in [-pi, pi]), read in one pymunk.batch call (a robot off the field: where it was)."""
+        here, rows, _ = self._rows()
+        out = np.empty((self.n, 3))
+        if len(here) < self.n:
+            out[:] = [(b.position.x, b.position.y, b.angle) for b in self.bodies]
+        rec = np.frombuffer(self._batch_get(_POSE).float_buf(), dtype=float).reshape(-1, 3)
+        out[here] = rec[rows][:, [1, 2, 0]]
+        sin, cos, atan2 = math.sin, math.cos, math.atan2          # (libm's, as before: numpy's differ in the last bit)
+        out[:, 2] = [atan2(sin(a), cos(a)) for a in out[:, 2].tolist()]
+        return out
 
     def payload_pose(self) -> np.ndarray:
         b = self.payload_body
