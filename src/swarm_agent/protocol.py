@@ -14,6 +14,7 @@ are that it cannot hear (the range-and-bearing reaches 3 m; a 2.8 m payload's fa
 """
 from __future__ import annotations
 
+import functools
 import math
 import struct
 from dataclasses import dataclass
@@ -60,6 +61,13 @@ def decode(data: bytes) -> PeerData | None:
     push = 1 if f & PUSH_CCW_FLAG else -1 if f & PUSH_CW_FLAG else 0
     return PeerData(state=data[1], cycle=data[2], ready=bool(f & READY_FLAG), contact=bool(f & CONTACT_FLAG), push=push,
                     room=bool(f & ROOM_FLAG), for_room=bool(push and f & PUSH_FOR_ROOM_FLAG))
+
+
+@functools.lru_cache(maxsize=4096)
+def decode_cached(data: bytes) -> PeerData | None:
+    """:func:`decode` of the first 4 bytes of a broadcast, remembered (PeerData is immutable, and a swarm's
+    announcements repeat tick after tick: n² decodes per tick otherwise)."""
+    return decode(data)
 
 
 def encode_relay(own: tuple[float, float], entries) -> bytes:

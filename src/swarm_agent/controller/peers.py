@@ -3,8 +3,10 @@ said, the silent bodies still seen (``ghosts``), the peers whose motion no hones
 every robot's place as peers relay it (``relay``), and from all that its estimate of the support centroid. Pure."""
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from swarm_core import footbot
 from swarm_core.sensors.range_and_bearing import BEACON, Reading
@@ -45,12 +47,15 @@ class PeerParams:
                                      "noisy readings do not make a still peer look fast: 1 s did, docs/controller.md)")
 
 
-@dataclass
-class Peer:
+class Peer(NamedTuple):
+    """A peer when last heard (immutable: made once per peer and tick, n² per tick across a swarm)."""
     heard: float
     range: float
     bearing: float
     data: protocol.PeerData | None
+
+
+_PEER = functools.partial(tuple.__new__, Peer)      # a Peer from a 4-tuple, in C
 
 
 class PeerModel:
@@ -82,12 +87,14 @@ class PeerModel:
 
     def read(self, s: Sensors) -> tuple[Reading | None, list[Reading]]:
         beacon, robots = None, []
+        t, heard, decode, make = s.t, self.last_heard, protocol.decode_cached, _PEER
         for r in s.rab:
-            if r.sender == BEACON:
+            sender, rng, bearing, data = r
+            if sender == BEACON:
                 beacon = r
             else:
                 robots.append(r)
-                self.last_heard[r.sender] = Peer(s.t, r.range, r.bearing, protocol.decode(bytes(r.data[:4])))
+                heard[sender] = make((t, rng, bearing, decode(bytes(data[:4]))))
         return beacon, robots
 
     def live(self, t: float) -> dict[str, Peer]:

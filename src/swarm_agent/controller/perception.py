@@ -60,12 +60,15 @@ def payload_rays(p: PerceptionParams, proximity, rab) -> list[tuple[float, float
     robots = [(r.bearing, math.asin(min(1.0, footbot.RADIUS / max(r.range, MIN_RANGE))) + p.robot_ray_margin)
               for r in rab if r.sender != BEACON and r.range < reach]
     out = []
+    pi, tau = math.pi, 2 * math.pi
     for ang, val in zip(footbot.PROXIMITY_ANGLES, proximity):
         if val <= 0.0:
             continue
-        if any(abs(wrap(ang - b)) < half for b, half in robots):
-            continue
-        out.append((ang, val))
+        for b, half in robots:          # (wrap() inlined: 24 rays x the robots near, every tick)
+            if abs((ang - b + pi) % tau - pi) < half:
+                break
+        else:
+            out.append((ang, val))
     return out
 
 
