@@ -42,7 +42,8 @@ TARGET = {10: 30.0, 50: 5.0, 100: 2.0, 200: 1.0}          # real-time factor tar
 
 def payload_for(n: int):
     base = preset("cross")
-    scale = 1.0 if n <= grasp.fit_count(base.vertices) else grasp.scale_to_fit(base.vertices, n)
+    scale = 1.0 if n <= grasp.fit_count(base.vertices, count=grasp.candidates_for(n)) else \
+        grasp.scale_to_fit(base.vertices, n)
     return preset("cross", scale=scale)
 
 

@@ -84,11 +84,17 @@ def perimeter_bound(centres: np.ndarray, spacing: float) -> int:
     return max(1, math.floor(length / spacing + 1e-9))
 
 
-def fit_count(outline, radius: float = DEFAULT_RADIUS, clearance: float = DEFAULT_CLEARANCE) -> int:
-    """How many robots fit round ``outline`` touching it, 2 radius + clearance apart (placed along the dense
-    candidates, as the planner places a tight swarm)."""
-    centres, _ = candidates(outline, radius, clearance, count=DENSE_CANDIDATES)
+def fit_count(outline, radius: float = DEFAULT_RADIUS, clearance: float = DEFAULT_CLEARANCE,
+              count: int = DENSE_CANDIDATES) -> int:
+    """How many robots fit round ``outline`` touching it, 2 radius + clearance apart (placed along ``count``
+    dense candidates, as the planner places a tight swarm; never more than ``count``)."""
+    centres, _ = candidates(outline, radius, clearance, count=count)
     return len(greedy_fit(centres, spacing_for(radius, clearance)))
+
+
+def candidates_for(robots: int) -> int:
+    """Dense candidates enough to place ``robots`` (twice as many; the planner's 512 up to 204 robots, as always)."""
+    return max(DENSE_CANDIDATES, 2 * math.ceil(robots * 1.25))
 
 
 def scale_to_fit(vertices, robots: int, room: float = 1.25) -> float:
@@ -96,6 +102,7 @@ def scale_to_fit(vertices, robots: int, room: float = 1.25) -> float:
     ``vertices`` with ``room`` times the rim they need, so that they can still move between each other."""
     v = np.asarray(vertices, float)
     f = 1.0
-    while fit_count(v * f) < math.ceil(robots * room) and f < 100:
+    count = candidates_for(robots)
+    while fit_count(v * f, count=count) < math.ceil(robots * room) and f < 100:
         f += 0.5
     return f

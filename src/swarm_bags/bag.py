@@ -19,6 +19,7 @@ from mcap_ros2.decoder import DecoderFactory
 
 from swarm_agent.states import State
 from swarm_core import invariants, support, timeline
+from swarm_core.run import brief
 from swarm_core.units import stamp_to_s
 
 
@@ -247,14 +248,14 @@ def format_summary(s: dict) -> str:
         f"  load shares      {shares or '-'} (spread {spread})",
     ]
     if s.get("live_not_carrying"):
-        lines.append(f"  NOT CARRYING     {', '.join(s['live_not_carrying'])}: live but not touching the payload; CoM "
+        lines.append(f"  NOT CARRYING     {brief(s['live_not_carrying'])}: live but not touching the payload; CoM "
                      f"error over every live robot {nosup(s.get('final_live_com_error_m'), 'cm', 100)}")
     if s.get("payload_moved"):
         lines.append(f"  WARNING          the payload moved {s['payload_drift_m'] * 1000:.1f} mm and turned "
                      f"{math.degrees(s['payload_rotation_rad']):.1f} deg while nothing should move it "
                      "(pushed past its ground friction, or a physics error)")
     if s["failed_robots"]:
-        lines.append(f"  failed robots    {', '.join(s['failed_robots'])} ({s['live_robots']} of {s['robots']} live)")
+        lines.append(f"  failed robots    {brief(s['failed_robots'])} ({s['live_robots']} of {s['robots']} live)")
     for e in s["events"]:
         lines.append(f"  event            t {e['t']:.1f} s: {e['robot']} {e['kind']}"
                      + (f" ({e['detail']})" if e["kind"] == "agent_failure" else ""))

@@ -38,7 +38,7 @@ from .config import ConfigFileError, resolve_params
 from .parameters import ParameterNameError, validate_file
 from .supervisor import Supervisor
 
-MAX_ROBOTS = 200             # hard limit of one run on one machine
+MAX_ROBOTS = 500             # hard limit of one run on one machine (500 start and run on 2 cores: README benchmark)
 DOMAIN_CHECK = 1.5           # [s] of discovery before deciding that a domain is free
 
 
@@ -341,8 +341,9 @@ def validate(opts):
     base = load_payload_file(opts.payload) if opts.payload else preset(opts.shape)
     if opts.scale is None:            # a preset is a demo and may grow; a user's payload file keeps its size
         opts.scale = "1" if opts.payload else "auto"
+    dense = grasp.candidates_for(opts.robots)      # (512 candidates could never place more than 512 robots)
     if opts.scale == "auto":
-        opts.scale_factor = 1.0 if opts.robots <= grasp.fit_count(base.vertices) else \
+        opts.scale_factor = 1.0 if opts.robots <= grasp.fit_count(base.vertices, count=dense) else \
             grasp.scale_to_fit(base.vertices, opts.robots)
     else:
         try:
@@ -352,7 +353,7 @@ def validate(opts):
         if not (math.isfinite(opts.scale_factor) and opts.scale_factor > 0):
             raise UsageError(f"--scale must be a positive number or auto, got {opts.scale}")
     payload = scaled(base, opts.scale_factor)
-    fit = grasp.fit_count(payload.vertices)
+    fit = grasp.fit_count(payload.vertices, count=dense)
     if opts.robots > fit:
         raise UsageError(f"--robots {opts.robots}: only {fit} foot-bots fit round the payload "
                          f"'{payload.name}' (1 cm apart, touching it); a larger --scale S (or --scale auto) "

@@ -150,6 +150,7 @@ def report(code: int, live: Live | None, bag, opts) -> int:
     last = live.last_state if live else None
     if not bag and last is not None:
         from swarm_bags.bag import live_mask
+        from swarm_core.run import brief
         from swarm_ros_util import from_time_msg
         shares = ", ".join(f"{r} {v:.3f}" for r, v, c in zip(last.robots, last.load_shares, last.contact) if c)
         err = "-" if math.isnan(last.com_error) else f"{last.com_error * 100:.2f} cm"
@@ -159,8 +160,8 @@ def report(code: int, live: Live | None, bag, opts) -> int:
         print(f"summary (live, not recorded): t {from_time_msg(last.header.stamp):.1f} s, "
               f"final CoM error {err}, viable {last.viable} (robots carrying); paper's metric (every live robot) "
               f"{live}, viable {last.live_viable}; load shares {shares or '-'}"
-              + (f"; failed {', '.join(failed)}" if failed else "")
-              + (f"; NOT CARRYING {', '.join(idle)}" if idle else ""))
+              + (f"; failed {brief(failed)}" if failed else "")
+              + (f"; NOT CARRYING {brief(idle)}" if idle else ""))
         if code == 0 and not last.viable:
             code = 1
     if bag and bag.exists():

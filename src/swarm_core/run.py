@@ -20,6 +20,13 @@ def robot_name(index: int, prefix: str = ROBOT_PREFIX) -> str:
     return f"{prefix}{index}"
 
 
+def brief(names, limit: int = 12) -> str:
+    """Robot names for one line of a summary: the first ``limit``, then how many more (500 names are no line)."""
+    names = list(names)
+    more = len(names) - limit
+    return ", ".join(names[:limit]) + (f", ... ({more} more)" if more > 0 else "")
+
+
 def robot_index(name: str, prefix: str = ROBOT_PREFIX) -> int | None:
     """The index of a robot named by the contract (``fb12`` -> 12); None for any other name."""
     rest = name[len(prefix):]
