@@ -117,6 +117,7 @@ def test_a_node_started_alone_rejects_an_unknown_parameter():
 
 @pytest.mark.parametrize("args, reason", [
     (["-n", "501"], "at most 500 robots"),
+    (["-n", "250", "--method", "oddrugs"], "the planner takes at most 200 robots"),
     (["-n", "10", "--payload", "SMALL", "--scale", "1"], "only 7 foot-bots fit"),
     (["-n", "30", "--scale", "1"], "foot-bots fit round the payload 'cross'"),
     (["-n", "30", "--scale", "big"], "--scale must be a positive number or auto, got big"),

@@ -319,6 +319,10 @@ def validate(opts):
         raise UsageError(f"--robots must be at least 1, got {opts.robots}")
     if opts.robots > MAX_ROBOTS:
         raise UsageError(f"--robots {opts.robots}: at most {MAX_ROBOTS} robots in one run on one machine")
+    from oddrugs_planner.problem import MAX_ROBOTS as PLANNABLE
+    if methods.get(opts.method).needs_plan and opts.robots > PLANNABLE:
+        raise UsageError(f"--robots {opts.robots}: method {opts.method} plans its slots, and the planner takes at most "
+                         f"{PLANNABLE} robots (the potential methods take up to {MAX_ROBOTS})")
     for name in ("duration", "startup_timeout", "rate_factor", "progress_every", "tick_rate"):
         x = getattr(opts, name)
         if not (math.isfinite(x) and x > 0):
