@@ -10,7 +10,11 @@ the tick once it has both sensor messages; the simulator waits for every answer 
 serialized once and only re-stamped (the real nodes publish serialized CDR too, ``raw_io``), so the figure is DDS and
 rclpy's callbacks: the speed no simulator with this design can exceed here.
 
-Usage: bench_bare.py sim N TICKS READINGS REPORT.json | bench_bare.py agent NAME[,NAME...]
+With ``--bundles``, the lockstep bundle transport of the launcher's default (swarm_core.bundles): one
+swarm_msgs/Bundle per agent process and tick each way, its packets the same per-robot messages' bytes.
+
+Usage: bench_bare.py sim N TICKS READINGS REPORT.json [GROUP=NAME,NAME... ...]
+       bench_bare.py agent NAME[,NAME...] [GROUP]
 """
 from __future__ import annotations
 
@@ -25,8 +29,9 @@ from rclpy.serialization import serialize_message
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
-from swarm_msgs.msg import Actuation, RabReading, RangeAndBearing, SwarmState
+from swarm_msgs.msg import Actuation, Bundle, RabReading, RangeAndBearing, SwarmState
 
+from swarm_core import bundles
 from swarm_core import run as run_contract
 from swarm_core.units import s_to_stamp
 from swarm_ros_util import RELIABLE, make_executor, run_nodes
@@ -45,8 +50,12 @@ def tick_of(data: bytes) -> int:
 
 
 class BareSim(Node):
-    def __init__(self, n: int, readings: int):
+    def __init__(self, n: int, readings: int, groups: dict | None = None):
         super().__init__("bare_sim")
+        self.groups = groups or {}
+        self.links = {g: (self.create_publisher(Bundle, bundles.readings_topic(g), RELIABLE),
+                          self.create_subscription(Bundle, bundles.answers_topic(g), self.on_bundle, RELIABLE,
+                                                   raw=True)) for g in self.groups}
         self.names = run_contract.robot_names(n)
         self.clock = self.create_publisher(Clock, "/clock", RELIABLE)
         self.state = self.create_publisher(SwarmState, "/swarm/state", RELIABLE)
@@ -74,8 +83,13 @@ class BareSim(Node):
                                serialize_message(scan),
                                self.create_publisher(RangeAndBearing, f"/{name}/rab", RELIABLE),
                                serialize_message(rab))
-            self.create_subscription(Actuation, f"/{name}/actuation", lambda m, n=name: self.on(n, m), RELIABLE,
-                                     raw=True)
+            if not self.groups:
+                self.create_subscription(Actuation, f"/{name}/actuation", lambda m, n=name: self.on(n, m),
+                                         RELIABLE, raw=True)
+
+    def on_bundle(self, raw):
+        for topic, _, data in bundles.decode_bundle(raw)[2]:
+            self.on(topic.split("/")[1], data)
 
     def on(self, name, data):
         if tick_of(data) == self.k:
@@ -87,7 +101,13 @@ class BareSim(Node):
         stamp = s_to_stamp(self.k * TICK)
         if only is None:
             self.clock.publish(restamp(self.clock_bytes, stamp))
-        for name, (sp, scan, rp, rab) in self.pubs.items():
+        for g, members in self.groups.items():
+            if only is None or set(members) & only:
+                packets = [(f"/{name}/{unit}", t, restamp(msg, stamp)) for name in members
+                           for unit, t, msg in (("proximity", "sensor_msgs/msg/LaserScan", self.pubs[name][1]),
+                                                ("rab", "swarm_msgs/msg/RangeAndBearing", self.pubs[name][3]))]
+                self.links[g][0].publish(bundles.encode_bundle(stamp, g, *zip(*packets)))
+        for name, (sp, scan, rp, rab) in self.pubs.items() if not self.groups else ():
             if only is None or name in only:
                 sp.publish(restamp(scan, stamp))
                 rp.publish(restamp(rab, stamp))
@@ -95,6 +115,8 @@ class BareSim(Node):
             self.state.publish(restamp(self.state_bytes, stamp))
 
     def matched(self) -> bool:
+        if self.groups:
+            return all(pub.get_subscription_count() and sub.get_publisher_count() for pub, sub in self.links.values())
         return all(self.count_publishers(f"/{n}/actuation") and self.pubs[n][0].get_subscription_count()
                    and self.pubs[n][2].get_subscription_count() for n in self.names)
 
@@ -120,15 +142,39 @@ class BareAgent(Node):
             self.out.publish(restamp(self.answer, _STAMP.unpack_from(data, 4)))
 
 
+class BareBundleAgent(Node):
+    """The agent processes of a bundle group: each tick's readings bundle answered by one bundle of every robot's
+    actuation (the per-robot nodes' work is left out: this is the transport's floor)."""
+
+    def __init__(self, group: str, names: list):
+        super().__init__(f"bundle_{group}")
+        self.group = group
+        self.out = self.create_publisher(Bundle, bundles.answers_topic(group), RELIABLE)
+        self.answers = {}
+        for name in names:
+            a = Actuation()
+            a.header.frame_id = f"{name}/base_link"
+            a.rab_data = b"S\x01\x00\x03"
+            self.answers[f"/{name}/actuation"] = serialize_message(a)
+        self.create_subscription(Bundle, bundles.readings_topic(group), self.on, RELIABLE, raw=True)
+
+    def on(self, raw):
+        stamp = bundles.decode_bundle(raw)[0]
+        topics = list(self.answers)
+        self.out.publish(bundles.encode_bundle(stamp, self.group, topics, ["swarm_msgs/msg/Actuation"] * len(topics),
+                                               [restamp(self.answers[t], stamp) for t in topics]))
+
+
 def main():
     role = sys.argv[1]
     if role == "agent":
         rclpy.init(args=["--ros-args", "-p", "use_sim_time:=false"])
-        nodes = [BareAgent(n) for n in sys.argv[2].split(",")]
+        names = sys.argv[2].split(",")
+        nodes = [BareBundleAgent(sys.argv[3], names)] if len(sys.argv) > 3 else [BareAgent(n) for n in names]
         sys.exit(run_nodes(nodes, make_executor("events")))
     n, ticks, readings, report = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
     rclpy.init()
-    sim = BareSim(n, readings)
+    sim = BareSim(n, readings, {g: m.split(",") for g, _, m in (a.partition("=") for a in sys.argv[6:])})
     ex = make_executor("events")
     ex.add_node(sim)
     end = time.monotonic() + 300

@@ -3,7 +3,8 @@
 ros2 profile, ``cdr`` messages, ``ros2msg`` schemas with nested definitions, ``offered_qos_profiles`` and
 ``topic_type_hash`` channel metadata, chunked and indexed, with the statistics ``ros2 bag info`` reads. Messages are
 taken raw (serialized CDR, never decoded). ``log_time`` is the receive time on the node clock (sim time with
-``use_sim_time``, as ``ros2 bag record --use-sim-time``), ``publish_time`` the sender's source timestamp.
+``use_sim_time``, as ``ros2 bag record --use-sim-time``), ``publish_time`` the wall clock on arrival (rosbag2: the
+sender's source timestamp; rclpy's events executor gives no message info, and the two differ by the delivery).
 Ctrl-C or SIGTERM finishes the file; a killed recorder loses at most the chunk being written.
 """
 from __future__ import annotations
@@ -140,7 +141,7 @@ class Recorder(Node):
             if type_name == BUNDLE_TYPE and self.bundled:
                 self._skipped.add(topic)      # read, not written: its packets go to the robots' own channels
                 self._subs.append(self.create_subscription(
-                    import_type(type_name), topic, lambda data, info: self._on_bundle(data, info),
+                    import_type(type_name), topic, self._on_bundle,
                     QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE),
                     raw=True))
                 continue
@@ -162,7 +163,7 @@ class Recorder(Node):
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             cid = self._channel(topic, type_name, schema, infos)
             self._subs.append(self.create_subscription(
-                msg_type, topic, lambda data, info, c=cid, t=topic: self._on(c, t, data, info), qos, raw=True))
+                msg_type, topic, lambda data, c=cid, t=topic: self._on(c, t, data), qos, raw=True))
 
     def _channel(self, topic: str, type_name: str, schema: str, infos) -> int:
         """Register ``topic``'s channel as rosbag2 does: its schema and its publishers' QoS and type hash."""
@@ -177,7 +178,7 @@ class Recorder(Node):
         self.counts[topic] = 0
         return cid
 
-    def _on_bundle(self, data: bytes, info):
+    def _on_bundle(self, data: bytes):
         """A lockstep bundle: each packet into its robot's own channel, as if recorded off that topic."""
         if self._closed or self.stop_requested:
             return
@@ -200,9 +201,9 @@ class Recorder(Node):
                     self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
                     continue
                 cid = self._channel(topic, type_name, schema, self.get_publishers_info_by_topic(topic))
-            self._on(cid, topic, raw, info)
+            self._on(cid, topic, raw)
 
-    def _on(self, cid, topic, data: bytes, info):
+    def _on(self, cid, topic, data: bytes):
         if self._closed or self.stop_requested:
             return
         self._last_msg = time.monotonic()
@@ -227,8 +228,10 @@ class Recorder(Node):
             elif isinstance(d, dict) and topic == RUN_END_TOPIC:
                 self.run_end = d
         now = self.get_clock().now().nanoseconds
-        sent = info.get("source_timestamp", now) if isinstance(info, dict) else now
-        self.writer.add_message(cid, log_time=now, data=data, publish_time=sent, sequence=self.counts[topic])
+        # publish_time: the wall clock when it arrived here (rosbag2 writes the sender's source timestamp; rclpy's
+        # events executor, which this recorder needs to keep up, gives no message info: the two differ by the
+        # delivery, well under a millisecond on one host)
+        self.writer.add_message(cid, log_time=now, data=data, publish_time=time.time_ns(), sequence=self.counts[topic])
         self.counts[topic] += 1
 
     def end_reason(self) -> str:
@@ -272,14 +275,19 @@ def main(args=None):
     except ParameterError as exc:
         rclpy.try_shutdown()
         fail(f"swarm-record: {exc}")
-    _spin(node, rclpy.executors.SingleThreadedExecutor())
+    # the events executor, in slices: a SingleThreadedExecutor's spin_once per message cost the recorder ~7 ms of
+    # CPU a tick at 10 robots (bench_sim), as much as the simulator
+    from swarm_ros_util import make_executor
+    _spin(node, make_executor("events"))
 
 
 def _spin(node, executor):
     executor.add_node(node)
     try:
+        from rclpy.task import Future
+        never = Future()
         while rclpy.ok() and not node.stop_requested:
-            executor.spin_once(timeout_sec=0.1)
+            executor.spin_until_future_complete(never, timeout_sec=0.1)
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
     finally:

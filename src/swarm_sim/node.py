@@ -88,6 +88,7 @@ class SimNode(Node):
         self.startup_grace = g("startup_grace")
         self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
         self.late_ticks = 0               # realtime: ticks that could not keep to the wall clock
+        self.resends = 0                  # lockstep: waits that ran out resend_period (stalls)
         self._rab_readings = [0, 0]       # readings published, robot-ticks (for the benchmark's messaging floor)
         self.malicious = {n: a.name for n, a in run.malicious.items()}
         external = run.external
@@ -415,7 +416,7 @@ class SimNode(Node):
         """The tick loop (:func:`swarm_sim.loop.run`), lockstep: each tick's readings are published, then the
         simulator waits until every live robot has answered (resending to the silent ones, failing the gone)."""
         self._wait_for_agents(executor)
-        self.wall0 = time.monotonic()
+        self.wall0, self.epoch0 = time.monotonic(), time.time()
         tm = self.timing
         mark = [time.perf_counter()]          # end of the last section timed
 
@@ -443,6 +444,7 @@ class SimNode(Node):
                         self._fail(n, f"its agent left the graph (no {self._answer_topic(n)} publisher)")
                 waiting = self.barrier.waiting()
                 if waiting:
+                    self.resends += 1            # a stall: no answer within resend_period (the report counts them)
                     self._publish_tick(sensed, only=set(waiting))
             said = loop.Answers(data=dict(self._data_tick))      # (the commands are set as they arrive)
             self._data_tick.clear()
@@ -472,6 +474,7 @@ class SimNode(Node):
 
     def _report(self):
         wall = time.monotonic() - getattr(self, "wall0", time.monotonic())
+        epoch1 = time.time()
         self._flush()
         rtf = self.world.t / wall if wall > 0 else float("nan")
         self.get_logger().info(f"finished at t = {self.world.t:.1f} s ({self.world.tick} ticks in {wall:.1f} s wall, "
@@ -484,7 +487,8 @@ class SimNode(Node):
                       "real_time_factor": rtf, "failed": dict(self.barrier.failed),
                       "sim_cpu_s": {k: round(v, 4) for k, v in self.timing.items()},
                       "rab_readings_per_robot": self._rab_readings[0] / max(1, self._rab_readings[1]),
-                      "late_ticks": self.late_ticks,
+                      "late_ticks": self.late_ticks, "resends": self.resends,
+                      "tick0_epoch": getattr(self, "epoch0", epoch1), "end_epoch": epoch1,
                       "final_com_error_m": self.last_state.com_error, "final_viable": bool(self.last_state.viable)}
             with open(self.report_file, "w") as f:
                 json.dump(report, f, indent=2)
@@ -493,7 +497,7 @@ class SimNode(Node):
         """The tick loop (:func:`swarm_sim.loop.run`) on the wall clock: each robot's latest command holds."""
         period = self.world.config.period / max(self.rate_factor, 1e-6)
         nxt = [time.monotonic()]
-        self.wall0 = nxt[0]
+        self.wall0, self.epoch0 = nxt[0], time.time()
 
         def present(sensed):
             if time.monotonic() - nxt[0] > 0.5 * period:
