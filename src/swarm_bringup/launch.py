@@ -214,7 +214,7 @@ class Launcher:
         composition.bundle_readers(agent_procs, recording)
         # launcher, simulator, planner, recorder, viewer bridge and the agents' processes
         participants = len(agent_procs) + 5
-        self.dds_env = dds.environment(participants, o.discovery, self.logs)
+        self.dds_env = dds.environment(participants, o.discovery, self.logs, robots=o.robots)
         self.join_domain()
         env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain), ROS_AUTOMATIC_DISCOVERY_RANGE=o.discovery,
                    PYTHONUNBUFFERED="1")
