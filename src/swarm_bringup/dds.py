@@ -62,10 +62,10 @@ def environment(participants: int, discovery: str, folder: Path, environ=None, r
     profile above, written to ``folder``.
 
     A swarm of ``LARGE_ROBOTS`` or more within that reach gets ``FASTDDS_BUILTIN_TRANSPORTS=LARGE_DATA`` (unless the
-    user set it): its bundles are hundreds of kB a tick (about 900 kB of readings at 200 robots: 117 readings of ~36 B per robot), and with the
-    default transports 14 ticks of 100 waited out the resend period for a repair; LARGE_DATA halved those stalls
-    and gave 7.2-7.5 ticks/s against 5.2-5.5 at 200 robots (single runs); 100 robots had no stall without it
-    (docs/results/bench_sim_v2.txt), so smaller runs keep Fast DDS's defaults."""
+    user set it): its bundles are hundreds of kB a tick (about 900 kB of readings at 200 robots: 117 readings of ~36
+    B per robot), and with the default transports 14 ticks of 100 waited out the resend period for a repair;
+    LARGE_DATA halved those stalls and gave 7.2-7.5 ticks/s against 5.2-5.5 at 200 robots (single runs); 100 robots
+    had no stall without it (docs/results/bench_sim_v2.txt), so smaller runs keep Fast DDS's defaults."""
     environ = os.environ if environ is None else environ
     user_profile = "FASTRTPS_DEFAULT_PROFILES_FILE" in environ or "FASTDDS_DEFAULT_PROFILES_FILE" in environ
     if discovery != "LOCALHOST" or participants <= LOCALHOST_PEERS or user_profile:
