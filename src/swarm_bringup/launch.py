@@ -240,9 +240,12 @@ class Launcher:
         warning = balance_warning(payload, o.robots)
         if warning:
             print(warning)
-        if self.dds_env:
+        if "FASTRTPS_DEFAULT_PROFILES_FILE" in self.dds_env:
             print(f"{participants} DDS participants on this host: localhost discovery through the Fast DDS "
                   f"profile {self.dds_env['FASTRTPS_DEFAULT_PROFILES_FILE']} (rmw_fastrtps' own reaches 32)")
+        if "FASTDDS_BUILTIN_TRANSPORTS" in self.dds_env:
+            print(f"{o.robots} robots: Fast DDS's LARGE_DATA transports for the large bundles of a big swarm "
+                  "(set FASTDDS_BUILTIN_TRANSPORTS to choose)")
         if o.agents_per_process == "auto" and k > 1:
             print(f"{o.robots} robots: {k} agent nodes per process, one process per core (--agents-per-process 1 "
                   "for one process each)")
