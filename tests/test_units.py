@@ -326,10 +326,6 @@ def test_past_32_participants_the_run_gets_a_loopback_discovery_profile(tmp_path
 
     from swarm_bringup import dds
     assert dds.environment(32, "LOCALHOST", tmp_path, environ={}) == {}
-    # a big swarm within the localhost reach: Fast DDS's LARGE_DATA transports, unless the user chose
-    assert dds.environment(6, "LOCALHOST", tmp_path, environ={}, robots=200) == {"FASTDDS_BUILTIN_TRANSPORTS": "LARGE_DATA"}
-    assert dds.environment(6, "LOCALHOST", tmp_path, environ={}, robots=50) == {}
-    assert dds.environment(6, "LOCALHOST", tmp_path, environ={"FASTDDS_BUILTIN_TRANSPORTS": "UDPv4"}, robots=200) == {}
     assert dds.environment(205, "SUBNET", tmp_path, environ={}) == {}
     assert dds.environment(205, "LOCALHOST", tmp_path, environ={"FASTRTPS_DEFAULT_PROFILES_FILE": "mine.xml"}) == {}
     env = dds.environment(205, "LOCALHOST", tmp_path, environ={})

@@ -53,24 +53,14 @@ PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
 """
 
 
-LARGE_ROBOTS = 150            # from this swarm size on, a run uses Fast DDS's LARGE_DATA builtin transports
-
-
-def environment(participants: int, discovery: str, folder: Path, environ=None, robots: int = 0) -> dict:
+def environment(participants: int, discovery: str, folder: Path, environ=None) -> dict:
     """The environment variables for every process of a run of ``participants`` DDS participants (processes):
     nothing within Fast DDS's localhost reach, with SUBNET discovery, or when the user set a profile; else the
-    profile above, written to ``folder``.
-
-    A swarm of ``LARGE_ROBOTS`` or more within that reach gets ``FASTDDS_BUILTIN_TRANSPORTS=LARGE_DATA`` (unless the
-    user set it): its bundles are hundreds of kB a tick (about 900 kB of readings at 200 robots: 117 readings of ~36
-    B per robot), and with the default transports 14 ticks of 100 waited out the resend period for a repair;
-    LARGE_DATA halved those stalls and gave 7.2-7.5 ticks/s against 5.2-5.5 at 200 robots (single runs); 100 robots
-    had no stall without it (docs/results/bench_sim_v2.txt), so smaller runs keep Fast DDS's defaults."""
+    profile above, written to ``folder``."""
     environ = os.environ if environ is None else environ
-    user_profile = "FASTRTPS_DEFAULT_PROFILES_FILE" in environ or "FASTDDS_DEFAULT_PROFILES_FILE" in environ
-    if discovery != "LOCALHOST" or participants <= LOCALHOST_PEERS or user_profile:
-        large = robots >= LARGE_ROBOTS and not user_profile and "FASTDDS_BUILTIN_TRANSPORTS" not in environ
-        return {"FASTDDS_BUILTIN_TRANSPORTS": "LARGE_DATA"} if large else {}
+    if discovery != "LOCALHOST" or participants <= LOCALHOST_PEERS or "FASTRTPS_DEFAULT_PROFILES_FILE" in environ \
+            or "FASTDDS_DEFAULT_PROFILES_FILE" in environ:
+        return {}
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "fastdds_localhost.xml"
     path.write_text(PROFILE.format(participants=participants, peers=participants + SPARE))

@@ -214,7 +214,7 @@ class Launcher:
         composition.bundle_readers(agent_procs, recording)
         # launcher, simulator, planner, recorder, viewer bridge and the agents' processes
         participants = len(agent_procs) + 5
-        self.dds_env = dds.environment(participants, o.discovery, self.logs, robots=o.robots)
+        self.dds_env = dds.environment(participants, o.discovery, self.logs)
         self.join_domain()
         env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain), ROS_AUTOMATIC_DISCOVERY_RANGE=o.discovery,
                    PYTHONUNBUFFERED="1")
@@ -243,9 +243,6 @@ class Launcher:
         if "FASTRTPS_DEFAULT_PROFILES_FILE" in self.dds_env:
             print(f"{participants} DDS participants on this host: localhost discovery through the Fast DDS "
                   f"profile {self.dds_env['FASTRTPS_DEFAULT_PROFILES_FILE']} (rmw_fastrtps' own reaches 32)")
-        if "FASTDDS_BUILTIN_TRANSPORTS" in self.dds_env:
-            print(f"{o.robots} robots: Fast DDS's LARGE_DATA transports for the large bundles of a big swarm "
-                  "(set FASTDDS_BUILTIN_TRANSPORTS to choose)")
         if o.agents_per_process == "auto" and k > 1:
             print(f"{o.robots} robots: {k} agent nodes per process, one process per core (--agents-per-process 1 "
                   "for one process each)")
