@@ -218,6 +218,7 @@ def test_swarm_state_matches_rclpy(n, frame):
                                   float("nan"), shares, 0.02, False, 0.003)
     theirs = serialize_message(m)
     assert len(ours) == len(theirs)
+    assert cdr.swarm_state_tick(theirs) == cdr.swarm_state_tick(ours) == 12345678901
     got = deserialize_message(ours, SwarmState)
     assert math.isnan(got.stability_margin)
     got.stability_margin = m.stability_margin = 0.0      # (NaN is not equal to itself)

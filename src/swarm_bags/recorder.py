@@ -189,6 +189,7 @@ class Recorder(Node):
         except CdrError as exc:
             self.get_logger().warning(f"dropped a malformed bundle ({exc})", throttle_duration_sec=5.0)
             return
+        now = self.get_clock().now().nanoseconds, time.time_ns()      # (one reading of the clocks per bundle)
         for topic, type_name, raw in packets:
             cid = self._channels.get(topic)
             if cid is None:
@@ -201,22 +202,25 @@ class Recorder(Node):
                     self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
                     continue
                 cid = self._channel(topic, type_name, schema, self.get_publishers_info_by_topic(topic))
-            self._on(cid, topic, raw)
+            self._on(cid, topic, raw, now)
 
-    def _on(self, cid, topic, data: bytes):
+    def _on(self, cid, topic, data: bytes, now=None):
         if self._closed or self.stop_requested:
             return
         self._last_msg = time.monotonic()
         if topic == STATE_TOPIC and self.stop_with_simulator:
-            from swarm_msgs.msg import SwarmState
-            tick = deserialize_message(data, SwarmState).tick
+            from swarm_core.cdr import CdrError, swarm_state_tick
+            try:
+                tick = swarm_state_tick(data)
+            except CdrError:
+                tick = None
             if tick == 0 and self._last_tick is not None:
                 # another run's first tick on this domain: not ours
                 self.stop_reason = "a second tick 0 arrived (another run on this domain); stopped recording"
                 self.stop_requested = True
                 self.get_logger().warning(self.stop_reason)
                 return
-            self._last_tick = tick
+            self._last_tick = tick if tick is not None else self._last_tick
         elif topic == PARAMETERS_TOPIC or topic == RUN_END_TOPIC:
             from std_msgs.msg import String
             try:
@@ -227,11 +231,11 @@ class Recorder(Node):
                 self.parameters[str(d["node"])] = d.get("parameters", {})
             elif isinstance(d, dict) and topic == RUN_END_TOPIC:
                 self.run_end = d
-        now = self.get_clock().now().nanoseconds
-        # publish_time: the wall clock when it arrived here (rosbag2 writes the sender's source timestamp; rclpy's
-        # events executor, which this recorder needs to keep up, gives no message info: the two differ by the
-        # delivery, well under a millisecond on one host)
-        self.writer.add_message(cid, log_time=now, data=data, publish_time=time.time_ns(), sequence=self.counts[topic])
+        # log_time: the node's clock (sim time); publish_time: the wall clock when it arrived here (rosbag2 writes
+        # the sender's source timestamp; rclpy's events executor, which this recorder needs to keep up, gives no
+        # message info: the two differ by the delivery, well under a millisecond on one host)
+        log, wall = now or (self.get_clock().now().nanoseconds, time.time_ns())
+        self.writer.add_message(cid, log_time=log, data=data, publish_time=wall, sequence=self.counts[topic])
         self.counts[topic] += 1
 
     def end_reason(self) -> str:

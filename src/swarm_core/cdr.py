@@ -382,6 +382,18 @@ def encode_swarm_state(stamp, frame_id: str, tick: int, robots, poses, contact, 
     return bytes(w.b)
 
 
+@_decoder("SwarmState")
+def swarm_state_tick(r: _Reader) -> int:
+    """The tick of a serialized swarm_msgs/SwarmState, without decoding the rest (the recorder reads it every tick)."""
+    r.header()
+    r.align(8)
+    (tick,) = r.unpack(_U64)
+    return tick
+
+
+_U64 = struct.Struct("<Q")
+
+
 # ---- tf2_msgs/TFMessage -------------------------------------------------------------------------------------------
 _TRANSFORM = struct.Struct("<7d")
 
