@@ -43,8 +43,7 @@ CLK = os.sysconf("SC_CLK_TCK")
 
 def payload_for(n: int):
     base = preset("cross")
-    scale = 1.0 if n <= grasp.fit_count(base.vertices, count=grasp.candidates_for(n)) else \
-        grasp.scale_to_fit(base.vertices, n)
+    scale = grasp.auto_scale(base.vertices, n)           # as swarm-launch --scale auto
     return preset("cross", scale=scale)
 
 

@@ -92,9 +92,10 @@ def fit_count(outline, radius: float = DEFAULT_RADIUS, clearance: float = DEFAUL
     return len(greedy_fit(centres, spacing_for(radius, clearance)))
 
 
-def candidates_for(robots: int) -> int:
-    """Dense candidates enough to place ``robots`` (twice as many; the planner's 512 up to 204 robots, as always)."""
-    return max(DENSE_CANDIDATES, 2 * math.ceil(robots * 1.25))
+def candidates_for(robots: int, room: float = 1.25) -> int:
+    """Dense candidates enough to place ``robots`` with ``room`` (twice as many as that; the planner's 512 up to 204
+    robots, as always)."""
+    return max(DENSE_CANDIDATES, 2 * math.ceil(robots * room))
 
 
 def scale_to_fit(vertices, robots: int, room: float = 1.25) -> float:
@@ -102,7 +103,14 @@ def scale_to_fit(vertices, robots: int, room: float = 1.25) -> float:
     ``vertices`` with ``room`` times the rim they need, so that they can still move between each other."""
     v = np.asarray(vertices, float)
     f = 1.0
-    count = candidates_for(robots)
+    count = candidates_for(robots, room)
     while fit_count(v * f, count=count) < math.ceil(robots * room) and f < 100:
         f += 0.5
     return f
+
+
+def auto_scale(vertices, robots: int) -> float:
+    """``--scale auto``: 1 when ``robots`` fit round the outline as it is, else :func:`scale_to_fit`."""
+    if robots <= fit_count(np.asarray(vertices, float), count=candidates_for(robots)):
+        return 1.0
+    return scale_to_fit(vertices, robots)

@@ -345,10 +345,8 @@ def validate(opts):
     base = load_payload_file(opts.payload) if opts.payload else preset(opts.shape)
     if opts.scale is None:            # a preset is a demo and may grow; a user's payload file keeps its size
         opts.scale = "1" if opts.payload else "auto"
-    dense = grasp.candidates_for(opts.robots)      # (512 candidates could never place more than 512 robots)
     if opts.scale == "auto":
-        opts.scale_factor = 1.0 if opts.robots <= grasp.fit_count(base.vertices, count=dense) else \
-            grasp.scale_to_fit(base.vertices, opts.robots)
+        opts.scale_factor = grasp.auto_scale(base.vertices, opts.robots)
     else:
         try:
             opts.scale_factor = float(opts.scale)
@@ -357,7 +355,8 @@ def validate(opts):
         if not (math.isfinite(opts.scale_factor) and opts.scale_factor > 0):
             raise UsageError(f"--scale must be a positive number or auto, got {opts.scale}")
     payload = scaled(base, opts.scale_factor)
-    fit = grasp.fit_count(payload.vertices, count=dense)
+    # (512 candidates, the planner's, could never place more than 512 robots)
+    fit = grasp.fit_count(payload.vertices, count=grasp.candidates_for(opts.robots))
     if opts.robots > fit:
         raise UsageError(f"--robots {opts.robots}: only {fit} foot-bots fit round the payload "
                          f"'{payload.name}' (1 cm apart, touching it); a larger --scale S (or --scale auto) "

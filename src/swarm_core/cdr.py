@@ -18,6 +18,7 @@ ENCAPSULATION = b"\x00\x01\x00\x00"      # CDR_LE, no options
 
 _HEAD = struct.Struct("<iII")             # stamp.sec, stamp.nanosec, frame_id length
 _U32 = struct.Struct("<I")
+_U64 = struct.Struct("<Q")
 _F64 = struct.Struct("<dd")
 _SCAN = struct.Struct("<7f")
 _TWIST = struct.Struct("<6d")
@@ -191,11 +192,7 @@ def encode_range_and_bearing(stamp, frame_id: str, readings) -> bytes:
 
     The simulator's hottest encoder (one reading per robot heard, per robot, per tick): inlined, with the senders'
     strings cached. Offsets count from the end of the 4-byte encapsulation header."""
-    w = _Writer()
-    w.header(stamp, frame_id)
-    w.align(4)
-    b = w.b
-    b += _U32.pack(len(readings))
+    b = bytearray(range_and_bearing_head(stamp, frame_id, len(readings)))
     zeros, pack2, pack1, string = _ZEROS, _F64.pack, _U32.pack, _cdr_string
     for sender, rng, bearing, data in readings:
         b += zeros[(4 - len(b)) % 4]            # (len(b) - 4) aligned to 4
@@ -356,7 +353,7 @@ def encode_swarm_state(stamp, frame_id: str, tick: int, robots, poses, contact, 
     w = _Writer()
     w.header(stamp, frame_id)
     w.align(8)
-    w.b += struct.pack("<Q", tick)
+    w.b += _U64.pack(tick)
     _string_array(w, robots)
     w.align(4)
     p = np.asarray(poses, dtype="<f8").reshape(-1, 3)
@@ -389,9 +386,6 @@ def swarm_state_tick(r: _Reader) -> int:
     r.align(8)
     (tick,) = r.unpack(_U64)
     return tick
-
-
-_U64 = struct.Struct("<Q")
 
 
 # ---- tf2_msgs/TFMessage -------------------------------------------------------------------------------------------
