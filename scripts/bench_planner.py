@@ -11,7 +11,9 @@
 2. General payloads with executable foot-bot plans (the service's default ``grasp="footbot"``: robot centres round
    the outline, 2R + 1 cm apart): the four presets, a jittered hexagon and an L-shape, n = 3, 5, 10, 20.
 
-Prints Markdown tables. Usage: scripts/bench_planner.py [--seeds 100] [--time-limit 10] [--quick]
+Prints Markdown tables. Usage: scripts/bench_planner.py [--seeds 100] [--time-limit 10] [--quick] [--scheduler ...]
+Each row is a Dask task (swarm_studies.execution; one worker per core by default): rows run side by side, so the
+exact planner's time column is a time under that load; ``--scheduler local:1`` for times on an idle core.
 """
 from __future__ import annotations
 
@@ -23,6 +25,7 @@ import numpy as np
 from oddrugs_planner import reference
 from oddrugs_planner.plan import plan
 from swarm_core.payload import make_payload, preset
+from swarm_studies import execution
 
 # the reference code's measured medians (hull cost, seeds 0-19), PLANNER_BASELINE.md: (stay 0.35, stay 0.2)
 REFERENCE_MEDIANS = {("circle", 3): (1.562, 1.165), ("circle", 5): (1.695, 0.947), ("circle", 10): (1.425, 0.648),
@@ -45,24 +48,30 @@ def exact_row(v, com, n, limit, **kw):
     return r, time.perf_counter() - t0
 
 
-def reference_table(o):
+def reference_row(job) -> str:
+    """One row of the first table (one Dask task)."""
+    shape, n, centroid, seeds, limit = job
+    v = reference.points(shape)
+    kw = dict(grasp="vertices", centroid=centroid)
+    a = oddrugs_costs(v, (0, 0), n, seeds, 0.2, **kw)
+    b = oddrugs_costs(v, (0, 0), n, seeds, 0.35, **kw)
+    ex, t = exact_row(v, (0, 0), n, limit, **kw)
+    ref = REFERENCE_MEDIANS.get((shape, n)) if centroid == "hull" else None
+    return (f"| {shape} | {n} | {centroid} | {quartiles(a)} | {quartiles(b)} | "
+            f"{'-' if ref is None else f'{ref[0]:.3g} / {ref[1]:.3g}'} | {ex.cost:.4g} | "
+            f"{'yes' if ex.proven else 'no'} | {ex.gap:.2g} | {t:.2f} s |")
+
+
+def reference_table(o, scheduler):
+    jobs = [(shape, n, centroid, o.seeds, o.time_limit) for shape in ("circle", "box") for n in o.sizes
+            for centroid in ("points", "hull")]
+    rows, _ = execution.run(reference_row, jobs, scheduler, "reference", unit="row")
     print(f"\n### Reference discretization, robots on the listed points (OddRuGS: {o.seeds} seeds, 1000 steps)\n")
     print("| payload | n | cost | OddRuGS, stay 0.2 (the paper): median [IQR] | OddRuGS, stay 0.35 (the reference "
           "code's value): median [IQR] | reference code's medians, stay 0.35 / 0.2 (hull, seeds 0-19) | exact cost "
           "| proven | gap | exact time |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    for shape in ("circle", "box"):
-        v = reference.points(shape)
-        for n in o.sizes:
-            for centroid in ("points", "hull"):
-                kw = dict(grasp="vertices", centroid=centroid)
-                a = oddrugs_costs(v, (0, 0), n, o.seeds, 0.2, **kw)
-                b = oddrugs_costs(v, (0, 0), n, o.seeds, 0.35, **kw)
-                ex, t = exact_row(v, (0, 0), n, o.time_limit, **kw)
-                ref = REFERENCE_MEDIANS.get((shape, n)) if centroid == "hull" else None
-                print(f"| {shape} | {n} | {centroid} | {quartiles(a)} | {quartiles(b)} | "
-                      f"{'-' if ref is None else f'{ref[0]:.3g} / {ref[1]:.3g}'} | {ex.cost:.4g} | "
-                      f"{'yes' if ex.proven else 'no'} | {ex.gap:.2g} | {t:.2f} s |", flush=True)
+    print("\n".join(rows), flush=True)
 
 
 def general_payloads():
@@ -74,20 +83,26 @@ def general_payloads():
     return [preset(s) for s in ("circle", "square", "cross", "peanut")] + [hexagon, el]
 
 
-def footbot_table(o):
+def footbot_row(job) -> str:
+    """One row of the second table (one Dask task)."""
+    k, n, seeds, limit = job
+    p = general_payloads()[k]
+    ex, t = exact_row(p.vertices, p.com, n, limit)
+    if not ex.success:
+        return f"| {p.name} | {n} | {ex.message} | | | | |"
+    costs = np.array(oddrugs_costs(p.vertices, p.com, n, seeds, 0.2)) * 1000
+    return (f"| {p.name} | {n} | {ex.cost * 1000:.3g} | {'yes' if ex.proven else 'no'} | {ex.gap * 1000:.2g} "
+            f"| {t:.2f} s | {quartiles(costs)} |")
+
+
+def footbot_table(o, scheduler):
+    jobs = [(k, n, o.seeds, o.time_limit) for k in range(len(general_payloads())) for n in o.sizes]
+    rows, _ = execution.run(footbot_row, jobs, scheduler, "foot-bot plans", unit="row")
     print(f"\n### Executable foot-bot plans on general payloads (default request: R = 8.5 cm, 1 cm clearance, 128 "
           f"candidates; exact time limit {o.time_limit:g} s; OddRuGS {o.seeds} seeds)\n")
     print("| payload | n | exact CoM error [mm] | proven | gap [mm] | exact time | OddRuGS median [IQR] [mm] |")
     print("|---|---|---|---|---|---|---|")
-    for p in general_payloads():
-        for n in o.sizes:
-            ex, t = exact_row(p.vertices, p.com, n, o.time_limit)
-            if not ex.success:
-                print(f"| {p.name} | {n} | {ex.message} | | | | |", flush=True)
-                continue
-            costs = np.array(oddrugs_costs(p.vertices, p.com, n, o.seeds, 0.2)) * 1000
-            print(f"| {p.name} | {n} | {ex.cost * 1000:.3g} | {'yes' if ex.proven else 'no'} | {ex.gap * 1000:.2g} "
-                  f"| {t:.2f} s | {quartiles(costs)} |", flush=True)
+    print("\n".join(rows), flush=True)
 
 
 def main():
@@ -97,14 +112,16 @@ def main():
     ap.add_argument("--time-limit", type=float, default=10.0, help="exact planner limit per case [s]")
     ap.add_argument("--quick", action="store_true", help="20 seeds, 2 s limit")
     ap.add_argument("--only", choices=("reference", "footbot"), help="one of the two tables")
+    execution.add_argument(ap)
     o = ap.parse_args()
+    scheduler = execution.scheduler_of(o)
     if o.quick:
         o.seeds, o.time_limit = 20, 2.0
     t0 = time.perf_counter()
     if o.only != "footbot":
-        reference_table(o)
+        reference_table(o, scheduler)
     if o.only != "reference":
-        footbot_table(o)
+        footbot_table(o, scheduler)
     print(f"\n({time.perf_counter() - t0:.0f} s in all)")
 
 

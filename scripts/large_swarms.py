@@ -19,7 +19,6 @@ import argparse
 import json
 import math
 import time
-from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +28,7 @@ from swarm_core import footbot, support
 from swarm_core.payload import beacon_range_for, load_payload_file
 from swarm_sim.config import WorldConfig
 from swarm_sim.placement import initial_poses
-from swarm_studies import offline
+from swarm_studies import execution, offline
 
 ROOT = Path(__file__).resolve().parents[1]
 FILES = [ROOT / "examples" / "payloads" / f for f in ("convex.yaml", "l_shape.yaml", "offset_com.yaml")]
@@ -88,7 +87,7 @@ def main():
     ap.add_argument("--method", default="potential-refine")
     ap.add_argument("--placement", default="cluster")
     ap.add_argument("--scale", type=float, default=1.0, help="enlarge every payload file (40 robots: 1.25, 80: 2.5)")
-    ap.add_argument("--jobs", type=int, default=2)
+    execution.add_argument(ap)
     ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
                     help="agent parameters (YAML values), e.g. detour=false")
     ap.add_argument("--json", metavar="FILE", help="also write every row as JSON lines")
@@ -97,8 +96,7 @@ def main():
     overrides = {k: yaml.safe_load(v) for k, _, v in (a.partition("=") for a in o.set)}
     jobs = [(p, n, s, o.duration, o.method, o.placement, o.scale, overrides)
             for p in o.payloads for n in o.robots for s in o.seeds]
-    with Pool(o.jobs) as pool:
-        rows = pool.map(one, jobs)
+    rows, _ = execution.run(one, jobs, execution.scheduler_of(o), "large swarms")
     if o.json:
         Path(o.json).write_text("".join(json.dumps(r) + "\n" for r in rows))
     print("| payload | robots | seed | bound [mm] | viable [s] | to 1 cm [s] | within 5 mm from [s] | final, all live [mm] | "

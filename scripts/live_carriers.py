@@ -8,10 +8,9 @@ every live robot ends touching the payload, the CoM error over every live robot 
 from __future__ import annotations
 
 import argparse
-from multiprocessing import Pool
 
 from swarm_core.payload import preset
-from swarm_studies import offline
+from swarm_studies import execution, offline
 
 
 def one(job):
@@ -30,11 +29,10 @@ def main():
     ap.add_argument("--duration", type=float, default=90.0)
     ap.add_argument("--method", default="potential-refine")
     ap.add_argument("--fault", default="fb3:stop@20")
-    ap.add_argument("--jobs", type=int, default=2)
+    execution.add_argument(ap)
     o = ap.parse_args()
     jobs = [(s, k, o.robots, o.duration, o.method, o.fault) for s in o.shapes for k in o.seeds]
-    with Pool(o.jobs) as pool:
-        rows = pool.map(one, jobs)
+    rows, _ = execution.run(one, jobs, execution.scheduler_of(o), "live carriers")
     print("| payload | seed | CoM error, all live [mm] | CoM error, carriers [mm] | live robots not carrying |")
     print("|---|---|---|---|---|")
     for shape, seed, live, carriers, idle in rows:

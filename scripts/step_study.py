@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import argparse
 import json
-from multiprocessing import Pool
 
+from swarm_studies import execution
 from swarm_studies.experiments import PAPER_COM_CM, PAPER_VIABLE_S, Case, offline_row
 
 CASES = [(s, n) for s in ("circle", "square") for n in (3, 5, 10)]
@@ -69,12 +69,11 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     ap.add_argument("--duration", type=float, default=60.0)
-    ap.add_argument("--jobs", type=int, default=2)
+    execution.add_argument(ap)
     ap.add_argument("--json", metavar="FILE", help="also write every row as JSON lines")
     o = ap.parse_args()
     jobs = [(v, s, n, seed, o.duration) for v in o.variants for s, n in CASES for seed in o.seeds]
-    with Pool(o.jobs) as pool:
-        rows = pool.map(one, jobs)
+    rows, _ = execution.run(one, jobs, execution.scheduler_of(o), "step study")
     if o.json:
         with open(o.json, "w") as f:
             f.writelines(json.dumps(r) + "\n" for r in rows)

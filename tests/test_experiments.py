@@ -67,7 +67,7 @@ def test_the_offline_resilience_study_writes_both_variants_of_every_case(tmp_pat
     from swarm_studies import resilience
     monkeypatch.setattr(resilience, "OFFLINE_SCENARIOS", ("remove 1",))
     monkeypatch.setattr(resilience, "DURATION", 40.0)
-    assert resilience.run_offline(["potential-refine"], ["circle"], 1, 1, tmp_path) == 0
+    assert resilience.run_offline(["potential-refine"], ["circle"], 1, "local:1", tmp_path) == 0
     rows = list(csv.DictReader(open(tmp_path / "resilience-offline.csv")))
     assert [(r["scenario"], r["adaptation"]) for r in rows] == [("remove 1", "on"), ("remove 1", "off")]
     on, off = (100 * float(r["com_error_120s_m"]) for r in rows)

@@ -33,7 +33,7 @@ from swarm_core.usage import UsageError, check_writable
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 from swarm_view import foxglove_view
 
-from . import composition, dds, graph, live, provenance
+from . import composition, dds, domains, graph, live, provenance
 from .config import ConfigFileError, resolve_params
 from .parameters import ParameterNameError, validate_file
 from .supervisor import Supervisor
@@ -168,6 +168,7 @@ class Launcher:
         self.node = None
         self.sup = None
         self.domain = None
+        self.lease = None          # this host's hold on the domain (domains.py), for the launcher's life
         self.dds_env = {}
 
     # ---- the domain -------------------------------------------------------------------------------------------
@@ -178,27 +179,40 @@ class Launcher:
         o = self.o
         given = o.domain_id if o.domain_id is not None else \
             int(os.environ["ROS_DOMAIN_ID"]) if os.environ.get("ROS_DOMAIN_ID", "").isdigit() else None
-        candidates = [given] if given is not None else [(os.getpid() + i * 7) % 100 + 1 for i in range(5)]
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = o.discovery
         os.environ.update(self.dds_env)
         os.environ.pop("ROS_LOCALHOST_ONLY", None)
-        for dom in candidates:
+        # a lease (domains.py) first: no two launchers on this host take the same id, even at the same moment;
+        # then the graph: no other run (or orphans of one) on it, from any host
+        tried = []
+        for dom in [given] if given is not None else domains.candidates(os.getpid() * 7):
+            lease = domains.take(dom)
+            if lease is None:
+                if given is not None:
+                    raise UsageError(f"ROS_DOMAIN_ID={given} is held by another run's launcher on this host (pid "
+                                     f"{domains.holder(given)}); stop it or pass another --domain-id")
+                continue
+            tried.append(dom)
             os.environ["ROS_DOMAIN_ID"] = str(dom)
             # the launcher handles SIGINT/SIGTERM itself (stop the children in order, finalize the bag)
             rclpy.init(domain_id=dom, signal_handler_options=SignalHandlerOptions.NO)
             node = rclpy.create_node("swarm_launch")
             swarm, others = graph.graph_on_domain(node, DOMAIN_CHECK)
             if not swarm:
-                self.node, self.domain = node, dom
+                self.node, self.domain, self.lease = node, dom, lease
                 if others:
                     print(f"note: other nodes on ROS_DOMAIN_ID={dom}: {', '.join(others)}")
                 return
             node.destroy_node()
             rclpy.try_shutdown()
+            lease.release()
             if given is not None:
                 raise UsageError(f"ROS_DOMAIN_ID={dom} already has nodes of a swarm graph ({', '.join(swarm)}): "
                                  "another run, or orphans of one; stop them or pass another --domain-id")
-        raise UsageError(f"no free ROS_DOMAIN_ID among {candidates}; pass --domain-id")
+            if len(tried) >= 5:
+                break
+        raise UsageError(f"no free ROS_DOMAIN_ID among {tried or 'the ids 1-101 (every one held by a launcher)'}; "
+                         "pass --domain-id")
 
     # ---- the run ----------------------------------------------------------------------------------------------
     def run(self) -> int:

@@ -35,6 +35,9 @@ from scipy.optimize import minimize
 from swarm_agent.controller import DISPERSIONS, Params
 from swarm_core import footbot, support
 from swarm_core.payload import PRESETS, Payload, preset
+from swarm_core.usage import UsageError
+
+from . import execution
 
 OVERLAP_STIFFNESS = 1e4      # penalty on overlapping robots (discs cannot overlap) [energy units / m²]
 
@@ -161,38 +164,44 @@ def closest_to_balance(curve: ContactCurve, n: int, b_over_a: float, bound: floa
     return Balance(f, err, bool(after.com_error <= bound))
 
 
-def table(presets, robots, ratios, starts: int, threshold: float, seed: int, echo=None) -> list[str]:
-    rng = np.random.default_rng(seed)
+def header(starts: int, threshold: float, seed: int) -> list[str]:
     lim = f"{threshold * 100:g} cm"
-    lines = [f"Settled states of Eq. 1 on the contact curve: {starts} random starts per row, seed {seed}. "
-             "CoM error in cm. Where no settled state is within the threshold, the last two columns give the "
-             f"configuration within {lim} nearest to force balance that the search found (its largest tangential "
-             "force on a robot, in the units of Eq. 1 with a = 1; the controller stops a robot below `force_deadband` = "
-             f"{Params().force_deadband:g}), and whether it is stable (a 2 mm nudge settles back within {lim}).", "",
-             f"| payload | robots | b/a | lowest-energy state | best state | worst state | "
-             f"starts settling ≤ {lim} | nearest to balance found within {lim}: largest force | stable |",
-             "|---|---|---|---|---|---|---|---|---|"]
-    for line in lines:
-        if echo:
-            echo(line)
-    for name in presets:
-        curve = ContactCurve(preset(name))
-        for n in robots:
-            for ratio in ratios:
-                states = settled_states(curve, n, ratio, starts, rng)
-                err = np.array([x.com_error for x in states])
-                low = err[int(np.argmin([x.energy for x in states]))]
-                bal = "- | -"
-                if err.min() > threshold:
-                    b = closest_to_balance(curve, n, ratio, threshold, max(10, starts // 2), rng)
-                    bal = "none found | -" if b is None else \
-                        f"{b.force:.3f} (at {b.com_error * 100:.2f} cm) | {'yes' if b.stable else 'no'}"
-                line = (f"| {name} | {n} | {ratio:g} | {low * 100:.2f} | {err.min() * 100:.2f} | "
-                        f"{err.max() * 100:.2f} | {np.mean(err <= threshold):.0%} | {bal} |")
-                lines.append(line)
-                if echo:
-                    echo(line)
-    return lines
+    return [f"Settled states of Eq. 1 on the contact curve: {starts} random starts per row, seed {seed} (each row "
+            "its own random stream from it). CoM error in cm. Where no settled state is within the threshold, the last "
+            f"two columns give the configuration within {lim} nearest to force balance that the search found (its "
+            "largest tangential force on a robot, in the units of Eq. 1 with a = 1; the controller stops a robot below "
+            f"`force_deadband` = {Params().force_deadband:g}), and whether it is stable (a 2 mm nudge settles back "
+            f"within {lim}).", "",
+            f"| payload | robots | b/a | lowest-energy state | best state | worst state | "
+            f"starts settling ≤ {lim} | nearest to balance found within {lim}: largest force | stable |",
+            "|---|---|---|---|---|---|---|---|---|"]
+
+
+def row(job) -> str:
+    """One row of the table: (preset, robots, b/a, starts, threshold, the row's seed sequence); one Dask task."""
+    name, n, ratio, starts, threshold, seeds = job
+    rng = np.random.default_rng(seeds)
+    curve = ContactCurve(preset(name))
+    states = settled_states(curve, n, ratio, starts, rng)
+    err = np.array([x.com_error for x in states])
+    low = err[int(np.argmin([x.energy for x in states]))]
+    bal = "- | -"
+    if err.min() > threshold:
+        b = closest_to_balance(curve, n, ratio, threshold, max(10, starts // 2), rng)
+        bal = "none found | -" if b is None else \
+            f"{b.force:.3f} (at {b.com_error * 100:.2f} cm) | {'yes' if b.stable else 'no'}"
+    return (f"| {name} | {n} | {ratio:g} | {low * 100:.2f} | {err.min() * 100:.2f} | "
+            f"{err.max() * 100:.2f} | {np.mean(err <= threshold):.0%} | {bal} |")
+
+
+def table(presets, robots, ratios, starts: int, threshold: float, seed: int, scheduler: str = "local") -> list[str]:
+    """The table's lines; its rows as Dask tasks (swarm_studies.execution), each with a random stream of its own
+    (the seed and the row's index), so that the table does not depend on where or in what order rows ran."""
+    jobs = [(name, n, ratio, starts, threshold, [seed, k]) for k, (name, n, ratio) in
+            enumerate((name, n, ratio) for name in presets for n in robots for ratio in ratios)]
+    rows, _ = execution.run(row, jobs, scheduler, "equilibria", label=lambda j: f"{j[0]} {j[1]} b/a {j[2]:g}",
+                            unit="row")
+    return header(starts, threshold, seed) + rows
 
 
 def plot(path, presets, robots, b_over_a: float, starts: int, seed: int) -> None:
@@ -241,11 +250,20 @@ def main(argv=None) -> int:
     ap.add_argument("--out", help="also write the table to this Markdown file")
     ap.add_argument("--plot", help="also draw the best settled state of each case (at the agents' default b/a) "
                     "to this image file")
+    execution.add_argument(ap)
     args = ap.parse_args(argv)
     if any(n < 2 for n in args.robots) or args.starts < 1 or any(r < 0 for r in args.ratios):
         ap.error("--robots must be >= 2, --starts >= 1 and --ratios >= 0")
-    lines = table(args.presets, args.robots, args.ratios, args.starts, args.threshold, args.seed,
-                  echo=lambda s: print(s, flush=True))
+    try:
+        scheduler = execution.scheduler_of(args)
+    except UsageError as exc:
+        ap.error(str(exc))
+    try:
+        lines = table(args.presets, args.robots, args.ratios, args.starts, args.threshold, args.seed, scheduler)
+    except UsageError as exc:
+        print(f"swarm-equilibria: error: {exc}", file=sys.stderr)
+        return 2
+    print("\n".join(lines), flush=True)
     if args.out:
         with open(args.out, "w", encoding="utf-8") as f:
             f.write("# Where the slide dispersion can settle (generated by swarm-equilibria)\n\n"

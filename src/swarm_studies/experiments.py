@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import itertools
 import math
-import os
 import statistics
 import sys
 from pathlib import Path
@@ -23,9 +23,10 @@ from swarm_agent import methods
 from swarm_agent.controller import DISPERSIONS
 from swarm_bags.bag import BagError, load_run, summary
 from swarm_core.payload import PRESETS, preset
+from swarm_core.usage import UsageError
 
-from . import equilibria
-from .sweep import launch_run, reusable, run_cases
+from . import equilibria, execution
+from .sweep import GraphRun, probe, reusable, run_graph
 
 METHODS = methods.NAMES
 SHAPES = tuple(PRESETS)
@@ -39,7 +40,9 @@ COLUMNS = ["method", "dispersion", "placement", "shape", "robots", "seed", "time
            "viable_after_dispersion_s", "com_error_30s_m", "final_com_error_m", "time_to_1cm_s", "settled_1cm_s",
            "live_time_to_viable_s", "live_com_error_30s_m", "final_live_com_error_m", "live_settled_1cm_s",
            "load_share_spread", "payload_drift_m", "final_viable", "failed_robots", "real_time_factor", "bag"]
-# the deterministic columns: what the same seed must reproduce exactly
+# what the same seeds must reproduce whatever the scheduler and the machine: all but the wall clock's and the path
+DETERMINISTIC = [c for c in COLUMNS if c not in ("real_time_factor", "bag")]
+# summary.md's columns: (row key, heading, scale)
 TABLE = [("time_to_viable_s", "time to viable [s]", 1),
          ("viable_after_dispersion_s", "viable after dispersion starts [s]", 1),
          ("com_error_30s_m", "CoM error at 30 s [cm]", 100),
@@ -94,12 +97,12 @@ def run_name(c: Case) -> str:
     return f"{label(c.method, c.dispersion, c.placement)}-{c.shape}-n{c.robots}-s{c.seed}"
 
 
-def one_run(c: Case, bags: Path, duration: float, domain: int, log_dir: Path) -> dict:
-    bag = bags / f"{run_name(c)}.mcap"
+def graph_run(c: Case, bags: Path, duration: float, log_dir: Path, probe_file: str) -> GraphRun:
+    """The case as a task of the study (swarm_studies.sweep): the launcher's arguments and the row from its bag."""
     args = ["--method", c.method, "--shape", c.shape, "--robots", str(c.robots), "--seed", str(c.seed),
             "--placement", c.placement] + (["--dispersion", c.dispersion] if c.dispersion != NO_DISPERSION else [])
-    launch_run(args, bag, domain, duration, log_dir)
-    return row_from_bag(c, bag)
+    return GraphRun(args, str(bags / f"{run_name(c)}.mcap"), str(log_dir), probe_file, duration,
+                    functools.partial(row_from_bag, c))
 
 
 def offline_row(c: Case, duration: float, params: dict | None = None) -> dict:
@@ -407,20 +410,16 @@ def read_rows(path: Path) -> list[dict]:
     return rows
 
 
-def sweep_offline(todo, duration: float, jobs: int, out: Path, seeds: int, report_only: bool = False) -> int:
-    """The sweep in the pure closed loop, ``jobs`` processes: runs-offline.csv, summary-offline.md (beside the
-    graph's runs.csv and summary.md) and acceptance.md (no bags, so no figures)."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    from tqdm import tqdm
+def sweep_offline(todo, duration: float, scheduler: str, out: Path, seeds: int, report_only: bool = False) -> int:
+    """The sweep in the pure closed loop as Dask tasks (a few runs per task): runs-offline.csv, summary-offline.md
+    (beside the graph's runs.csv and summary.md) and acceptance.md (no bags, so no figures)."""
     out.mkdir(parents=True, exist_ok=True)
     if report_only:                   # the tables again from the rows there are (e.g. after editing LIMITS)
         rows = read_rows(out / "runs-offline.csv")
         seeds = len({r["seed"] for r in rows})
     else:
-        with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
-            rows = list(tqdm(pool.map(_offline_case, [(c, duration) for c in todo], chunksize=4), total=len(todo),
-                             desc="sweep (offline)", unit="run"))
+        rows, _ = execution.run(_offline_case, [(c, duration) for c in todo], scheduler, "sweep (offline)",
+                                label=lambda j: run_name(j[0]), chunk=4)
     write_rows(rows, out / "runs-offline.csv")
     write_table(rows, out / "summary-offline.md", seeds)
     write_acceptance(rows, out / "acceptance.md", seeds)
@@ -430,6 +429,14 @@ def sweep_offline(todo, duration: float, jobs: int, out: Path, seeds: int, repor
 
 
 def main(argv=None) -> int:
+    try:
+        return _main(argv)
+    except UsageError as exc:            # e.g. no Dask scheduler at the address given: one line, exit 2
+        print(f"swarm-experiments: error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="swarm-experiments", description=__doc__.split("\n\n")[0])
     ap.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
     ap.add_argument("--shapes", nargs="+", choices=SHAPES, default=list(SHAPES))
@@ -455,19 +462,24 @@ def main(argv=None) -> int:
                          "--offline: the tables from the runs-offline.csv there is")
     ap.add_argument("--quick", action="store_true",
                     help="one seed, circle and cross, 3 and 10 robots, all methods (under 10 minutes here)")
-    ap.add_argument("--jobs", type=int, default=1, help="runs side by side, each on its own ROS domain")
+    execution.add_argument(ap)
     ap.add_argument("--resume", action="store_true", help="skip runs whose bag already exists and is complete")
     ap.add_argument("--out", default=None, help="output folder (default docs/results, or docs/results/quick)")
     ap.add_argument("--bags", default=None, help="bag folder (default runs/experiments[-quick])")
     o = ap.parse_args(argv)
+    try:
+        scheduler = execution.scheduler_of(o)
+    except UsageError as exc:
+        ap.error(str(exc))
     if o.resilience:
         from . import resilience
         if o.offline:
-            return resilience.run_offline(o.methods, o.shapes, 1 if o.seeds == 3 else o.seeds, o.jobs,
+            return resilience.run_offline(o.methods, o.shapes, 1 if o.seeds == 3 else o.seeds, scheduler,
                                           Path(o.out or "docs/results"))
         shapes = o.shapes if o.shapes != list(SHAPES) else ["peanut", "cross"]
-        return resilience.run(o.methods, shapes, 1 if o.seeds == 3 else o.seeds, o.jobs, Path(o.out or "docs/results"),
-                              Path(o.bags or "runs/resilience"), o.resume, o.scenarios, o.report_only)
+        return resilience.run(o.methods, shapes, 1 if o.seeds == 3 else o.seeds, scheduler,
+                              Path(o.out or "docs/results"), Path(o.bags or "runs/resilience"), o.resume, o.scenarios,
+                              o.report_only)
     if o.quick:
         o.methods, o.shapes, o.sizes, o.seeds = list(QUICK["methods"]), list(QUICK["shapes"]), list(QUICK["sizes"]), 1
     out = Path(o.out or ("docs/results/quick" if o.quick else "docs/results"))
@@ -479,7 +491,7 @@ def main(argv=None) -> int:
     todo = [Case(*v, s, n, seed) for v in variants(o.methods, o.dispersions, o.placements) for s in o.shapes
             for n in o.sizes for seed in range(o.seeds)]
     if o.offline:
-        return sweep_offline(todo, o.duration, o.jobs, out, o.seeds, o.report_only)
+        return sweep_offline(todo, o.duration, scheduler, out, o.seeds, o.report_only)
     rows, pending = [], []
     for t in todo:
         bag = bags / f"{run_name(t)}.mcap"
@@ -487,8 +499,9 @@ def main(argv=None) -> int:
             rows.append(row_from_bag(t, bag))          # a complete bag: reuse it
         else:
             pending.append(t)
-    new, errors = run_cases(pending, lambda t, domain: one_run(t, bags, o.duration, domain, logs), o.jobs, len(rows),
-                            len(todo), "sweep", 20 + os.getpid() % 30, run_name)
+    with probe(bags) as probe_file:
+        new, errors = run_graph([graph_run(t, bags, o.duration, logs, probe_file) for t in pending], scheduler,
+                                "sweep", len(rows), len(todo), label=lambda j: Path(j.bag).stem)
     rows += new
     write_rows(rows, out / "runs.csv")
     write_table(rows, out / "summary.md", o.seeds)

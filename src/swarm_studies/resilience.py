@@ -9,8 +9,8 @@ over time, one line per scenario, the event marked).
 from __future__ import annotations
 
 import csv
+import functools
 import math
-import os
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +18,8 @@ import numpy as np
 from swarm_bags.bag import load_run, summary
 from swarm_core.timeline import value_at
 
-from .sweep import launch_run, reusable, run_cases
+from . import execution
+from .sweep import GraphRun, probe, reusable, run_graph
 
 EVENT_T = 20.0
 DURATION = 120.0
@@ -56,19 +57,22 @@ def slug(s: str) -> str:
     return s.replace(" ", "").replace(",", "-")
 
 
-def launcher_args(scenario: str, folder: Path) -> list:
-    """The launcher arguments of ``scenario``; its agent parameters (if any) as a parameter file in ``folder``."""
+def launcher_args(scenario: str, folder: Path) -> tuple[list, tuple]:
+    """The launcher arguments of ``scenario`` and the files they name: its agent parameters (if any) as a parameter
+    file in ``folder``, as (path, text)."""
     import yaml
-    out = []
+    out, files = [], []
     for a in SCENARIOS[scenario]:
         if a.startswith("agents:"):
             name = a.partition(":")[2]
             f = folder / f"agents-{slug(name)}.yaml"
-            f.write_text(yaml.safe_dump({"/**/agent": {"ros__parameters": AGENT_PARAMS[name]}}))
+            text = yaml.safe_dump({"/**/agent": {"ros__parameters": AGENT_PARAMS[name]}})
+            f.write_text(text)
             out += ["--params", str(f)]
+            files.append((str(f), text))
         else:
             out.append(a)
-    return out
+    return out, tuple(files)
 
 
 def viable_again(t, viable, after: float):
@@ -95,12 +99,13 @@ def bag_path(bags: Path, case) -> Path:
     return bags / f"resilience-{method}-{slug(scenario)}-{shape}-s{seed}.mcap"
 
 
-def one_run(case, bags: Path, domain: int, logs: Path) -> dict:
+def graph_run(case, bags: Path, logs: Path, probe_file: str) -> GraphRun:
+    """The case as a task of the study (swarm_studies.sweep), with its agent parameter file, if any."""
     method, scenario, shape, seed = case
-    bag = bag_path(bags, case)
-    launch_run(["--method", method, "--shape", shape, "--robots", str(ROBOTS), "--seed", str(seed),
-                *launcher_args(scenario, logs)], bag, domain, DURATION, logs)
-    return row(method, scenario, shape, seed, bag)
+    args, files = launcher_args(scenario, logs)
+    return GraphRun(["--method", method, "--shape", shape, "--robots", str(ROBOTS), "--seed", str(seed), *args],
+                    str(bag_path(bags, case)), str(logs), probe_file, DURATION,
+                    functools.partial(row, method, scenario, shape, seed), files)
 
 
 def _cell(r) -> str:
@@ -171,7 +176,7 @@ def figures(rows, out: Path, methods, shapes):
         plt.close(fig)
 
 
-def run(methods, shapes, seeds: int, jobs: int, out: Path, bags: Path, resume: bool, scenarios=None,
+def run(methods, shapes, seeds: int, scheduler: str, out: Path, bags: Path, resume: bool, scenarios=None,
         report_only: bool = False) -> int:
     """The study (``scenarios``: a subset of SCENARIOS' names); ``report_only``: no runs, the tables and figures
     from the complete bags there are (the missing cells '-')."""
@@ -188,8 +193,9 @@ def run(methods, shapes, seeds: int, jobs: int, out: Path, bags: Path, resume: b
             pending.append(c)
     if report_only:
         pending = []
-    new, errors = run_cases(pending, lambda c, domain: one_run(c, bags, domain, logs), jobs, len(rows), len(todo),
-                            "resilience", 40 + os.getpid() % 30, lambda c: bag_path(bags, c).stem)
+    with probe(bags) as probe_file:
+        new, errors = run_graph([graph_run(c, bags, logs, probe_file) for c in pending], scheduler, "resilience",
+                                len(rows), len(todo), label=lambda j: Path(j.bag).stem)
     rows += new
     order = {m: i for i, m in enumerate(methods)}
     rows.sort(key=lambda r: (order[r["method"]], list(SCENARIOS).index(r["scenario"]), r["shape"], r["seed"]))
@@ -232,19 +238,15 @@ def offline_case(case) -> dict:
             "live_not_carrying": int((g.live & ~g.contact).sum()), "live_com_error_120s_m": float(g.live_com_error)}
 
 
-def run_offline(methods, shapes, seeds: int, jobs: int, out: Path) -> int:
+def run_offline(methods, shapes, seeds: int, scheduler: str, out: Path) -> int:
     """Every method, payload and fault scenario with the agents' adaptation on (their defaults) and off
-    (NO_ADAPTATION), in the pure closed loop; writes ``resilience-offline.md`` and ``.csv``."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    from tqdm import tqdm
+    (NO_ADAPTATION), in the pure closed loop, as Dask tasks; writes ``resilience-offline.md`` and ``.csv``."""
     out.mkdir(parents=True, exist_ok=True)
     methods = [m for m in methods if m in OFFLINE_METHODS]
     cases = [(m, sc, s, seed, a) for m in methods for sc in OFFLINE_SCENARIOS for s in shapes
              for seed in range(seeds) for a in (True, False)]
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        rows = list(tqdm(pool.map(offline_case, cases), total=len(cases), desc="resilience (offline)",
-                         unit="run"))
+    rows, _ = execution.run(offline_case, cases, scheduler, "resilience (offline)",
+                            label=lambda c: f"{c[0]} {c[1]} {c[2]} s{c[3]} {'on' if c[4] else 'off'}")
     with open(out / "resilience-offline.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=OFFLINE_COLUMNS)
         w.writeheader()
