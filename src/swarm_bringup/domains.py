@@ -67,4 +67,4 @@ def take(domain: int) -> Lease | None:
 def candidates(start: int) -> list[int]:
     """Every pickable id, from ``start`` (e.g. from the pid, so that launchers spread) round the range."""
     span = HIGHEST - LOWEST + 1
-    return [LOWEST + (start + i) % span for i in range(span)]
+    return [LOWEST + (start - LOWEST + i) % span for i in range(span)]
