@@ -71,7 +71,12 @@ def test_the_offline_resilience_study_writes_both_variants_of_every_case(tmp_pat
     rows = list(csv.DictReader(open(tmp_path / "resilience-offline.csv")))
     assert [(r["scenario"], r["adaptation"]) for r in rows] == [("remove 1", "on"), ("remove 1", "off")]
     on, off = (100 * float(r["com_error_120s_m"]) for r in rows)
-    assert f"| potential-refine | remove 1 | {on:.2f} / {off:.2f} |" in (tmp_path / "resilience-offline.md").read_text()
+    live_on, live_off = (100 * float(r["live_com_error_120s_m"]) for r in rows)
+    cell = f"| potential-refine | remove 1 | {on:.2f} / {off:.2f} (all live: {live_on:.2f} / {live_off:.2f})"
+    assert cell in (tmp_path / "resilience-offline.md").read_text()
+    text = (tmp_path / "resilience-offline.md").read_text()
+    assert resilience.run_offline(["potential-refine"], ["circle"], 1, "local:1", tmp_path, report_only=True) == 0
+    assert (tmp_path / "resilience-offline.md").read_text() == text              # the table again from the csv
     assert all(int(r["live_not_carrying"]) >= 0 and float(r["live_com_error_120s_m"]) >= 0 for r in rows)
 
 

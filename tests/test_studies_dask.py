@@ -54,6 +54,12 @@ def test_a_graph_sweep_on_a_hand_started_cluster_equals_the_local_one(tmp_path, 
     assert [{k: r[k] for k in experiments.DETERMINISTIC} for r in local] == \
         [{k: r[k] for k in experiments.DETERMINISTIC} for r in cluster]
     assert all(Path(r["bag"]).parent == tmp_path / "bags-cluster" and Path(r["bag"]).exists() for r in cluster)
+    # --resume on the cluster: the complete bags are reused, nothing runs again, the same rows
+    stamps = {r["bag"]: Path(r["bag"]).stat().st_mtime_ns for r in cluster}
+    assert experiments.main([*STUDY, "--scheduler", hand_started_cluster, "--resume", "--out", str(tmp_path / "again"),
+                             "--bags", str(tmp_path / "bags-cluster")]) == 0
+    again = experiments.read_rows(tmp_path / "again" / "runs.csv")
+    assert again == cluster and {b: Path(b).stat().st_mtime_ns for b in stamps} == stamps
 
 
 @pytest.mark.slow

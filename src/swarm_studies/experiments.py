@@ -446,7 +446,7 @@ def _main(argv=None) -> int:
                          "potential-refine)")
     ap.add_argument("--placements", nargs="+", choices=PLACEMENT_NAMES,
                     help="start placements (default: both for potential, cluster for the others)")
-    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--seeds", type=int, default=None, help="seeds 0..N-1 (default 3; the resilience study 1)")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
     ap.add_argument("--resilience", action="store_true",
                     help="the resilience study instead (swarm_studies.resilience): faults and malicious agents at 20 s, "
@@ -474,12 +474,13 @@ def _main(argv=None) -> int:
     if o.resilience:
         from . import resilience
         if o.offline:
-            return resilience.run_offline(o.methods, o.shapes, 1 if o.seeds == 3 else o.seeds, scheduler,
-                                          Path(o.out or "docs/results"))
+            return resilience.run_offline(o.methods, o.shapes, o.seeds or 1, scheduler,
+                                          Path(o.out or "docs/results"), o.report_only)
         shapes = o.shapes if o.shapes != list(SHAPES) else ["peanut", "cross"]
-        return resilience.run(o.methods, shapes, 1 if o.seeds == 3 else o.seeds, scheduler,
+        return resilience.run(o.methods, shapes, o.seeds or 1, scheduler,
                               Path(o.out or "docs/results"), Path(o.bags or "runs/resilience"), o.resume, o.scenarios,
                               o.report_only)
+    o.seeds = o.seeds or 3
     if o.quick:
         o.methods, o.shapes, o.sizes, o.seeds = list(QUICK["methods"]), list(QUICK["shapes"]), list(QUICK["sizes"]), 1
     out = Path(o.out or ("docs/results/quick" if o.quick else "docs/results"))
