@@ -65,7 +65,7 @@ experiments-quick: install
 	$(VENV)/bin/swarm-experiments --quick
 
 experiments: install
-	$(VENV)/bin/swarm-experiments --jobs 2
+	$(VENV)/bin/swarm-experiments
 
 # where the paper's dispersion (Eq. 1) can settle on each preset, for several b/a (about 2 min)
 equilibria: install
