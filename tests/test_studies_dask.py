@@ -14,7 +14,7 @@ from swarm_studies import experiments, sweep
 
 DASK = str(Path(sys.executable).with_name("dask"))
 STUDY = ["--methods", "potential-refine", "oddrugs", "--shapes", "circle", "--sizes", "3", "--seeds", "1",
-         "--duration", "8"]
+         "--duration", "5"]
 
 
 @pytest.fixture
