@@ -312,6 +312,28 @@ def test_hold_waits_for_the_others_at_most_hold_timeout():
     assert [t for t, s in states if s != State.HOLD][0] == 5.0
 
 
+def test_a_blocked_slot_is_given_up_for_the_refinement_after_goto_give_up():
+    """hybrid: a robot held off its slot (a dead body on it: the pose does not change) goes to READY once it has
+    not come 1 cm closer for ``goto_give_up`` s; one that keeps closing in does not; ``oddrugs`` (no refinement)
+    keeps trying."""
+    from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
+    from swarm_agent.states import State
+
+    def first_leave(c, pose_at):
+        for k in range(301):
+            t = 0.1 * k
+            c.step(Sensors(t, [0.0] * 24, [Reading(BEACON, 0.8, 0.0)], pose=pose_at(t)))
+            if c.state != State.GOTO_SLOT:
+                return round(t, 1), c.state
+        return None, c.state
+    stuck = lambda t: (0.0, 0.0, 0.0)                                      # noqa: E731
+    closing = lambda t: (0.02 * t, 0.0, 0.0)                               # noqa: E731  2 cm/s towards the slot
+    hybrid = dict(goal=(1.0, 0.0), hold_then_refine=True, goto_give_up=12.0)
+    assert first_leave(Controller("fb0", Params(**hybrid)), stuck) == (12.0, State.READY)
+    assert first_leave(Controller("fb0", Params(**hybrid)), closing) == (None, State.GOTO_SLOT)
+    assert first_leave(Controller("fb0", Params(goal=(1.0, 0.0), replan=True)), stuck) == (None, State.GOTO_SLOT)
+
+
 # ---- re-planning (planned methods; controller and slots, pure) ------------------------------------------------------
 def hear(c, t, names):
     from swarm_agent import protocol

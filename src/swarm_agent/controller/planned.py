@@ -35,6 +35,9 @@ class SlotParams:
     hold_max_speed: float = P(0.01, "[m/s] HOLD creep speed cap")
     hold_turn_scale: float = P(0.3, "HOLD heading gain as a share of turn_gain")
     hold_then_refine: bool = P(False, "hybrid: after every robot holds its slot, refine")
+    goto_give_up: float = P(15.0, "[s] hybrid: a slot not come 1 cm closer for this long is given up (a body on it, "
+                                  "e.g. a robot that died there): READY, then the refinement, which finds a free "
+                                  "place along the payload; 0 = never")
     hold_timeout: float = P(30.0, "[s] hybrid: longest wait in HOLD for the others to hold their slots (a robot "
                                   "that never gets there must not block the rest)")
     replan: bool = P(False, "planned methods: when the robots heard change (a peer of the plan silent for "
@@ -50,8 +53,29 @@ class Slots(Behaviour):
     NAME = "slots"
     HANDLERS = {State.GOTO_SLOT: "on_goto_slot", State.HOLD: "on_hold"}
 
+    def __init__(self, controller):
+        super().__init__(controller)
+        self._closest, self._closest_t = math.inf, None     # GOTO_SLOT's progress: nearest to the slot, and when
+
+    def entered(self, state, t: float) -> None:
+        if state == State.GOTO_SLOT:
+            self._closest, self._closest_t = math.inf, t
+
     def on_goto_slot(self, v: Percept):
+        if self._given_up(v.sensors, v.t):
+            self.c.enter(State.READY, v.t)
+            return 0.0, 0.0
         return self._goto(v.sensors, v.beacon, v.robots)
+
+    def _given_up(self, s: Sensors, t: float) -> bool:
+        """``goto_give_up`` (methods that refine after their slots): no centimetre of progress for that long."""
+        c = self.c
+        if not (c.p.hold_then_refine and c.p.goto_give_up > 0) or s.pose is None or not c.p.goal:
+            return False
+        dist = math.hypot(c.p.goal[0] - s.pose[0], c.p.goal[1] - s.pose[1])
+        if self._closest_t is None or dist < self._closest - 0.01:
+            self._closest, self._closest_t = dist, t
+        return t - self._closest_t >= c.p.goto_give_up
 
     def on_hold(self, v: Percept):
         if self.c.p.hold_then_refine and self._hold_done(v.t):
