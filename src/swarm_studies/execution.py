@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import re
+import uuid
 from contextlib import contextmanager
 
 from swarm_core.usage import UsageError
@@ -88,7 +89,11 @@ def client(spec: str = DEFAULT, quiet: bool = False):
             raise UsageError(f"--scheduler {spec}: no Dask scheduler answers there ({exc})") from None
         with c:
             if not c.scheduler_info().get("workers"):
-                c.wait_for_workers(1, timeout=60)
+                try:
+                    c.wait_for_workers(1, timeout=60)
+                except TimeoutError:
+                    raise UsageError(f"--scheduler {spec}: the scheduler has no workers (none joined in 60 s; start "
+                                     f"them with 'dask worker {spec}')") from None
             _hello(c, spec, quiet)
             yield c
 
@@ -119,8 +124,9 @@ def run(fn, items, spec: str = DEFAULT, desc: str = "runs", label=str, chunk: in
     chunks = [list(range(i, min(i + chunk, len(items)))) for i in range(0, len(items), max(1, chunk))]
     with client(spec, quiet) as c, tqdm(total=(total if total is not None else len(items) + done), initial=done,
                                         unit=unit, desc=desc, dynamic_ncols=True, disable=quiet) as bar:
-        futs = {c.submit(_batch, fn, [items[i] for i in idx], catch, key=f"{desc}-{idx[0]}-{os.getpid()}",
-                         pure=False): idx for idx in chunks}
+        study = uuid.uuid4().hex[:8]                 # task keys unique on a cluster that several clients share
+        futs = {c.submit(_batch, fn, [items[i] for i in idx], catch, key=f"{desc}-{study}-{idx[0]}", pure=False): idx
+                for idx in chunks}
         for fut in as_completed(futs):
             idx = futs[fut]
             for i, (ok, value) in zip(idx, fut.result()):
