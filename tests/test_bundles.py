@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from helpers import Listener, env_for, fresh_domain
+from helpers import Listener, env_for, fresh_domain, stop, wait_until
 from swarm_core import bundles, cdr
 
 
@@ -52,8 +52,9 @@ def _channels(path):
 def test_bundles_record_the_per_robot_bytes_and_the_same_run(tmp_path, ros_context):
     """The same run with --transport bundle and topics (two agent processes of two robots): every robot's channel
     (proximity, rab, actuation) holds the same bytes in the same order with the same schema and QoS, /swarm/state is
-    the same byte for byte, and no bundle topic is in the bag; meanwhile a plain subscriber of one robot's scan (a
-    viewer) gets it from the bundled run."""
+    the same byte for byte, and no bundle topic is in the bag, a viewer of one robot's scan on the domain or not.
+    (That the viewer gets the scan is the next test: 8 simulated seconds last about a wall second, which a loaded
+    machine's discovery can outlast.)"""
     from sensor_msgs.msg import LaserScan
     runs = {}
     for transport in ("topics", "bundle"):
@@ -69,15 +70,33 @@ def test_bundles_record_the_per_robot_bytes_and_the_same_run(tmp_path, ros_conte
             if viewer is not None:
                 viewer.close()
         assert r.returncode in (0, 1), r.stdout + r.stderr
-        runs[transport] = _channels(bag)
-        if viewer is not None:
-            assert viewer.msgs and viewer.msgs[-1].header.frame_id == "fb1/base_link", "no /fb1/proximity heard"
+        runs[transport] = _channels(bag)       # (a viewer on the domain changes nothing in the bag, matched or not)
     (a, ma), (b, mb) = runs["topics"], runs["bundle"]
     robots = [t for t in a if t.split("/")[-1] in ("proximity", "rab", "actuation")]
     assert len(robots) == 12 and not [t for t in b if t.startswith("/swarm/bundle")]
     for t in robots + ["/swarm/state"]:
         assert len(a[t]) == 81 and a[t] == b[t], t
         assert ma[t] == mb[t], t
+
+
+@pytest.mark.slow
+def test_a_viewer_of_one_robots_scan_gets_it_from_a_bundled_run():
+    """A plain subscriber of /fb1/proximity (standard LaserScan) while the agents' traffic goes in bundles: the
+    simulator publishes that robot's own topic as soon as it has a reader."""
+    from sensor_msgs.msg import LaserScan
+    domain = fresh_domain()
+    viewer = Listener(domain, LaserScan, "/fb1/proximity", name="viewer")
+    run = subprocess.Popen([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "--shape", "circle",
+                            "-n", "4", "--agents-per-process", "2", "--duration", "600", "--transport", "bundle",
+                            "--no-record", "--quiet"], env=env_for(domain), stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True)
+    try:
+        heard = wait_until(lambda: len(viewer.msgs) >= 3, timeout=90.0)
+    finally:
+        out = stop(run, timeout=30.0)
+        viewer.close()
+    assert heard, out
+    assert viewer.msgs[-1].header.frame_id == "fb1/base_link" and len(viewer.msgs[-1].ranges) == 24
 
 
 @pytest.mark.slow
