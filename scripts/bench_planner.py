@@ -114,7 +114,7 @@ def main():
     ap.add_argument("--only", choices=("reference", "footbot"), help="one of the two tables")
     execution.add_argument(ap)
     o = ap.parse_args()
-    scheduler = execution.scheduler_of(o)
+    scheduler = execution.scheduler_of(o, ap)
     if o.quick:
         o.seeds, o.time_limit = 20, 2.0
     t0 = time.perf_counter()

@@ -96,7 +96,7 @@ def main():
     overrides = {k: yaml.safe_load(v) for k, _, v in (a.partition("=") for a in o.set)}
     jobs = [(p, n, s, o.duration, o.method, o.placement, o.scale, overrides)
             for p in o.payloads for n in o.robots for s in o.seeds]
-    rows, _ = execution.run(one, jobs, execution.scheduler_of(o), "large swarms")
+    rows, _ = execution.run(one, jobs, execution.scheduler_of(o, ap), "large swarms")
     if o.json:
         Path(o.json).write_text("".join(json.dumps(r) + "\n" for r in rows))
     print("| payload | robots | seed | bound [mm] | viable [s] | to 1 cm [s] | within 5 mm from [s] | final, all live [mm] | "

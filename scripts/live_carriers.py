@@ -32,7 +32,7 @@ def main():
     execution.add_argument(ap)
     o = ap.parse_args()
     jobs = [(s, k, o.robots, o.duration, o.method, o.fault) for s in o.shapes for k in o.seeds]
-    rows, _ = execution.run(one, jobs, execution.scheduler_of(o), "live carriers")
+    rows, _ = execution.run(one, jobs, execution.scheduler_of(o, ap), "live carriers")
     print("| payload | seed | CoM error, all live [mm] | CoM error, carriers [mm] | live robots not carrying |")
     print("|---|---|---|---|---|")
     for shape, seed, live, carriers, idle in rows:

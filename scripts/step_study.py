@@ -73,7 +73,7 @@ def main():
     ap.add_argument("--json", metavar="FILE", help="also write every row as JSON lines")
     o = ap.parse_args()
     jobs = [(v, s, n, seed, o.duration) for v in o.variants for s, n in CASES for seed in o.seeds]
-    rows, _ = execution.run(one, jobs, execution.scheduler_of(o), "step study")
+    rows, _ = execution.run(one, jobs, execution.scheduler_of(o, ap), "step study")
     if o.json:
         with open(o.json, "w") as f:
             f.writelines(json.dumps(r) + "\n" for r in rows)

@@ -254,10 +254,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if any(n < 2 for n in args.robots) or args.starts < 1 or any(r < 0 for r in args.ratios):
         ap.error("--robots must be >= 2, --starts >= 1 and --ratios >= 0")
-    try:
-        scheduler = execution.scheduler_of(args)
-    except UsageError as exc:
-        ap.error(str(exc))
+    scheduler = execution.scheduler_of(args, ap)
     try:
         lines = table(args.presets, args.robots, args.ratios, args.starts, args.threshold, args.seed, scheduler)
     except UsageError as exc:

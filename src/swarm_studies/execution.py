@@ -35,8 +35,14 @@ def add_argument(ap) -> None:
     ap.add_argument("--jobs", type=int, default=None, help="short for --scheduler local:JOBS")
 
 
-def scheduler_of(o) -> str:
-    """The scheduler a study's options ask for (checked; UsageError names what is wrong)."""
+def scheduler_of(o, ap=None) -> str:
+    """The scheduler a study's options ask for, checked: a UsageError names what is wrong (with the tool's parser
+    ``ap``: its one-line error and exit 2)."""
+    if ap is not None:
+        try:
+            return scheduler_of(o)
+        except UsageError as exc:
+            ap.error(str(exc))
     if o.jobs is not None and o.scheduler is not None:
         raise UsageError("give --scheduler or --jobs, not both")
     if o.jobs is not None:

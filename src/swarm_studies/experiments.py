@@ -467,20 +467,17 @@ def _main(argv=None) -> int:
     ap.add_argument("--out", default=None, help="output folder (default docs/results, or docs/results/quick)")
     ap.add_argument("--bags", default=None, help="bag folder (default runs/experiments[-quick])")
     o = ap.parse_args(argv)
-    try:
-        scheduler = execution.scheduler_of(o)
-    except UsageError as exc:
-        ap.error(str(exc))
+    scheduler = execution.scheduler_of(o, ap)
     if o.resilience:
         from . import resilience
         if o.offline:
-            return resilience.run_offline(o.methods, o.shapes, o.seeds or 1, scheduler,
+            return resilience.run_offline(o.methods, o.shapes, 1 if o.seeds is None else o.seeds, scheduler,
                                           Path(o.out or "docs/results"), o.report_only)
         shapes = o.shapes if o.shapes != list(SHAPES) else ["peanut", "cross"]
-        return resilience.run(o.methods, shapes, o.seeds or 1, scheduler,
+        return resilience.run(o.methods, shapes, 1 if o.seeds is None else o.seeds, scheduler,
                               Path(o.out or "docs/results"), Path(o.bags or "runs/resilience"), o.resume, o.scenarios,
                               o.report_only)
-    o.seeds = o.seeds or 3
+    o.seeds = 3 if o.seeds is None else o.seeds
     if o.quick:
         o.methods, o.shapes, o.sizes, o.seeds = list(QUICK["methods"]), list(QUICK["shapes"]), list(QUICK["sizes"]), 1
     out = Path(o.out or ("docs/results/quick" if o.quick else "docs/results"))

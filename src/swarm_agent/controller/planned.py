@@ -55,7 +55,7 @@ class Slots(Behaviour):
 
     def __init__(self, controller):
         super().__init__(controller)
-        self._closest, self._closest_t = math.inf, None     # GOTO_SLOT's progress: nearest to the slot, and when
+        self._closest, self._closest_t = math.inf, 0.0      # GOTO_SLOT's progress: nearest to the slot, and when
 
     def entered(self, state, t: float) -> None:
         if state == State.GOTO_SLOT:
@@ -73,7 +73,7 @@ class Slots(Behaviour):
         if not (c.p.hold_then_refine and c.p.goto_give_up > 0) or s.pose is None or not c.p.goal:
             return False
         dist = math.hypot(c.p.goal[0] - s.pose[0], c.p.goal[1] - s.pose[1])
-        if self._closest_t is None or dist < self._closest - 0.01:
+        if dist < self._closest - 0.01:
             self._closest, self._closest_t = dist, t
         return t - self._closest_t >= c.p.goto_give_up
 
