@@ -75,15 +75,24 @@ def test_twist_stamped_matches_rclpy(frame):
 
 @pytest.mark.parametrize("frame", FRAMES)
 @pytest.mark.parametrize("data", [b"", b"S", b"S\x03\x01\x03", b"abcde", bytes(range(64))])
-def test_actuation_matches_rclpy(frame, data):
-    """The agents' one message per tick: header, twist (8-byte aligned after a header of any length), bytes."""
+@pytest.mark.parametrize("gripper", [False, True])
+def test_actuation_matches_rclpy(frame, data, gripper):
+    """The agents' one message per tick: header, twist (8-byte aligned after a header of any length), bytes,
+    gripper."""
     m = header(Actuation(), frame)
     m.twist.linear.x, m.twist.angular.z = 0.0987654321, -0.75
     m.rab_data = data
-    ours = cdr.encode_actuation(STAMP, frame, (0.0987654321, 0.0, 0.0), (0.0, 0.0, -0.75), data)
+    m.gripper = gripper
+    ours = cdr.encode_actuation(STAMP, frame, (0.0987654321, 0.0, 0.0), (0.0, 0.0, -0.75), data, gripper)
     theirs = same_wire(ours, m)
     assert cdr.decode_actuation(ours) == cdr.decode_actuation(theirs) == \
-        (STAMP, frame, (0.0987654321, 0.0, 0.0), (0.0, 0.0, -0.75), data)
+        (STAMP, frame, (0.0987654321, 0.0, 0.0), (0.0, 0.0, -0.75), data, gripper)
+
+
+def test_an_actuation_recorded_before_the_gripper_reads_as_open():
+    """Bags of earlier runs hold Actuation without the gripper byte: it decodes, gripper False."""
+    old = cdr.encode_actuation(STAMP, "fb0/base_link", (0.1, 0.0, 0.0), (0.0, 0.0, 0.2), b"S\x01")[:-1]
+    assert cdr.decode_actuation(old)[-2:] == (b"S\x01", False)
 
 
 @pytest.mark.parametrize("frame", FRAMES)

@@ -49,8 +49,8 @@ def test_sensor_unit_gives_the_controller_the_same_value_on_both_wire_paths(unit
 
 
 @pytest.mark.parametrize("unit, value", [(actuators.wheels, (0.07, -0.4)), (actuators.rab_emitter, b"S\x03\x00\x01"),
-                                         (actuators.actuation, (0.07, -0.4, b"S\x03\x00\x01")),
-                                         (actuators.actuation, (0.0, 0.0, b""))],
+                                         (actuators.actuation, (0.07, -0.4, b"S\x03\x00\x01", True)),
+                                         (actuators.actuation, (0.0, 0.0, b"", False))],
                          ids=lambda x: getattr(x, "NAME", ""))
 def test_actuator_unit_round_trips_on_both_wire_paths(unit, value):
     assert unit.decode(unit.encode(STAMP, "fb3", value)) == (STAMP, value)

@@ -151,8 +151,9 @@ class AgentNode(Node):
                                         f"{traceback.format_exc(limit=4)}")
         twist = footbot.wheels_to_twist(left, right)
         data = self.controller.broadcast()
-        self._answered, self._answer = k, (stamp, twist, data)
-        self._publish_answer(stamp, twist, data)
+        grip = self.controller.grip and not self._failed
+        self._answered, self._answer = k, (stamp, twist, data, grip)
+        self._publish_answer(stamp, twist, data, grip)
         if self.controller.replan_request is not None and self._asked != self.controller.replan_request:
             self._ask_plan(t)
         st = self.controller.state
@@ -225,12 +226,12 @@ class AgentNode(Node):
             self._deferred = None
             self._step(k, got)
 
-    def _publish_answer(self, stamp, twist, data):
-        """The actuation of the tick of ``stamp`` (sec, nanosec): wheels and broadcast in one message."""
+    def _publish_answer(self, stamp, twist, data, grip=False):
+        """The actuation of the tick of ``stamp`` (sec, nanosec): wheels, broadcast and gripper in one message."""
         if self.hub is None:
-            self.outlet.publish(stamp, self.robot, (twist[0], twist[1], data))
+            self.outlet.publish(stamp, self.robot, (twist[0], twist[1], data, grip))
             return
-        raw = actuators.actuation.encode(stamp, self.robot, (twist[0], twist[1], data))
+        raw = actuators.actuation.encode(stamp, self.robot, (twist[0], twist[1], data, grip))
         self.hub.answer(stamp, (self.outlet.publisher.topic_name, actuators.actuation.MSG_TYPE, raw))
         if self.outlet.get_subscription_count():        # someone reads this robot's own topic: it gets it too
             self.outlet.publisher.publish(raw)

@@ -18,7 +18,7 @@ from mcap.reader import NonSeekingReader, make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from swarm_agent.states import State
-from swarm_core import invariants, support, timeline
+from swarm_core import invariants, support, timeline, transport
 from swarm_core.run import brief
 from swarm_core.units import stamp_to_s
 
@@ -94,12 +94,16 @@ class RunData:
     counts: dict = field(default_factory=dict)
     ticks: list = field(default_factory=list)    # /swarm/state ticks in the order they were recorded
     events: list = field(default_factory=list)   # /swarm/events: faults and agent failures, as dicts
+    com: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))   # the CoM in the world, per /swarm/state
+    yaw: np.ndarray = field(default_factory=lambda: np.zeros(0))        # the payload's yaw, per /swarm/state
+    forces: dict = field(default_factory=dict)   # /swarm/forces (transport runs): sim time -> (force, gripped)
+    goals: list = field(default_factory=list)    # the goals the beacon showed, in order
 
 
 def load_run(path, keep_states=False) -> RunData:
     d = RunData()
-    t, err, via, wall, lerr, lvia = [], [], [], [], [], []
-    wanted = {"/swarm/state", "/swarm/status", "/payload/polygon", "/swarm/events"}
+    t, err, via, wall, lerr, lvia, com, yaw = [], [], [], [], [], [], [], []
+    wanted = {"/swarm/state", "/swarm/status", "/payload/polygon", "/swarm/events", "/swarm/forces"}
     for topic, _, _log_t, pub_t, m in iter_messages(path, decode=wanted):
         d.counts[topic] = d.counts.get(topic, 0) + 1
         if topic == "/swarm/state":
@@ -109,6 +113,8 @@ def load_run(path, keep_states=False) -> RunData:
             lerr.append(m.live_com_error)
             lvia.append(bool(getattr(m, "live_viable", False)))
             wall.append(pub_t * 1e-9)
+            com.append((m.com.x, m.com.y))
+            yaw.append(m.payload_pose.theta)
             d.ticks.append(int(m.tick))
             if d.first is None:
                 d.first = m
@@ -121,14 +127,41 @@ def load_run(path, keep_states=False) -> RunData:
         elif topic == "/swarm/events":
             d.events.append({"t": stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec), "tick": int(m.tick),
                              "robot": m.robot, "kind": m.kind, "detail": m.detail})
+        elif topic == "/swarm/forces":
+            d.forces[stamp_to_s(m.header.stamp.sec, m.header.stamp.nanosec)] = (np.asarray(m.force, float),
+                                                                                np.asarray(m.gripped, bool))
+            if not d.goals or d.goals[-1] != (m.goal.x, m.goal.y):
+                d.goals.append((m.goal.x, m.goal.y))
         elif topic == "/payload/polygon":
             d.polygon = np.array([[p.x, p.y] for p in m.polygon.points])
     order = np.argsort(t, kind="stable")
-    d.t, d.com_error, d.viable, d.wall, d.live_com_error, d.live_viable = (
-        np.asarray(x)[order] for x in (t, err, via, wall, lerr, lvia))
+    d.t, d.com_error, d.viable, d.wall, d.live_com_error, d.live_viable, d.yaw = (
+        np.asarray(x)[order] for x in (t, err, via, wall, lerr, lvia, yaw))
+    d.com = np.asarray(com, float).reshape(-1, 2)[order]
     d.viable = d.viable.astype(bool)
     d.live_viable = d.live_viable.astype(bool)
     return d
+
+
+def _transport_start_index(d: RunData):
+    """The index (in ``d.t``) of the last tick before a gripper held the payload, or None (no transport)."""
+    k = next((k for k, t in enumerate(d.t) if float(t) in d.forces and d.forces[float(t)][1].any()), None)
+    return None if k is None else max(k - 1, 0)
+
+
+def transport_summary(d: RunData, names) -> dict:
+    """The transport's metrics (:mod:`swarm_core.transport`, as the offline loop gives them) from /swarm/forces and
+    /swarm/state; {} for a run without a goal."""
+    if not d.forces:
+        return {}
+    n = len(names)
+    none = (np.zeros(n), np.zeros(n, bool))
+    rows = [d.forces.get(float(t), none) for t in d.t]
+    forces, gripped = np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
+    k = _transport_start_index(d)
+    start_error = float(d.live_com_error[k]) if k is not None else math.nan
+    m = transport.metrics(d.t, d.com, d.yaw, forces, gripped, d.goals, start_error)
+    return transport.named(m, list(names))
 
 
 def tick_continuity(ticks) -> tuple[int, int]:
@@ -180,9 +213,15 @@ def summary(path) -> dict:
     run = _run_info(meta)
     failed = [r for r, x in zip(f.robots, f.failed) if x]
     gaps, repeats = tick_continuity(d.ticks)
-    # the payload's CoM in the world frame at the first and last tick (the frame's origin is not the CoM)
-    moved = float(math.hypot(f.com.x - d.first.com.x, f.com.y - d.first.com.y))
-    turned = invariants.rotation(p0.theta, p1.theta)
+    # the payload's CoM in the world frame at the first and last tick (the frame's origin is not the CoM); in a
+    # transport run, at the tick the transport began (before it, nothing should move the payload)
+    k = _transport_start_index(d)
+    if k is None:
+        moved = float(math.hypot(f.com.x - d.first.com.x, f.com.y - d.first.com.y))
+        turned = invariants.rotation(p0.theta, p1.theta)
+    else:
+        moved = float(math.hypot(*(d.com[k] - d.com[0])))
+        turned = invariants.rotation(float(d.yaw[0]), float(d.yaw[k]))
     live = live_mask(f)
     idle = [r for r, x, c in zip(f.robots, live, contact) if x and not c]
     expected = _expected_last_tick(run, meta)
@@ -214,6 +253,7 @@ def summary(path) -> dict:
         "complete": end_reason == "completed" and gaps == 0 and repeats == 0 and d.ticks[:1] == [0]
         and (expected is None or (d.ticks and max(d.ticks) == expected)),
         "missing_end_ticks": None if expected is None or not d.ticks else max(0, expected - max(d.ticks)),
+        **transport_summary(d, f.robots),
         "method": run.get("method"),
         "dispersion": run.get("dispersion"),
         "placement": run.get("placement"),
@@ -224,6 +264,23 @@ def summary(path) -> dict:
         "version": run.get("version"),
         "nodes_with_parameters": len(json.loads(meta.get("parameters") or "{}")),
     }
+
+
+def format_transport(s: dict) -> str:
+    """The transport's line of the summary."""
+    gx, gy = s["goal"]
+    err = s.get("transport_start_com_error_m")
+    where = (f"reached in {s['time_to_goal_s']:.1f} s" if s["goal_reached"] else
+             f"NOT reached: {s['final_goal_distance_m']:.2f} m away at the end")
+    forces = list(s["mean_force_n"].values())
+    per_m = s.get("rotation_deg_per_m")
+    spread = s.get("force_spread")
+    return (f"  transport        from {s['transport_start_s']:.1f} s (CoM error over every live robot "
+            f"{'-' if err is None else f'{err * 1000:.1f} mm'}), {s['robots_gripping']} gripping: goal "
+            f"({gx:.2f}, {gy:.2f}) {where}; path error max {s['path_error_max_m'] * 1000:.1f} mm, turned "
+            f"{s['rotation_deg']:.1f} deg ({'-' if per_m is None else f'{per_m:.2f}'} deg/m over "
+            f"{s['travelled_m']:.2f} m); force per robot {min(forces, default=0):.1f}-{max(forces, default=0):.1f} N "
+            f"(spread {'-' if spread is None else f'{spread:.3f}'}), total {s['mean_total_force_n']:.1f} N")
 
 
 def format_summary(s: dict) -> str:
@@ -262,7 +319,12 @@ def format_summary(s: dict) -> str:
     lines.append(f"  ended            {s['end_reason']}" + ("" if s["complete"] else
                  f" (INCOMPLETE run: {s['tick_gaps']} ticks missing, {s['tick_repeats']} repeated"
                  + (f", the last {s['missing_end_ticks']} not recorded" if s.get("missing_end_ticks") else "") + ")"))
+    if s.get("transport_start_s") is not None:
+        lines.append(format_transport(s))
+    elif "transport_start_s" in s:
+        lines.append("  transport        never began (no robot gripped the payload)")
     lines += [f"  real-time factor {'-' if rtf is None else f'{rtf:.1f}x'}; payload drift "
-              f"{s['payload_drift_m'] * 1000:.1f} mm",
+              f"{s['payload_drift_m'] * 1000:.1f} mm" + (" (before the transport)" if s.get("transport_start_s")
+                                                          is not None else ""),
               f"  bag              {s['bag']}"]
     return "\n".join(lines)

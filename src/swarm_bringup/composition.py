@@ -14,7 +14,7 @@ import yaml
 
 from oddrugs_planner import slots
 from swarm_agent import methods
-from swarm_core import actuators, bundles, footbot, run, sensors
+from swarm_core import actuators, bundles, footbot, run, sensors, transport
 from swarm_core.payload import Payload, beacon_range_for
 
 
@@ -65,13 +65,24 @@ def lane_radius(payload: Payload) -> float:
     return float(np.hypot(*(payload.vertices - payload.com).T).max() + footbot.RADIUS * 3 + 0.05)
 
 
+DURATION = 60.0              # [s] a run's default length in sim time ...
+TRANSPORT_DURATION = 180.0   # ... and a transport run's (the distribution, then the way to the goal)
+
+
+def duration_of(opts) -> float:
+    """``--duration``, or its default: longer for a transport run (``--goal``, ``--goal-file``)."""
+    if opts.duration is not None:
+        return float(opts.duration)
+    return TRANSPORT_DURATION if getattr(opts, "goal", None) or getattr(opts, "goal_file", None) else DURATION
+
+
 def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, recording: bool,
                metadata: str = "", groups: dict | None = None) -> dict:
     """Every node's ROS parameters for this run, as a ``ros__parameters`` mapping keyed by node name; ``groups``:
     the bundle groups ({group: robots}) of the agent processes."""
     method = methods.get(opts.method)
     contract = run.run_values(getattr(opts, "tick_rate", run.DEFAULT_TICK_RATE), opts.robots, opts.seed,
-                              opts.duration, opts.mode, opts.rate_factor)
+                              duration_of(opts), opts.mode, opts.rate_factor)
     sim = {**contract["swarm_sim"], "executor": opts.executor,
            "startup_timeout": float(opts.startup_timeout),
            "initial_poses": [float(x) for x in np.asarray(poses).reshape(-1)],
@@ -96,6 +107,8 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
     # keep the foot-bot's own range for the beacon)
     if scale != 1.0 or opts.payload:
         sim["beacon_range"] = beacon_range_for(payload, footbot.RAB_RANGE, poses)
+    if getattr(opts, "goals", None):      # collective transport: the goal beacon and a ground the swarm can slide on
+        sim.update(transport.simulator_parameters(opts.goals))
     if opts.payload:
         sim["payload_file"] = str(opts.payload)
     else:

@@ -27,7 +27,7 @@ from oddrugs_planner import grasp
 from oddrugs_planner.client import PlanningError
 from swarm_agent import methods
 from swarm_agent.controller import DISPERSIONS
-from swarm_core import attacks, bundles, footbot, run, support
+from swarm_core import attacks, bundles, footbot, run, support, transport
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset, scaled
 from swarm_core.usage import UsageError, check_writable
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
@@ -76,7 +76,14 @@ def build_parser(prog: str = "swarm-launch") -> argparse.ArgumentParser:
                          "paper's Fig. 2: one robot per sector of 360/n degrees, jittered, --near-gap m outside it)")
     ap.add_argument("--near-gap", type=float, nargs=2, default=list(NEAR_GAP), metavar=("MIN", "MAX"),
                     help="near and around placements: rim-to-payload distance range [m]")
-    ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds")
+    ap.add_argument("--duration", type=float, default=None,
+                    help="simulated seconds (default 60; 180 with --goal or --goal-file)")
+    goal = ap.add_mutually_exclusive_group()
+    goal.add_argument("--goal", metavar="X,Y",
+                      help="collective transport: once distributed, the swarm moves the payload's CoM to this world "
+                           "point [m] (a goal beacon the robots hear; the ground becomes one the swarm can slide the "
+                           "payload on: ground_friction 0.3)")
+    goal.add_argument("--goal-file", metavar="FILE.yaml", help="the same along waypoints: a YAML/JSON list of [x, y]")
     ap.add_argument("--tick-rate", type=float, default=run.DEFAULT_TICK_RATE, metavar="HZ",
                     help="ticks per simulated second, for every node of the run (the simulator's and the agents' "
                          "tick_rate)")
@@ -329,6 +336,12 @@ def launch_payload(opts):
 
 def validate(opts):
     """Bad arguments: one line naming the problem (exit 2), before anything starts."""
+    try:
+        opts.goals = [transport.parse_goal(opts.goal)] if getattr(opts, "goal", None) else \
+            transport.load_goal_file(opts.goal_file) if getattr(opts, "goal_file", None) else None
+    except transport.GoalError as exc:
+        raise UsageError(f"--goal{'-file' if getattr(opts, 'goal_file', None) else ''}: {exc}") from None
+    opts.duration = composition.duration_of(opts)
     if opts.robots < 1:
         raise UsageError(f"--robots must be at least 1, got {opts.robots}")
     if opts.robots > MAX_ROBOTS:

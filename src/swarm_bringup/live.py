@@ -141,8 +141,14 @@ def progress_line(live: Live, opts, now: float) -> str:
     ready = sum(1 for r, s in live.status.items() if s.ready and r in active)
     err = "   -   " if not math.isfinite(live.com_error) else f"{live.com_error * 100:6.2f} cm"
     n = len(active) if live.active is not None else opts.robots
-    return (f"t {live.t:6.1f}/{opts.duration:g} s  x{rtf:5.1f}  CoM error {err}  "
+    line = (f"t {live.t:6.1f}/{opts.duration:g} s  x{rtf:5.1f}  CoM error {err}  "
             f"viable {'yes' if live.viable else 'no '}  ready {ready}/{n} live  failed {len(live.failed)}")
+    goals = getattr(opts, "goals", None)
+    if goals and live.last_state is not None:
+        com = live.last_state.com
+        moving = sum(1 for r, s in live.status.items() if s.state_name in ("TRANSPORT", "ARRIVED") and r in active)
+        line += f"  to goal {math.hypot(goals[-1][0] - com.x, goals[-1][1] - com.y):5.2f} m ({moving} transporting)"
+    return line
 
 
 def report(code: int, live: Live | None, bag, opts) -> int:
@@ -180,6 +186,6 @@ def report(code: int, live: Live | None, bag, opts) -> int:
             name = opts.shape if not opts.payload else opts.payload
             plot_run(load_run(bag, keep_states=True), png, title=f"{name} / {opts.method} / {opts.robots} robots")
             print(f"  figure        {png}")
-        if code == 0 and not s["final_viable"]:
+        if code == 0 and (not s["final_viable"] or s.get("goal_reached") is False):
             code = 1
     return code

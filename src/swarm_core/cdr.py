@@ -279,17 +279,23 @@ def decode_rab_data(r: _Reader):
 
 
 # ---- swarm_msgs/Actuation -----------------------------------------------------------------------------------------
-def encode_actuation(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0), data: bytes = b"") -> bytes:
-    """Actuation is a TwistStamped followed by the broadcast bytes."""
+def encode_actuation(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0), data: bytes = b"",
+                     gripper: bool = False) -> bytes:
+    """Actuation is a TwistStamped followed by the broadcast bytes and the gripper (a bool)."""
     w = _twist_stamped(stamp, frame_id, linear, angular)
     w.octets(bytes(data))
+    w.b.append(1 if gripper else 0)
     return bytes(w.b)
 
 
 @_decoder("Actuation")
 def decode_actuation(r: _Reader):
-    """-> (stamp, frame_id, (vx, vy, vz), (wx, wy, wz), rab_data)."""
-    return (*_read_twist_stamped(r), r.octets())
+    """-> (stamp, frame_id, (vx, vy, vz), (wx, wy, wz), rab_data, gripper). (An Actuation of the bags recorded before
+    the gripper, issue #28, ends after the bytes: gripper False.)"""
+    head = (*_read_twist_stamped(r), r.octets())
+    gripper = r.p < len(r.m) and r.m[r.p] != 0
+    r.p = min(r.p + 1, len(r.m))
+    return (*head, bool(gripper))
 
 
 # ---- nav_msgs/Odometry --------------------------------------------------------------------------------------------

@@ -39,6 +39,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AgentStatus.msg"
   "msg/SwarmState.msg"
   "msg/SwarmEvent.msg"
+  "msg/PayloadForces.msg"
   "srv/PlanGrasp.srv"
   DEPENDENCIES std_msgs geometry_msgs
 )

@@ -32,6 +32,10 @@ class PhysicsConfig:
     payload_friction_torque: float = P(float("nan"), "ground friction torque bound on the payload [N m]; NaN = "
                                                      "ground_friction x mass x g x the mean distance of its area "
                                                      "from the CoM (a plate pressing evenly on the ground)")
+    friction_points: int = P(0, "0: the payload's ground friction is one pivot and one gear joint at the CoM (static "
+                                "bounds, force and torque apart); N > 0: the payload's area as about N points, each "
+                                "resisting its own sliding with its share of the friction bound (a plate's Coulomb "
+                                "friction, translation and rotation coupled; transport runs)")
     robot_surface_friction: float = P(0.2, "pymunk friction coefficient of robot shapes (pairs multiply)")
     payload_surface_friction: float = P(0.2, "pymunk friction coefficient of the payload's shapes")
     max_force: float = P(footbot.MAX_FORCE, "largest force a foot-bot's drive exerts [N]")

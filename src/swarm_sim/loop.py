@@ -16,9 +16,11 @@ from . import faults
 
 @dataclass
 class Answers:
-    """What the controllers said in one tick: {robot: (linear, angular)} and {robot: broadcast bytes}."""
+    """What the controllers said in one tick: {robot: (linear, angular)}, {robot: broadcast bytes} and {robot:
+    gripper shut} (a robot not in ``grips`` keeps its gripper as it is)."""
     commands: dict = field(default_factory=dict)
     data: dict = field(default_factory=dict)
+    grips: dict = field(default_factory=dict)
 
 
 def run(world, schedule: faults.Schedule, finished: Callable[[], bool], present: Callable, answer: Callable,
@@ -39,4 +41,6 @@ def run(world, schedule: faults.Schedule, finished: Callable[[], bool], present:
         said = answer(sensed)
         for name, data in said.data.items():
             world.set_rab_data(name, data)
+        for name, shut in said.grips.items():
+            world.set_grip(name, shut)
         world.step(said.commands)

@@ -23,11 +23,11 @@ from geometry_msgs.msg import Point32, PointStamped, PolygonStamped
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
-from swarm_msgs.msg import AgentStatus, SwarmEvent, SwarmState
+from swarm_msgs.msg import AgentStatus, PayloadForces, SwarmEvent, SwarmState
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
-from swarm_core import actuators, bundles, cdr, invariants
+from swarm_core import actuators, bundles, cdr, invariants, transport
 from swarm_core.payload import PayloadError
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
@@ -95,6 +95,7 @@ class SimNode(Node):
         self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"), absent=set(absent), external=external)
         self._future: Future | None = None
         self._data_tick = {}
+        self._grip_tick = {}
         self._drift_flagged = False
 
         self.clock_pub = self.create_publisher(Clock, "/clock", RELIABLE)
@@ -137,6 +138,13 @@ class SimNode(Node):
         self._next_scene_wall = 0.0
         self._agent_states: dict[str, str] = {}
         self.events_pub = self.create_publisher(SwarmEvent, "/swarm/events", RELIABLE)
+        # transport (a goal set): every robot's force on the payload, every tick; the CoM's way for the scene
+        self.forces_pub = self.create_publisher(PayloadForces, "/swarm/forces", RELIABLE) \
+            if self.world.goal is not None else None
+        self._path: list = []
+        weak = transport.too_weak(self.world)
+        if weak:
+            self.get_logger().warning(weak)
         self.tf_pub = self.create_publisher(TFMessage, "/tf", RELIABLE)
         self.tf_static_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED)
         self.markers_pub = self.create_publisher(MarkerArray, "/swarm/markers", RELIABLE)
@@ -148,17 +156,19 @@ class SimNode(Node):
 
     # ---- inputs -----------------------------------------------------------------------------------------------
     def _on_actuation(self, name, stamp, value):
-        """An agent's answer: wheels and broadcast of one tick."""
-        v, w, data = value
+        """An agent's answer: wheels, broadcast and gripper of one tick."""
+        v, w, data, gripper = value
         if self.mode == "realtime":
             self.world.set_command(name, v, w)
             self.world.set_rab_data(name, data)
+            self.world.set_grip(name, gripper)
             return
         k = tick_of(stamp_to_s(*stamp), self.world.config.period)
         if self.barrier.answer(name, AGENT, k, time.monotonic()):
             self.world.set_command(name, v, w)
             # the bytes take effect for the next tick's readings: same for every robot, whatever the arrival order
             self._data_tick[name] = data
+            self._grip_tick[name] = gripper
             self._check_complete()
 
     def _on_packet(self, topic, type_name, data):
@@ -262,6 +272,8 @@ class SimNode(Node):
             float(g.metrics.stability_margin) if g.metrics else float("nan"), g.load_shares,
             float(g.live_com_error), bool(g.live_viable), float(moved)))
         self.last_state = g
+        if self.forces_pub is not None:
+            self._publish_forces(stamp, g)
         if not self._drift_flagged and invariants.drift_exceeded(moved, turned):
             self._drift_flagged = True        # nothing should move the payload before transport: say so, loudly
             why = (f"the payload moved {moved * 1000:.1f} mm and turned {math.degrees(turned):.1f} deg since tick 0 "
@@ -276,6 +288,18 @@ class SimNode(Node):
                                                                           g.poses, g.payload_pose)))
         if self._scene_due(g.t) and self.markers_pub.get_subscription_count():
             self.markers_pub.publish(self._scene(stamp, g))
+
+    def _publish_forces(self, stamp, g) -> None:
+        m = PayloadForces()
+        m.header.stamp, m.header.frame_id = stamp, "world"
+        m.robots = list(g.names)
+        m.force = [float(f) for f in g.forces]
+        m.share = [float(x) for x in transport.shares(g.forces)]
+        m.gripped = [bool(x) for x in g.gripped]
+        m.goal.x, m.goal.y = map(float, self.world.goal)
+        self.forces_pub.publish(m)
+        if not self._path or math.dist(self._path[-1], g.com[:2]) >= 0.01:
+            self._path.append((float(g.com[0]), float(g.com[1])))
 
     def _scene_due(self, t: float) -> bool:
         """Every markers_period of sim time (every tick at 0); in realtime, at most markers_wall_rate per second."""
@@ -295,7 +319,7 @@ class SimNode(Node):
         c, s = math.cos(pa), math.sin(pa)
         outline = self.world.payload.vertices @ np.array([[c, s], [-s, c]]) + (px, py)
         specs = scene.markers(g.names, g.poses, g.contact, g.failed, outline, g.com, self._agent_states, self.slots,
-                              g.present)
+                              g.present, self.world.goal, self._path)
         return cdr.encode_marker_array((stamp.sec, stamp.nanosec), scene.WORLD, scene.wire(specs))
 
     # ---- loops ------------------------------------------------------------------------------------------------
@@ -367,6 +391,7 @@ class SimNode(Node):
         if not self.wait_for_readers:
             return []
         topics = ["/clock", "/swarm/state", "/swarm/events", "/payload/polygon", "/payload/com"]
+        topics += ["/swarm/forces"] if self.forces_pub is not None else []
         topics += (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"] if self.markers_period >= 0
                                                                         else [])
         topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units if n not in self.group_of]
@@ -446,8 +471,9 @@ class SimNode(Node):
                 if waiting:
                     self.resends += 1            # a stall: no answer within resend_period (the report counts them)
                     self._publish_tick(sensed, only=set(waiting))
-            said = loop.Answers(data=dict(self._data_tick))      # (the commands are set as they arrive)
+            said = loop.Answers(data=dict(self._data_tick), grips=dict(self._grip_tick))  # (commands: on arrival)
             self._data_tick.clear()
+            self._grip_tick.clear()
             c3 = time.perf_counter()
             tm["wait"] += c3 - mark[0]
             mark[0] = c3

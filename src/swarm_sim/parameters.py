@@ -48,6 +48,9 @@ NODE = {
     "markers_wall_rate": (10.0, "realtime mode: at most this many scenes per wall second (0 = no cap)"),
     "slots": ([float("nan")], "planned grasp slots [x0, y0, x1, y1, ...] in world, drawn in the scene (swarm-launch "
                               "sets them for the planned methods)"),
+    "goal_waypoints": ([float("nan")], "transport: the goals after the first (goal_x, goal_y), [x1, y1, x2, y2, ...] in "
+                                       "world [m]: the goal beacon moves on to the next once the payload's CoM is "
+                                       "within 0.1 m of the one it shows"),
     "faults": ([""], "scheduled faults, each ROBOT:KIND[=ARG]@T (swarm_sim.faults: stop, remove, "
                      "sensor=proximity|rab/drop|freeze, join[=X,Y,YAW]); e.g. ['fb3:stop@30']"),
     "faults_file": ("", "a YAML list of faults ({robot, kind, t, sensor, mode, pose}), added to 'faults'"),

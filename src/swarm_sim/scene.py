@@ -23,14 +23,15 @@ from swarm_core import footbot, support
 WORLD = "world"
 PAYLOAD = "payload"
 COM = "payload/com"
-NS = ("payload", "robots", "names", "headings", "support", "com", "centroid", "slots")
+NS = ("payload", "robots", "names", "headings", "support", "com", "centroid", "slots", "goal", "path")
 
 # agent state name -> RGBA (the viewer's legend is in the README); an unknown or unheard agent is grey
 STATE_COLORS = {
     "ALIGN": (0.55, 0.55, 0.95, 1.0), "APPROACH": (0.30, 0.45, 0.95, 1.0), "READY": (0.95, 0.80, 0.20, 1.0),
     "DISPERSE": (0.95, 0.50, 0.10, 1.0), "WALL_FOLLOW": (0.75, 0.35, 0.85, 1.0), "STEP": (0.95, 0.35, 0.55, 1.0),
     "REFINE": (0.20, 0.75, 0.75, 1.0), "DONE": (0.20, 0.70, 0.30, 1.0), "GOTO_SLOT": (0.40, 0.60, 0.95, 1.0),
-    "HOLD": (0.25, 0.65, 0.35, 1.0), "FAILED": (0.85, 0.10, 0.10, 1.0),
+    "HOLD": (0.25, 0.65, 0.35, 1.0), "FAILED": (0.85, 0.10, 0.10, 1.0), "TRANSPORT": (0.10, 0.35, 0.70, 1.0),
+    "ARRIVED": (0.05, 0.45, 0.20, 1.0),
 }
 UNKNOWN = (0.6, 0.6, 0.6, 1.0)
 FAILED_ROBOT = STATE_COLORS["FAILED"]
@@ -79,9 +80,10 @@ def _closed(ring) -> list:
 
 
 def markers(names, poses, contact, failed, outline_world, com, states: dict | None = None, slots=None,
-            present=None) -> list:
+            present=None, goal=None, path=None) -> list:
     """The scene of one tick, every marker in ``world``; ``states``: robot -> its agent's state name; robots not
-    ``present`` (removed, not joined yet) are not drawn."""
+    ``present`` (removed, not joined yet) are not drawn; ``goal``: the transport goal (x, y), ``path``: the CoM's
+    way so far [(x, y), ...]."""
     states = states or {}
     present = np.ones(len(names), bool) if present is None else np.asarray(present, bool)
     r = footbot.RADIUS
@@ -109,6 +111,12 @@ def markers(names, poses, contact, failed, outline_world, com, states: dict | No
         c = support.support_centroid(xy[on])
         out.append(Marker("centroid", 0, "sphere", float(c[0]), float(c[1]), 0.03, scale=(0.03, 0.03, 0.03),
                           color=(0.1, 0.7, 0.2, 1.0)))
+    if goal is not None:
+        out.append(Marker("goal", 0, "cylinder", float(goal[0]), float(goal[1]), 0.002, scale=(0.2, 0.2, 0.004),
+                          color=(0.95, 0.75, 0.1, 0.6)))
+    if path is not None and len(path) >= 2:
+        out.append(Marker("path", 0, "line_strip", scale=(0.006, 0, 0), color=(0.9, 0.1, 0.1, 0.8),
+                          points=[(float(x), float(y), 0.0) for x, y in path]))
     for k, (sx, sy) in enumerate(slots if slots is not None else []):
         out.append(Marker("slots", k, "cylinder", float(sx), float(sy), 0.002, scale=(2 * r, 2 * r, 0.004),
                           color=(0.3, 0.3, 0.3, 0.35)))

@@ -30,6 +30,7 @@ class RunSetup:
     plan: list = field(default_factory=list)             # the faults (swarm_sim.faults.Fault)
     malicious: dict = field(default_factory=dict)        # robot -> swarm_core.attacks.Attack
     external: set = field(default_factory=set)           # robots driven by a foreign controller
+    waypoints: list = field(default_factory=list)        # the transport's goals after the first, [(x, y), ...]
 
     @property
     def absent(self) -> set:
@@ -40,7 +41,7 @@ class RunSetup:
         return faults.Schedule(self.plan)
 
     def world(self) -> World:
-        w = World(self.payload, self.names, self.poses, self.config, absent=self.absent)
+        w = World(self.payload, self.names, self.poses, self.config, absent=self.absent, waypoints=self.waypoints)
         for name, attack in self.malicious.items():
             w.set_malicious(name, attack)
         return w
@@ -89,5 +90,11 @@ class RunSetup:
         if external - set(names):
             raise SetupError(f"parameter 'external': no robot {', '.join(sorted(external - set(names)))} in this "
                              f"run ({', '.join(names)})")
+        wp = [x for x in g("goal_waypoints") if not math.isnan(x)]
+        if len(wp) % 2:
+            raise SetupError(f"parameter 'goal_waypoints' must be [x1, y1, x2, y2, ...], got {len(wp)} numbers")
+        if wp and not (math.isfinite(cfg.goal_x) and math.isfinite(cfg.goal_y)):
+            raise SetupError("parameter 'goal_waypoints' needs the first goal in 'goal_x' and 'goal_y'")
+        waypoints = [tuple(p) for p in np.asarray(wp, float).reshape(-1, 2).tolist()]
         poses = initial_poses(payload, len(names), placement, g("seed"), gap)
-        return cls(payload, names, poses, cfg, plan, malicious, external)
+        return cls(payload, names, poses, cfg, plan, malicious, external, waypoints)

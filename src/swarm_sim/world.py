@@ -16,7 +16,7 @@ import pymunk.batch
 import shapely
 from shapely import affinity
 
-from swarm_core import footbot, invariants, support
+from swarm_core import footbot, invariants, support, transport
 from swarm_core import sensors as sensor_units
 from swarm_core.payload import Payload
 
@@ -26,6 +26,17 @@ _F = pymunk.batch.BodyFields
 _ID = _F.BODY_ID
 _ANGLE_VEL = _F.ANGLE | _F.VELOCITY | _F.ANGULAR_VELOCITY     # records [angle, vx, vy, w]
 _POSE = _F.POSITION | _F.ANGLE                                 # records [angle, x, y]
+
+
+def plate_points(payload: Payload, n: int) -> np.ndarray:
+    """About ``n`` points on a square grid inside the payload (payload frame): where a plate's ground friction acts
+    (``friction_points``); at least one (the CoM)."""
+    step = math.sqrt(payload.area / max(n, 1))
+    x0, y0, x1, y1 = payload.polygon.bounds
+    gx, gy = np.meshgrid(np.arange(x0 + step / 2, x1, step), np.arange(y0 + step / 2, y1, step))
+    inside = shapely.contains_xy(payload.polygon, gx, gy)
+    pts = np.column_stack([gx[inside], gy[inside]])
+    return pts if len(pts) else np.asarray([payload.com], float)
 
 
 def payload_physics(payload: Payload, cfg) -> tuple[float, float, float]:
@@ -91,6 +102,8 @@ class GroundTruth:
     live: np.ndarray | None = None      # n bool: on the field, not stopped, not malicious: each should carry
     live_com_error: float = float("nan")  # CoM error over every live robot, touching or not (invariants)
     live_viable: bool = False            # the CoM inside the hull of every live robot (the paper's viability)
+    forces: np.ndarray | None = None     # n: |force| of each robot on the payload over the last tick [N] (transport)
+    gripped: np.ndarray | None = None    # n bool: its gripper holds the payload
 
     @property
     def com_error(self) -> float:
@@ -102,9 +115,10 @@ class GroundTruth:
 
 
 class World:
-    def __init__(self, payload: Payload, names, poses, config: WorldConfig | None = None, absent=()):
+    def __init__(self, payload: Payload, names, poses, config: WorldConfig | None = None, absent=(), waypoints=()):
         """``absent``: robots not on the field until they join (:meth:`join`); ``poses`` holds where they
-        join by default."""
+        join by default. ``waypoints``: the transport's goals after the first (``goal_x``, ``goal_y``): the goal
+        beacon moves on to the next once the CoM is within :data:`swarm_core.transport.REACH` of the one it shows."""
         self.config = cfg = config or WorldConfig()
         if cfg.period <= 0 or cfg.substeps < 1:
             raise ConfigError("period must be > 0 and substeps >= 1")
@@ -156,8 +170,32 @@ class World:
         fr.max_bias, fr.max_force = 0.0, friction_force
         tr = pymunk.GearJoint(static, body, 0.0, 1.0)
         tr.max_bias, tr.max_force = 0.0, friction_torque
+        joints = [fr, tr]
+        self._plate = None
+        if cfg.friction_points > 0:
+            # a plate on the ground (friction_points): at rest the joints hold it up to the static bounds; once it
+            # slides, each substep their bounds are the force and torque of Coulomb friction at every point of the
+            # plate against that point's own velocity (so a sliding payload turns under a torque far below the
+            # static bound), and the joints (velocity-level, implicit) apply them without overshooting a stop
+            pts = plate_points(payload, cfg.friction_points) - com
+            self._plate = (pts, friction_force / len(pts), fr, tr, friction_force, friction_torque)
+            if not math.isfinite(cfg.payload_friction_torque):
+                friction_torque = tr.max_force = friction_force * float(np.hypot(pts[:, 0], pts[:, 1]).mean())
+                self._plate = (*self._plate[:5], friction_torque)
+        space.add(*joints)
         self.friction = (friction_force, friction_torque)
-        space.add(fr, tr)
+        # transport (issue #28): the goal beacon, the grippers, the force each robot applies to the payload
+        self.goal = sensor_units.range_and_bearing.goal_of(cfg)
+        self.waypoints = [tuple(map(float, p)) for p in waypoints]
+        if self.waypoints and self.goal is None:
+            raise ConfigError("waypoints need a first goal (goal_x, goal_y)")
+        self.goals = ([self.goal] if self.goal is not None else []) + self.waypoints   # the whole way
+        self.gripped = np.zeros(self.n, bool)
+        self._grips: dict = {}                 # robot index -> its gripper joint (pivot at its centre)
+        self.forces = np.zeros(self.n)         # last tick: |force| of each robot on the payload [N]
+        self._shape_of: dict = {}              # robot shape -> robot index (contact impulses)
+        self.transport_t: float | None = None  # sim time the first gripper shut (the transport began)
+        self._pose_at_transport = None
 
         # foot-bots: a disc driven through velocity constraints to a kinematic control body (ARGoS dynamics2d)
         self.bodies, self.controls, self._parts = [], [], []
@@ -175,6 +213,7 @@ class World:
             piv.max_bias, piv.max_force = 0.0, cfg.max_force
             gear = pymunk.GearJoint(c, b, 0.0, 1.0)
             gear.max_bias, gear.max_force = 0.0, cfg.max_torque
+            self._shape_of[s] = len(self.bodies)
             self.bodies.append(b)
             self.controls.append(c)
             self._parts.append((b, s, c, piv, gear))
@@ -197,10 +236,38 @@ class World:
         self.rab_data[self.index[name]] = bytes(data[:footbot.RAB_DATA_SIZE])
 
     def set_failed(self, name: str) -> None:
-        """The robot's agent is gone: stop it and silence its range-and-bearing emitter."""
+        """The robot's agent is gone: stop it and silence its range-and-bearing emitter (a gripper stays shut: a
+        dead robot that held the payload is dragged along, its motors braking)."""
         i = self.index[name]
         self.failed[i] = True
         self._cmd[i] = 0.0
+
+    def set_grip(self, name: str, closed: bool) -> None:
+        """Close (or open) robot ``name``'s gripper. It closes only within ``contact_tolerance`` of the payload:
+        a pivot at the robot's centre to the payload (the foot-bot's turret turns freely, so the robot still turns
+        in place). While it grips, its wheels are a motor, not a velocity servo: forward force
+        ``max_force * (v_cmd - v) / max_wheel_speed`` and the same against sideways slip, each bounded by
+        ``max_force`` (a gripped robot moves with the payload; equal commands at equal speeds give equal forces)."""
+        i = self.index[name]
+        if closed and i not in self._grips and self.present[i] and not self.failed[i]:
+            b = self.bodies[i]
+            if self.rim_distances(np.array([[b.position.x, b.position.y, 0.0]]))[0] > self.config.contact_tolerance:
+                return
+            j = pymunk.PivotJoint(b, self.payload_body, (0.0, 0.0), self.payload_body.world_to_local(b.position))
+            j.collide_bodies = False
+            self.space.add(j)
+            if self.transport_t is None:
+                self.transport_t, self._pose_at_transport = self.t, self.payload_pose()
+            self._grips[i] = j
+            self._parts[i][3].max_force = 0.0
+            self.gripped[i] = True
+        elif not closed and i in self._grips:
+            self._release(i)
+
+    def _release(self, i: int) -> None:
+        self.space.remove(self._grips.pop(i))
+        self._parts[i][3].max_force = self.config.max_force
+        self.gripped[i] = False
 
     def set_malicious(self, name: str, attack) -> None:
         """Robot ``name`` runs ``attack`` (:mod:`swarm_core.attacks`): never live; never a support unless it carries."""
@@ -212,6 +279,8 @@ class World:
     def remove(self, name: str) -> None:
         """Take robot ``name`` off the field: it is no longer seen, heard or simulated."""
         i = self.index[name]
+        if i in self._grips:
+            self._release(i)
         if self.present[i]:
             self.space.remove(*self._parts[i])
             self.present[i] = False
@@ -251,6 +320,10 @@ class World:
         # are written back as read.
         here, robot_rows, ctrl_rows = self._rows()
         v, w = self._cmd[here, 0], self._cmd[here, 1]
+        gripped = [(k, self.bodies[i]) for k, i in enumerate(here.tolist()) if self.gripped[i]]
+        measure = self.goal is not None or bool(self._grips)
+        if measure:
+            impulse = np.zeros(self.n)
         for _ in range(self.config.substeps):
             buf = self._batch_get(_ANGLE_VEL)
             rec = np.frombuffer(buf.float_buf(), dtype=float).reshape(-1, 4)   # a view: edited in place
@@ -259,8 +332,62 @@ class World:
             rec[ctrl_rows, 2] = v * np.sin(a)
             rec[ctrl_rows, 3] = w
             pymunk.batch.set_space_bodies(self.space, _ANGLE_VEL, buf)
+            if gripped:
+                self._motors(gripped, rec[robot_rows], v)
+            if self._plate is not None:
+                self._plate_friction()
             self.space.step(dt)
+            if measure:
+                self._impulses(impulse)
+        if measure:
+            self.forces = impulse / self.config.period       # the mean force over the tick's substeps
         self.tick += 1
+        if self.waypoints and math.dist(self.payload_world()[2], self.goal) <= transport.REACH:
+            self.goal = self.waypoints.pop(0)                  # the beacon shows the next goal from the next tick
+            self._geometry = None
+
+    def _plate_friction(self) -> None:
+        """The ground joints' bounds for this substep (``friction_points``): the static ones at rest, else the
+        resultant force and torque about the CoM of each plate point's friction against its own velocity."""
+        pts, f, fr, tr, force0, torque0 = self._plate
+        b = self.payload_body
+        (vx, vy), w, a = b.velocity, b.angular_velocity, b.angle
+        ca, sa = math.cos(a), math.sin(a)
+        rx, ry = pts[:, 0] * ca - pts[:, 1] * sa, pts[:, 0] * sa + pts[:, 1] * ca
+        px, py = vx - w * ry, vy + w * rx                  # each point's velocity
+        speed = np.hypot(px, py)
+        if speed.max() < 1e-6:
+            fr.max_force, tr.max_force = force0, torque0
+            return
+        k = f / np.maximum(speed, 1e-12)
+        fx, fy = -(k * px), -(k * py)
+        fr.max_force = math.hypot(fx.sum(), fy.sum())
+        tr.max_force = abs(float((rx * fy - ry * fx).sum()))
+
+    def _motors(self, gripped, rec, v) -> None:
+        """A gripped robot's wheels as a motor (:meth:`set_grip`): its force this substep, from its velocity."""
+        cfg = self.config
+        gain, cap = cfg.max_force / cfg.max_wheel_speed, cfg.max_force
+        cos, sin = math.cos, math.sin
+        for k, body in gripped:
+            a, vx, vy = rec[k, 0], rec[k, 1], rec[k, 2]
+            ca, sa = cos(a), sin(a)
+            fwd = min(cap, max(-cap, gain * (v[k] - (vx * ca + vy * sa))))
+            lat = min(cap, max(-cap, -gain * (-vx * sa + vy * ca)))
+            body.force = (fwd * ca - lat * sa, fwd * sa + lat * ca)
+
+    def _impulses(self, acc: np.ndarray) -> None:
+        """Add this substep's impulse of each robot on the payload (its gripper joint's, its contacts') to ``acc``."""
+        for i, j in self._grips.items():
+            acc[i] += j.impulse
+        shape_of = self._shape_of
+
+        def contact(arbiter):
+            for s in arbiter.shapes:
+                i = shape_of.get(s)
+                if i is not None:
+                    acc[i] += abs(arbiter.total_impulse)
+        self.payload_body.each_arbiter(contact)
 
     def _rows(self):
         """(robots on the field, their bodies' rows, their control bodies' rows) in pymunk.batch's records: the
@@ -299,8 +426,10 @@ class World:
         return np.array([b.position.x, b.position.y, b.angle])
 
     def payload_drift(self) -> tuple[float, float]:
-        """(CoM displacement [m], rotation [rad]) of the payload since tick 0 (:mod:`swarm_core.invariants`)."""
-        return invariants.drift(self.payload_pose0, self.payload_pose(), self.payload.com)
+        """(CoM displacement [m], rotation [rad]) of the payload from tick 0 until now, or until the transport began
+        (:mod:`swarm_core.invariants`: before transport nothing should move it)."""
+        now = self.payload_pose() if self._pose_at_transport is None else self._pose_at_transport
+        return invariants.drift(self.payload_pose0, now, self.payload.com)
 
     def payload_world(self):
         """(outline vertices in the world frame, shapely polygon in the world frame, CoM in the world frame)."""
@@ -334,11 +463,12 @@ class World:
         poses, outline, poly, com, rim = self._tick_geometry()
         here = np.flatnonzero(self.present)
         if len(here) == self.n:
-            scene = sensor_units.Scene(self.names, poses, outline, poly, com, rim, ~self.failed, self.rab_data)
+            scene = sensor_units.Scene(self.names, poses, outline, poly, com, rim, ~self.failed, self.rab_data,
+                                       self.goal)
             readings = {u.NAME: u.simulate(scene, self.config, self.rng) for u in self.units}
         else:
             scene = sensor_units.Scene([self.names[i] for i in here], poses[here], outline, poly, com, rim[here],
-                                       ~self.failed[here], [self.rab_data[i] for i in here])
+                                       ~self.failed[here], [self.rab_data[i] for i in here], self.goal)
             readings = {}
             for u in self.units:
                 full = [None] * self.n
@@ -366,4 +496,4 @@ class World:
         return GroundTruth(self.t, self.tick, self.names, poses, contact, self.failed.copy(), self.payload_pose(),
                            com, metrics, shares, self.present.copy(), live,
                            invariants.live_com_error(poses[live, :2], com),
-                           invariants.live_viable(poses[live, :2], com))
+                           invariants.live_viable(poses[live, :2], com), self.forces.copy(), self.gripped.copy())

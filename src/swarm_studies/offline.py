@@ -15,7 +15,7 @@ from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_agent.controller import Sensors
 from swarm_bringup.composition import lane_radius
-from swarm_core import attacks, footbot, invariants, support, timeline
+from swarm_core import attacks, footbot, invariants, support, timeline, transport
 from swarm_core import run as run_contract
 from swarm_core.payload import Payload
 from swarm_sim import loop as sim_loop
@@ -55,6 +55,10 @@ class OfflineRun:
     live_com_error: list = field(default_factory=list)    # the paper's metric (every live robot)
     live_viable: list = field(default_factory=list)
     states: list = field(default_factory=list)
+    com: list = field(default_factory=list)           # transport runs (a goal set): the CoM, its yaw, the forces
+    yaw: list = field(default_factory=list)
+    forces: list = field(default_factory=list)
+    gripped: list = field(default_factory=list)
     world: World | None = None
     controllers: list = field(default_factory=list)
 
@@ -62,7 +66,7 @@ class OfflineRun:
 def run(payload: Payload, n: int, duration: float, placement="cluster", seed: int = 0,
         params=None, goals=None, config: WorldConfig | None = None, method: str = "potential",
         fault_specs=(), malicious: dict | None = None, plan_algorithm: str = "oddrugs",
-        observe=None) -> OfflineRun:
+        observe=None, waypoints=()) -> OfflineRun:
     """``params``: a Params or a dict of overrides of ``method``'s parameters; ``fault_specs``: as
     ``swarm-launch --fault`` takes them (a stopped or removed robot's controller no longer runs); ``malicious``:
     {robot: attack}, as ``swarm-launch --malicious`` sets them. With ``goals`` (the launch plan, made with
@@ -76,7 +80,7 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
         config = WorldConfig(seed=seed, publish_odom=goals is not None or m.needs_odometry)
     run = RunSetup(payload, names, initial_poses(payload, n, placement, seed), config,
                    [faults.parse(f, names) for f in fault_specs],
-                   {name: attacks.get(a) for name, a in (malicious or {}).items()})
+                   {name: attacks.get(a) for name, a in (malicious or {}).items()}, waypoints=list(waypoints))
     world, schedule = run.world(), run.schedule()
     base = params if isinstance(params, dict) else (dict(params.__dict__) if params else {})
     ctrls = []
@@ -107,6 +111,7 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
             left, right = c.step(s)
             said.commands[name] = footbot.wheels_to_twist(left, right)
             said.data[name] = c.broadcast()
+            said.grips[name] = c.grip
         g = world.state()
         if observe is not None:
             observe(world, g)
@@ -116,6 +121,11 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
         out.live_com_error.append(g.live_com_error)
         out.live_viable.append(g.live_viable)
         out.states.append([c.state for c in ctrls])
+        if world.goal is not None:
+            out.com.append(g.com.copy())
+            out.yaw.append(float(g.payload_pose[2]))
+            out.forces.append(g.forces)
+            out.gripped.append(g.gripped)
         return said
 
     sim_loop.run(world, schedule, lambda: world.t >= duration - 1e-9, lambda sensed: None, answer)
@@ -135,4 +145,15 @@ def summary(r: OfflineRun) -> dict:
             "load_share_spread": support.load_spread(g.load_shares[contact]) if contact.any() else None,
             "payload_drift_m": moved, "payload_moved": invariants.drift_exceeded(moved, turned),
             "live_not_carrying": [n for n, x, c in zip(g.names, g.live, contact) if x and not c],
-            "failed_robots": [n for n, f in zip(g.names, g.failed) if f]}
+            "failed_robots": [n for n, f in zip(g.names, g.failed) if f],
+            **transport_summary(r)}
+
+
+def transport_summary(r: OfflineRun) -> dict:
+    """The transport's metrics (:mod:`swarm_core.transport`), as the bag summary gives them; {} without a goal."""
+    w = r.world
+    if w.goal is None:
+        return {}
+    k0 = next((k for k, g in enumerate(r.gripped) if g.any()), None)
+    start_error = r.live_com_error[max(k0 - 1, 0)] if k0 is not None else math.nan
+    return transport.named(transport.metrics(r.t, r.com, r.yaw, r.forces, r.gripped, w.goals, start_error), w.names)

@@ -9,12 +9,13 @@ States (the paper's Fig. 1, and this project's; :class:`~swarm_agent.states.Stat
 ALIGN -> APPROACH -> READY -> DISPERSE -> WALL_FOLLOW -> STEP -> (APPROACH ... N loops) -> DONE
                                                                          \\-> REFINE (option ``refine``)
 GOTO_SLOT -> HOLD [-> READY -> REFINE]            planned methods (``goal`` set; needs the positioning sensor)
+(any end) -> TRANSPORT <-> ARRIVED                  a goal beacon heard (:mod:`.transport`)
 
 Each state is handled by one behaviour family (one module each: :mod:`.approach`, :mod:`.ready`,
-:mod:`.dispersion`, :mod:`.wall_follow`, :mod:`.refine`, :mod:`.planned`); a method (:mod:`swarm_agent.methods`)
-lists the families its controller is made of. What every family shares is here: the state and its clock, this
-tick's :class:`~.perception.Percept`, the peer model (:mod:`.peers`), the motion primitives (:mod:`.motion`), the
-broadcast, and a malicious agent's attack (:mod:`swarm_core.attacks`).
+:mod:`.dispersion`, :mod:`.wall_follow`, :mod:`.refine`, :mod:`.planned`, :mod:`.transport`); a method
+(:mod:`swarm_agent.methods`) lists the families its controller is made of. What every family shares is here: the
+state and its clock, this tick's :class:`~.perception.Percept`, the peer model (:mod:`.peers`), the motion primitives
+(:mod:`.motion`), the broadcast, and a malicious agent's attack (:mod:`swarm_core.attacks`).
 """
 from __future__ import annotations
 
@@ -33,10 +34,11 @@ from .perception import Percept, Sensors, payload_rays, surface_direction
 from .planned import Slots
 from .ready import Ready
 from .refine import Refine
+from .transport import Transport
 from .wall_follow import WallFollow
 
 # the families of every built-in method; the one named "dispersion" is replaced by the reading ``dispersion`` names
-FAMILIES = (Approach, Ready, SlideDispersion, WallFollow, Refine, Slots)
+FAMILIES = (Approach, Ready, SlideDispersion, WallFollow, Refine, Slots, Transport)
 _ATTACK_STATES = (State.ALIGN, State.APPROACH, State.FAILED)    # states in which no attack drives
 
 
@@ -58,6 +60,7 @@ class Controller:
         self.push = 0              # this tick's broadcast: the way it is blocked from sliding (``refine_push``) ...
         self.room = False          # ... out of reach with a body in the way in (``refine_room``) ...
         self.for_room = False      # ... and whether its push makes room for such a robot
+        self.grip = False          # this tick's gripper command (TRANSPORT, ARRIVED)
         self.pose = None           # this tick's pose (positioning sensor), if any
         self.now = 0.0             # this tick's sim time
         self.period = 0.1          # the control period, from the input stamps (relay ages)
@@ -78,6 +81,8 @@ class Controller:
             setattr(self, cls.NAME, family)
             self.families.append(family)
             self._handlers.update({State(s): getattr(family, h) for s, h in cls.HANDLERS.items()})
+        # the families that look at every tick before the state's handler (``before(percept)``: e.g. a start)
+        self._before = [f.before for f in self.families if hasattr(f, "before")]
 
     @property
     def p(self) -> Params:
@@ -149,7 +154,9 @@ class Controller:
         surface = surface_direction(rays)
         self.estimate = self.centroid_error(beacon, robots) if beacon else (0.0, 0.0, float("nan"))
         view = Percept(s, beacon, robots, rays, p_max, surface, s.t - self.since, self.peers.ghost_now)
-        self.push, self.room, self.for_room = 0, False, False
+        self.push, self.room, self.for_room, self.grip = 0, False, False, False
+        for before in self._before:
+            before(view)
         wheels = self._handlers[self.state](view)
         a = self.attack
         if a is not None and a.drive and self.contact and surface is not None and self.state not in _ATTACK_STATES:

@@ -15,6 +15,7 @@ from .perception import P, PerceptionParams
 from .planned import SlotParams
 from .ready import ReadyParams
 from .refine import RefineParams
+from .transport import TransportParams
 from .wall_follow import WallFollowParams
 
 
@@ -28,7 +29,7 @@ class AttackParams:
 
 # (a dataclass's fields come from its bases in reverse order: the parameters are listed from ReadyParams on)
 @dataclass
-class Params(AttackParams, SlotParams, RefineParams, PeerParams, StepParams, WallFollowParams, MotionParams,
+class Params(TransportParams, AttackParams, SlotParams, RefineParams, PeerParams, StepParams, WallFollowParams, MotionParams,
              PerceptionParams, ApproachParams, DispersionParams, ReadyParams):
     """Every constant of the controller (one group per behaviour family)."""
 

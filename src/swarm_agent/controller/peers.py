@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from swarm_core import footbot
-from swarm_core.sensors.range_and_bearing import BEACON, Reading
+from swarm_core.sensors.range_and_bearing import BEACON, GOAL, Reading
 
 from .. import protocol
 from ..states import State
@@ -68,6 +68,7 @@ class PeerModel:
         self.ghosts: dict[str, tuple] = {}        # ``ghosts``: silent peers' bodies (world x, y) still seen there
         self._last_seen: dict[str, tuple] = {}    # ``ghosts``: where each peer was last heard (world x, y)
         self.ghost_now: tuple = ()                # this tick's readings of the ghosts (bodies in the way)
+        self.goal: Reading | None = None          # this tick's reading of the transport goal's beacon, if heard
         self.distrusted: set[str] = set()         # ``distrust``: peers whose motion no honest agent would show
         self._anchor: dict[str, tuple] = {}        # ``distrust``: name -> (t, x, y, still all along) of the window
         self.rogue: set[str] = set()              # ``distrust``: peers seen driving faster than any honest agent
@@ -86,12 +87,14 @@ class PeerModel:
         return beacon, robots
 
     def read(self, s: Sensors) -> tuple[Reading | None, list[Reading]]:
-        beacon, robots = None, []
+        beacon, robots, self.goal = None, [], None
         t, heard, decode, make = s.t, self.last_heard, protocol.decode_cached, _PEER
         for r in s.rab:
             sender, rng, bearing, data = r
             if sender == BEACON:
                 beacon = r
+            elif sender == GOAL:
+                self.goal = r
             else:
                 robots.append(r)
                 heard[sender] = make((t, rng, bearing, decode(bytes(data[:4]))))

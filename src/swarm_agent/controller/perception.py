@@ -9,7 +9,7 @@ from typing import NamedTuple
 from swarm_core import footbot
 from swarm_core import sensors as sensor_units
 from swarm_core.parameters import P
-from swarm_core.sensors.range_and_bearing import BEACON, Reading
+from swarm_core.sensors.range_and_bearing import BEACON, GOAL, Reading
 
 MIN_RANGE = 1e-6          # readings closer than this carry no direction (numerical guard, not a tunable)
 
@@ -58,7 +58,7 @@ def payload_rays(p: PerceptionParams, proximity, rab) -> list[tuple[float, float
     """(angle, reading) of the rays that see the payload: hits not explained by a nearby robot (RAB)."""
     reach = 2 * footbot.RADIUS + footbot.PROXIMITY_RANGE + p.robot_ray_reach
     robots = [(r.bearing, math.asin(min(1.0, footbot.RADIUS / max(r.range, MIN_RANGE))) + p.robot_ray_margin)
-              for r in rab if r.sender != BEACON and r.range < reach]
+              for r in rab if r.sender != BEACON and r.sender != GOAL and r.range < reach]
     out = []
     pi, tau = math.pi, 2 * math.pi
     for ang, val in zip(footbot.PROXIMITY_ANGLES, proximity):

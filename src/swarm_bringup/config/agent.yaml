@@ -109,3 +109,9 @@
     # replan: false    # set by swarm-launch (its options, the method); planned methods: when the robots heard change (a peer of the plan silent for peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to the new slot (the agent node asks /plan_grasp; every survivor computes the same assignment)
     replan_delay: 10.0    # [s] a re-plan's slots take effect this long after the robots heard changed: the same tick for every survivor however long the planner takes (that tick waits up to 3 s wall for a late answer), so a run stays deterministic
     # attack: ''    # set by swarm-launch (its options, the method); '' (honest) | lie (announces ready and contact, and DONE, whatever is true) | push (once in contact, drives into the payload at full speed) | drag (once in contact, drives along it at full speed)
+    transport_speed: 0.3    # [m/s] TRANSPORT: forward wheel command (gripped, the wheels are a motor: force max_force x (command - speed) / max_wheel_speed; 0.3 = the wheels' top speed)
+    transport_start: 60.0    # [s] sim time by which every robot that hears a goal starts the transport, whatever its state (the end of distributing for the methods that never end: REFINE); 0 = never by time
+    transport_settle: 3.0    # [s] a robot in its method's end (DONE, HOLD), with every peer it hears announcing an end or TRANSPORT, for this long starts the transport
+    transport_on_ready: false    # the baseline without distribution: READY -> TRANSPORT once every robot is ready
+    transport_tolerance: 0.03    # [m] ARRIVED once the goal is this close to the CoM (both beacons); TRANSPORT again beyond twice this
+    transport_turn_first: 0.3    # [rad] a transporting robot facing farther than this from the payload's way turns in place before driving

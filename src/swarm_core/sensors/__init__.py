@@ -51,6 +51,7 @@ class Scene(NamedTuple):
     rim: np.ndarray          # each robot's rim-to-payload distance [m]
     alive: np.ndarray        # n bool: robots whose emitters work
     rab_data: list           # the bytes each robot broadcasts
+    goal: object = None      # the transport goal beacon's (x, y), None without a goal
 
 
 UNITS = (proximity, range_and_bearing, positioning)

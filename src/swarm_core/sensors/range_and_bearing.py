@@ -1,6 +1,7 @@
 """The foot-bot's range-and-bearing sensor, on ``/<robot>/rab`` as swarm_msgs/RangeAndBearing.
 
-Every live robot within ``rab_range`` and the payload's CoM beacon (sender ``payload``): range [m], bearing in the
+Every live robot within ``rab_range``, the payload's CoM beacon (sender ``payload``) and, in a transport run, the goal
+beacon (sender ``goal``, at ``goal_x, goal_y`` in the world, heard within ``goal_range``): range [m], bearing in the
 receiver's frame [rad], the sender's broadcast bytes. The controller gets the sequence of :class:`Reading`. The
 simulator keeps a tick's readings as arrays (:class:`Row`) and encodes them in one numpy pass (:class:`Encoder`,
 :func:`encode_many`): n² readings handled one by one in Python were most of a big swarm's sensing.
@@ -23,6 +24,7 @@ FIELD = "rab"
 OPTIONAL = False
 MSG_TYPE = "swarm_msgs/msg/RangeAndBearing"
 BEACON = "payload"
+GOAL = "goal"
 SETTINGS = {
     "rab_range": (footbot.RAB_RANGE, "range-and-bearing range [m]"),
     "beacon_range": (0.0, "range [m] at which the payload's CoM beacon is heard; 0 = rab_range (a large payload's "
@@ -31,6 +33,9 @@ SETTINGS = {
     "rab_bearing_noise": (0.0, "std of Gaussian bearing noise [rad]"),
     "rab_drop": (0.0, "probability that one range-and-bearing packet is lost"),
     "rab_occlusion": (False, "the payload blocks robot-to-robot range-and-bearing lines of sight"),
+    "goal_x": (float("nan"), "[m] world x of the transport goal's beacon (sender 'goal'); NaN = no goal (issue #28)"),
+    "goal_y": (float("nan"), "[m] world y of the transport goal's beacon"),
+    "goal_range": (0.0, "range [m] at which the goal beacon is heard; 0 = everywhere (a lighthouse on the goal)"),
 }
 
 
@@ -94,13 +99,16 @@ class Row(Sequence):
 
 def rows(names, poses, alive, data, beacon_xy, rng: np.random.Generator, rab_range: float,
          range_noise: float = 0.0, bearing_noise: float = 0.0, drop: float = 0.0,
-         occluder=None, beacon_name: str = BEACON, beacon_range: float = 0.0) -> list[Row]:
+         occluder=None, beacon_name: str = BEACON, beacon_range: float = 0.0, goal=None,
+         goal_range: float = 0.0) -> list[Row]:
     """Per receiver: readings of every live emitter within ``rab_range`` and of the CoM beacon, as :class:`Row`.
 
     The beacon is heard within ``beacon_range`` (0: ``rab_range``). Bearings are in the receiver's frame,
     counter-clockwise from its front, wrapped to [-pi, pi]. ``occluder``: a
-    shapely geometry (the payload, world frame) that blocks robot-to-robot lines of sight when given. Noise and drops
-    draw from ``rng`` in a fixed order, so the same seed gives the same readings.
+    shapely geometry (the payload, world frame) that blocks robot-to-robot lines of sight when given. ``goal``: the
+    (x, y) of the transport goal's beacon, an emitter after the robots (index n of the table, name ``goal``, no bytes),
+    heard within ``goal_range`` (0: everywhere), with the robots' noise and drops. Noise and drops draw from ``rng`` in
+    a fixed order, so the same seed gives the same readings.
     """
     n = len(poses)
     xy = poses[:, :2]
@@ -121,11 +129,19 @@ def rows(names, poses, alive, data, beacon_xy, rng: np.random.Generator, rab_ran
     beacon_range = beacon_range if beacon_range > 0 else rab_range
     noisy = range_noise > 0 or bearing_noise > 0
     table = (list(names), list(data), beacon_name)     # (a snapshot: the broadcasts change from tick to tick)
+    if goal is not None:
+        table = (table[0] + [GOAL], table[1] + [b""], beacon_name)
+        gdiff = np.asarray(goal, float)[None, :] - xy
+        g_rng = np.hypot(gdiff[:, 0], gdiff[:, 1])
+        g_bear = wrap(np.arctan2(gdiff[:, 1], gdiff[:, 0]) - poses[:, 2])
+        g_heard = g_rng <= goal_range if goal_range > 0 else np.ones(n, bool)
     out: list[Row] = []
     for i in range(n):
         js = np.flatnonzero(heard[i])
         r = rng_ij[i, js]
         b = bear_ij[i, js]
+        if goal is not None and g_heard[i]:
+            js, r, b = np.append(js, n), np.append(r, g_rng[i]), np.append(b, g_bear[i])
         rb, bb = b_rng[i:i + 1], b_bear[i:i + 1]
         if noisy:
             r = np.maximum(0.0, r + rng.normal(0.0, range_noise, len(js)) if range_noise > 0 else r)
@@ -149,10 +165,16 @@ def dropped(cfg) -> list:
     return []
 
 
+def goal_of(cfg):
+    """The transport goal's (x, y) in the world, or None (no goal: no goal beacon)."""
+    return (cfg.goal_x, cfg.goal_y) if math.isfinite(cfg.goal_x) and math.isfinite(cfg.goal_y) else None
+
+
 def simulate(scene, cfg, rng) -> list[Row]:
     return rows(scene.names, scene.poses, scene.alive, scene.rab_data, scene.com, rng, cfg.rab_range,
-                    cfg.rab_range_noise, cfg.rab_bearing_noise, cfg.rab_drop,
-                    scene.polygon if cfg.rab_occlusion else None, beacon_range=cfg.beacon_range)
+                cfg.rab_range_noise, cfg.rab_bearing_noise, cfg.rab_drop,
+                scene.polygon if cfg.rab_occlusion else None, beacon_range=cfg.beacon_range,
+                goal=getattr(scene, "goal", None), goal_range=cfg.goal_range)
 
 
 def value(reading: list[Reading]) -> list[Reading]:

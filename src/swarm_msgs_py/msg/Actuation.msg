@@ -6,3 +6,4 @@ std_msgs/Header header       # stamp: sim time of the tick this answers [s]; fra
 geometry_msgs/Twist twist    # differential drive: linear.x forward speed [m/s], angular.z turn rate [rad/s]
 uint8[] rab_data             # the bytes its range-and-bearing actuator broadcasts, at most 64 (larger is truncated);
                              # they reach the others' readings of the next tick
+bool gripper                 # close the gripper (it holds the payload once within reach); false = open

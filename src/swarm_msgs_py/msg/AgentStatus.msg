@@ -12,6 +12,8 @@ uint8 DONE=7          # loop finished: stopped in contact
 uint8 GOTO_SLOT=8     # planned methods: driving to the assigned grasp point
 uint8 HOLD=9          # planned methods: holding the assigned grasp point
 uint8 FAILED=10       # the controller raised an error and stopped the robot
+uint8 TRANSPORT=11    # collective transport: gripping the payload and driving it towards the goal beacon
+uint8 ARRIVED=12      # collective transport: the payload's CoM has reached the goal; holding it there
 
 std_msgs/Header header     # stamp: sim time of the last tick the agent answered [s]
 string robot               # robot name, e.g. "fb0"
