@@ -41,6 +41,8 @@ def run(world, schedule: faults.Schedule, finished: Callable[[], bool], present:
         said = answer(sensed)
         for name, data in said.data.items():
             world.set_rab_data(name, data)
-        for name, shut in said.grips.items():
-            world.set_grip(name, shut)
+        # in the robots' order, whatever order the answers came in: a gripper is a joint, and the order of the
+        # joints in the space is the order the physics solves them in (a run must not depend on message timing)
+        for name in sorted(said.grips, key=world.index.__getitem__):
+            world.set_grip(name, said.grips[name])
         world.step(said.commands)
