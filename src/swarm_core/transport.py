@@ -117,14 +117,8 @@ def parse_goal(text: str) -> tuple[float, float]:
 def load_goal_file(path) -> list[tuple[float, float]]:
     """A YAML or JSON file of waypoints: a list of [x, y] (or ``{waypoints: [[x, y], ...]}``), in order, the last
     one the goal."""
-    import yaml
-    try:
-        with open(path) as f:
-            data = yaml.safe_load(f)
-    except OSError as exc:
-        raise GoalError(f"{path}: cannot read it ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        raise GoalError(f"{path}: not YAML or JSON ({str(exc).splitlines()[0]})") from None
+    from .usage import read_yaml
+    data = read_yaml(path, GoalError)
     if isinstance(data, dict):
         data = data.get("waypoints")
     if not isinstance(data, list) or not data:

@@ -23,3 +23,16 @@ def check_writable(path, option: str) -> None:
             os.unlink(path)
     except OSError as exc:
         raise UsageError(f"{option} {path}: cannot write there ({exc.strerror})") from None
+
+
+def read_yaml(path, error=UsageError, prefix: str = ""):
+    """A user's YAML (or JSON) file's data; a file that cannot be read or parsed raises ``error`` with one line,
+    ``prefix`` first (e.g. the option that named the file)."""
+    import yaml
+    try:
+        with open(path) as f:
+            return yaml.safe_load(f)
+    except OSError as exc:
+        raise error(f"{prefix}{path}: cannot read it ({exc.strerror})") from None
+    except yaml.YAMLError as exc:
+        raise error(f"{prefix}{path}: not YAML or JSON ({str(exc).splitlines()[0]})") from None

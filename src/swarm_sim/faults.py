@@ -157,15 +157,8 @@ def from_mappings(items, names, where: str = "faults") -> list[Fault]:
 
 
 def load_file(path, names) -> list[Fault]:
-    import yaml
-    try:
-        with open(path) as f:
-            items = yaml.safe_load(f)
-    except OSError as exc:
-        raise FaultError(f"--faults {path}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise FaultError(f"--faults {path}: not YAML ({str(exc).splitlines()[0]})") from None
-    return from_mappings(items, names, str(path))
+    from swarm_core.usage import read_yaml
+    return from_mappings(read_yaml(path, FaultError, "--faults "), names, str(path))
 
 
 def random_failures(names, rate_per_min: float, duration: float, seed: int) -> list[Fault]:

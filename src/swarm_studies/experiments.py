@@ -451,6 +451,10 @@ def _main(argv=None) -> int:
     ap.add_argument("--resilience", action="store_true",
                     help="the resilience study instead (swarm_studies.resilience): faults and malicious agents at 20 s, "
                          "10 robots, 120 s; default payloads peanut and cross, one seed")
+    ap.add_argument("--transport", action="store_true",
+                    help="the collective-transport study instead (swarm_studies.transport_study): every method's "
+                         "distribution, then the same transport, against the baseline without distribution, on the "
+                         "presets and a user's payload, 3 seeds, and faults during the transport (the pure loop)")
     ap.add_argument("--offline", action="store_true",
                     help="the pure closed loop (swarm_studies.offline: the same World and Controllers in lockstep, no "
                          "DDS, no bags) instead of the graph: the sweep's tables without figures; with "
@@ -468,6 +472,9 @@ def _main(argv=None) -> int:
     ap.add_argument("--bags", default=None, help="bag folder (default runs/experiments[-quick])")
     o = ap.parse_args(argv)
     scheduler = execution.scheduler_of(o, ap)
+    if o.transport:
+        from . import transport_study
+        return transport_study.run(3 if o.seeds is None else o.seeds, scheduler, Path(o.out or "docs/results"))
     if o.resilience:
         from . import resilience
         if o.offline:

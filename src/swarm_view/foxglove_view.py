@@ -120,7 +120,8 @@ LAYOUT_ROBOTS = 10       # the layout's plots list this many load shares and sca
 def layout(robots: int = LAYOUT_ROBOTS) -> str:
     """The Foxglove layout of ``docs/foxglove-layout.json`` (the SDK's layout API; a test keeps the file in sync):
     the 3D scene from above in ``world`` with the markers and the proximity scans, the CoM error and the load shares
-    over time, and the agents' state table."""
+    over time (and, in a tab, each robot's force on the payload during a transport: ``/swarm/forces``), and the
+    agents' state table."""
     import json
 
     from foxglove import layouts as L
@@ -143,12 +144,18 @@ def layout(robots: int = LAYOUT_ROBOTS) -> str:
         paths=[L.PlotSeries(value=f"/swarm/state.load_shares[{i}]", label=robot_name(i), enabled=True,
                             timestamp_method="headerStamp") for i in range(robots)],
         show_legend=True, legend_display="left"))
+    forces = L.PlotPanel(title="force on the payload [N] (transport)", config=L.PlotConfig(
+        paths=[L.PlotSeries(value=f"/swarm/forces.force[{i}]", label=robot_name(i), enabled=True,
+                            timestamp_method="headerStamp") for i in range(robots)],
+        min_y_value=0.0, show_legend=True, legend_display="left", y_axis_label="N"))
     states = L.TablePanel(title="agents (/swarm/status)", config=L.TableConfig(topic_path="/swarm/status"))
     transitions = L.StateTransitionsPanel(title="agent states", config=L.StateTransitionsConfig(paths=[
         L.StateTransitionsSeries(value=f'/swarm/status{{robot=="{robot_name(i)}"}}.state_name', label=robot_name(i),
                                  timestamp_method="headerStamp") for i in range(robots)]))
     right = L.SplitContainer(direction="column", items=[
-        L.SplitItem(proportion=1, content=err), L.SplitItem(proportion=1, content=shares),
+        L.SplitItem(proportion=1, content=err),
+        L.SplitItem(proportion=1, content=L.TabContainer(tabs=[L.TabItem(title="load shares", content=shares),
+                                                              L.TabItem(title="forces", content=forces)])),
         L.SplitItem(proportion=1, content=L.TabContainer(tabs=[L.TabItem(title="states", content=transitions),
                                                               L.TabItem(title="status table", content=states)]))])
     top = L.Layout(content=L.SplitContainer(direction="row", items=[L.SplitItem(proportion=1.4, content=scene),

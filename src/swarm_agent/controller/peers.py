@@ -47,6 +47,9 @@ class PeerParams:
                                      "noisy readings do not make a still peer look fast: 1 s did, docs/controller.md)")
 
 
+_TRANSPORTING = (State.TRANSPORT, State.ARRIVED)
+
+
 class Peer(NamedTuple):
     """A peer when last heard (immutable: made once per peer and tick, n² per tick across a swarm)."""
     heard: float
@@ -184,7 +187,8 @@ class PeerModel:
         """``distrust``: measure each heard peer's speed over ``distrust_window`` (its world position from this
         robot's pose and its range-and-bearing reading) and distrust it for the rest of the run if no honest agent
         would move so: faster than ``honest_speed``, or faster than ``still_speed`` while announcing DONE or HOLD
-        all along (a liar announcing DONE while it drives, a dragger). A distrusted peer is waited for no more; one
+        all along (a liar announcing DONE while it drives, a dragger). A peer announcing TRANSPORT or ARRIVED
+        moves with the payload by design and is not judged by its speed. A distrusted peer is waited for no more; one
         that drove faster than ``honest_speed`` (a dragger) is never counted in the centroid estimate again, one
         that only lied about standing still is counted while it stands still (a liar that carries)."""
         if s.pose is None:
@@ -192,6 +196,9 @@ class PeerModel:
         for r in robots:
             px, py = world_position(s.pose, r)
             data = self.last_heard[r.sender].data
+            if data is not None and data.state in _TRANSPORTING:   # it moves with the payload: no speed to judge
+                self._anchor.pop(r.sender, None)
+                continue
             still = data is not None and data.state in (State.DONE, State.HOLD)
             t0, x0, y0, still0 = self._anchor.get(r.sender, (s.t, px, py, still))
             still0 = still0 and still
