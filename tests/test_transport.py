@@ -226,3 +226,26 @@ def test_a_transport_run_is_longer_by_default_and_gives_the_simulator_its_goal()
     o = launch.build_parser().parse_args(["-n", "3"])
     launch.validate(o)
     assert o.duration == composition.DURATION
+
+
+def test_the_payload_follows_the_waypoints():
+    """Two waypoints: the beacon shows the second once the CoM passed within 10 cm of the first; the payload ends
+    at the second, its way close to the two straight legs."""
+    from swarm_studies import offline
+    pl = preset("cross")
+    cfg = WorldConfig(seed=0, publish_odom=True, goal_x=1.5, goal_y=0.0, **PLATE)
+    r = offline.run(pl, 10, 110, config=cfg, method="potential-refine", seed=0, params={"transport_start": 30.0},
+                    waypoints=[(1.5, 1.5)])
+    com = np.array(r.com)
+    assert np.hypot(com[:, 0] - 1.5, com[:, 1]).min() <= transport.REACH
+    s = offline.summary(r)
+    assert s["goal"] == [1.5, 1.5] and s["waypoints"] == 2 and s["goal_reached"], s
+    assert s["path_error_max_m"] < 0.15, s
+
+
+def test_the_installed_parameter_files_leave_the_goal_to_the_launcher():
+    """`--params sim` with `--goal`: the installed file must not put the goal (or the ground) back to its default."""
+    from swarm_bringup.parameters import installed_texts
+    sim = installed_texts()["sim.yaml"]
+    for name in ("goal_x", "goal_y", "goal_waypoints", "ground_friction", "friction_points"):
+        assert f"    # {name}:" in sim, name

@@ -32,7 +32,7 @@ swarm_sim:
     markers_period: 0.0    # sim seconds between scenes on /swarm/markers (visualization_msgs/MarkerArray); 0 = every tick; negative = no scene
     markers_wall_rate: 10.0    # realtime mode: at most this many scenes per wall second (0 = no cap)
     # slots: [.nan]    # set by swarm-launch (its options, the method); planned grasp slots [x0, y0, x1, y1, ...] in world, drawn in the scene (swarm-launch sets them for the planned methods)
-    goal_waypoints: [.nan]    # transport: the goals after the first (goal_x, goal_y), [x1, y1, x2, y2, ...] in world [m]: the goal beacon moves on to the next once the payload's CoM is within 0.1 m of the one it shows
+    # goal_waypoints: [.nan]    # set by swarm-launch (its options, the method); transport: the goals after the first (goal_x, goal_y), [x1, y1, x2, y2, ...] in world [m]: the goal beacon moves on to the next once the payload's CoM is within 0.1 m of the one it shows
     # faults: [""]    # set by swarm-launch (its options, the method); scheduled faults, each ROBOT:KIND[=ARG]@T (swarm_sim.faults: stop, remove, sensor=proximity|rab/drop|freeze, join[=X,Y,YAW]); e.g. ['fb3:stop@30']
     # faults_file: ''    # set by swarm-launch (its options, the method); a YAML list of faults ({robot, kind, t, sensor, mode, pose}), added to 'faults'
     # malicious: [""]    # set by swarm-launch (its options, the method); malicious agents as ROBOT:ATTACK (lie, push, drag; the attack itself is the agent's 'attack' parameter): flagged in /swarm/state, and push/drag ones never count as carriers
@@ -42,10 +42,10 @@ swarm_sim:
     substeps: 10    # physics steps per tick
     payload_mass: .nan    # payload mass [kg]; NaN = its area times payload_density
     payload_density: 40.0    # payload mass per area [kg/m^2] when payload_mass is NaN (40: the presets weigh 20-31 kg)
-    ground_friction: 1.0    # Coulomb friction coefficient between the payload and the ground
+    # ground_friction: 1.0    # set by swarm-launch (its options, the method); Coulomb friction coefficient between the payload and the ground
     payload_friction_force: .nan    # ground friction bound on the payload [N]; NaN = ground_friction x mass x g
     payload_friction_torque: .nan    # ground friction torque bound on the payload [N m]; NaN = ground_friction x mass x g x the mean distance of its area from the CoM (a plate pressing evenly on the ground)
-    friction_points: 0    # 0: the payload's ground friction is one pivot and one gear joint at the CoM (static bounds, force and torque apart); N > 0: the payload's area as about N points, each resisting its own sliding with its share of the friction bound (a plate's Coulomb friction, translation and rotation coupled; transport runs)
+    # friction_points: 0    # set by swarm-launch (its options, the method); 0: the payload's ground friction is one pivot and one gear joint at the CoM (static bounds, force and torque apart); N > 0: the payload's area as about N points, each resisting its own sliding with its share of the friction bound (a plate's Coulomb friction, translation and rotation coupled; transport runs)
     robot_surface_friction: 0.2    # pymunk friction coefficient of robot shapes (pairs multiply)
     payload_surface_friction: 0.2    # pymunk friction coefficient of the payload's shapes
     max_force: 15.0    # largest force a foot-bot's drive exerts [N]
@@ -60,7 +60,7 @@ swarm_sim:
     rab_bearing_noise: 0.0    # std of Gaussian bearing noise [rad]
     rab_drop: 0.0    # probability that one range-and-bearing packet is lost
     rab_occlusion: false    # the payload blocks robot-to-robot range-and-bearing lines of sight
-    goal_x: .nan    # [m] world x of the transport goal's beacon (sender 'goal'); NaN = no goal (issue #28)
-    goal_y: .nan    # [m] world y of the transport goal's beacon
+    # goal_x: .nan    # set by swarm-launch (its options, the method); [m] world x of the transport goal's beacon (sender 'goal'); NaN = no goal (issue #28)
+    # goal_y: .nan    # set by swarm-launch (its options, the method); [m] world y of the transport goal's beacon
     goal_range: 0.0    # range [m] at which the goal beacon is heard; 0 = everywhere (a lighthouse on the goal)
     # publish_odom: false    # set by swarm-launch (its options, the method); run the positioning sensor /<robot>/odom (the planned methods need it)
