@@ -249,3 +249,32 @@ def test_the_installed_parameter_files_leave_the_goal_to_the_launcher():
     sim = installed_texts()["sim.yaml"]
     for name in ("goal_x", "goal_y", "goal_waypoints", "ground_friction", "friction_points"):
         assert f"    # {name}:" in sim, name
+
+
+def test_the_study_table_has_every_cell_and_reads_back_its_csv(tmp_path):
+    """swarm-experiments --transport's table from its rows, and again from its csv (--report-only): every method
+    and payload has a cell, a goal not reached counts as such (a csv holds 'False', which is truthy as text)."""
+    import csv
+
+    from swarm_studies import transport_study as T
+    rows = []
+    for k, (m, p, seed, fault) in enumerate(T.cases(2)):
+        rows.append({"method": m, "payload": p, "seed": seed, "fault": fault, "goal_reached": k % 3 != 0,
+                     "time_to_goal_s": 20.0, "transport_start_com_error_m": 0.002 * (1 + k % 5),
+                     "rotation_deg_per_m": 1.0 + k % 4, "force_spread": 0.05, "robots_gripping": 10,
+                     "payload_drift_m": 0.0, "distrusted": "-"})
+    T.write_markdown(rows, tmp_path / "a.md", 2)
+    with open(tmp_path / "transport.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=T.COLUMNS, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    assert T.run(2, "local:1", tmp_path, report_only=True) == 0
+    text = (tmp_path / "transport.md").read_text()
+    assert text == (tmp_path / "a.md").read_text()
+    table = [line for line in text.splitlines() if line.startswith("| ") and not line.startswith("| method")]
+    assert len(table) == len(T.METHODS) + len(T.FAULT_METHODS) * (len(T.FAULTS))
+    assert all("-" not in line.split("|")[2] for line in table[:len(T.METHODS)])
+    n = sum(1 for r in rows if (r["method"], r["payload"], r["fault"]) == ("potential", "circle", "none"))
+    reached = sum(r["goal_reached"] for r in rows if (r["method"], r["payload"], r["fault"]) ==
+                  ("potential", "circle", "none"))
+    assert f"| potential | {reached}/{n};" in text

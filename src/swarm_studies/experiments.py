@@ -463,7 +463,8 @@ def _main(argv=None) -> int:
                     help="with --resilience: only these scenarios (names as in the table, e.g. 'stop 3')")
     ap.add_argument("--report-only", action="store_true",
                     help="with --resilience: no runs; the tables and figures from the complete bags there are; with "
-                         "--offline: the tables from the runs-offline.csv there is")
+                         "--offline: the tables from the runs-offline.csv there is; with --transport: its table "
+                         "from the transport.csv there is")
     ap.add_argument("--quick", action="store_true",
                     help="one seed, circle and cross, 3 and 10 robots, all methods (under 10 minutes here)")
     execution.add_argument(ap)
@@ -474,7 +475,8 @@ def _main(argv=None) -> int:
     scheduler = execution.scheduler_of(o, ap)
     if o.transport:
         from . import transport_study
-        return transport_study.run(3 if o.seeds is None else o.seeds, scheduler, Path(o.out or "docs/results"))
+        return transport_study.run(3 if o.seeds is None else o.seeds, scheduler, Path(o.out or "docs/results"),
+                                   o.report_only)
     if o.resilience:
         from . import resilience
         if o.offline:

@@ -81,8 +81,24 @@ def _task(case):
     return run_case(case, series=case[2] == 0 and case[3] == "none")
 
 
-def run(seeds: int, scheduler: str, out: Path) -> int:
+def _typed(row: dict) -> dict:
+    """A row read back from transport.csv, with the types it was written with."""
+    out = dict(row)
+    for k, v in row.items():
+        if k in ("method", "payload", "fault", "distrusted"):
+            continue
+        out[k] = None if v in ("", "None") else v == "True" if v in ("True", "False") else float(v)
+    out["seed"] = int(out["seed"])
+    return out
+
+
+def run(seeds: int, scheduler: str, out: Path, report_only: bool = False) -> int:
     out.mkdir(parents=True, exist_ok=True)
+    if report_only:              # the table again from the csv there is (the figures need the runs)
+        rows = [_typed(r) for r in csv.DictReader(open(out / "transport.csv", newline=""))]
+        write_markdown(rows, out / "transport.md", len({r["seed"] for r in rows}))
+        print(f"{len(rows)} runs from {out}/transport.csv; table in {out}/transport.md")
+        return 0
     todo = cases(seeds)
     rows, errors = execution.run(_task, todo, scheduler, "transport",
                                  label=lambda c: f"{c[0]} {c[1]} s{c[2]} {c[3]}")
@@ -107,8 +123,11 @@ def _med(rows, key, scale=1.0, fmt="{:.1f}"):
 
 def cell(rows) -> str:
     reached = sum(bool(r["goal_reached"]) for r in rows)
+    short = [int(r["robots_gripping"]) for r in rows if r.get("robots_gripping") is not None
+             and int(r["robots_gripping"]) < ROBOTS]
     return (f"{reached}/{len(rows)}; {_med(rows, 'time_to_goal_s')} s; {_med(rows, 'transport_start_com_error_m', 1000)}"
-            f" mm; {_med(rows, 'rotation_deg_per_m', fmt='{:.2f}')} deg/m; {_med(rows, 'force_spread', fmt='{:.3f}')}")
+            f" mm; {_med(rows, 'rotation_deg_per_m', fmt='{:.2f}')} deg/m; {_med(rows, 'force_spread', fmt='{:.3f}')}"
+            + (f"; only {', '.join(map(str, short))} gripping in {len(short)}" if short else ""))
 
 
 def spearman(x, y) -> float:
@@ -116,6 +135,11 @@ def spearman(x, y) -> float:
     x, y = np.asarray(x, float), np.asarray(y, float)
     rx, ry = np.argsort(np.argsort(x)), np.argsort(np.argsort(y))
     return float(np.corrcoef(rx, ry)[0, 1])
+
+
+def _worst_drift(rows) -> str:
+    r = max(rows, key=lambda r: float(r["payload_drift_m"] or 0))
+    return f"{r['method']}, {r['payload']}, seed {r['seed']}, fault {r['fault']}"
 
 
 def write_markdown(rows, path: Path, seeds: int) -> None:
@@ -159,6 +183,9 @@ def write_markdown(rows, path: Path, seeds: int) -> None:
               f"{_med(bl, 'force_spread', fmt='{:.3f}')}. Spearman's rank correlation of the start CoM error with "
               f"|rotation per metre|: {spearman(err, rot):.2f}, with the force spread: {spearman(err, spread):.2f} "
               f"({len(err)} runs).", "",
+              f"Before the transport nothing should move the payload: on this lighter ground the largest drift "
+              f"before it was {max(float(r['payload_drift_m'] or 0) for r in rows) * 1000:.1f} mm "
+              f"({_worst_drift(rows)}), below the 3 cm the runs flag.", "",
               "![paths](transport_paths.png)", "", "![force shares](transport_forces.png)", "",
               "![spread and rotation against the start CoM error](transport_spread.png)", ""]
     faults = [r for r in rows if r["fault"] != "none"]
