@@ -239,16 +239,18 @@ def figures(rows, out: Path) -> None:
     plt.close(fig)
     # force shares over time: hybrid against the baseline, peanut, seed 0
     fig, axes = plt.subplots(1, 2, figsize=(12, 3.8), sharey=True)
+    arrived = {(r["method"], r["payload"]): r.get("time_to_goal_s") for r in rows if "series" in r}
     for ax, m in zip(axes, ("hybrid", "baseline")):
         sr = with_series.get((m, "peanut"))
         if sr is None:
             continue
+        end = arrived.get((m, "peanut")) or float(sr["t"][-1])
+        keep = sr["t"][:len(sr["shares"])] <= end      # (once there, the robots hold it: shares of nothing)
         for j in range(sr["shares"].shape[1]):
-            ax.plot(sr["t"][:len(sr["shares"])], sr["shares"][:, j], lw=0.8)
+            ax.plot(sr["t"][:len(sr["shares"])][keep], sr["shares"][keep, j], lw=0.8)
         ax.axhline(1 / ROBOTS, color="k", ls="--", lw=0.8)
-        ax.set_title(f"{m}, peanut, seed 0: each robot's share of the force")
+        ax.set_title(f"{m}, peanut, seed 0: each robot's share of the force, until the goal")
         ax.set_xlabel("time since the transport began [s]")
-        ax.set_xlim(0, 30)
     axes[0].set_ylabel("share of the total force")
     fig.tight_layout()
     fig.savefig(out / "transport_forces.png", dpi=110)
