@@ -278,3 +278,16 @@ def test_the_study_table_has_every_cell_and_reads_back_its_csv(tmp_path):
     reached = sum(r["goal_reached"] for r in rows if (r["method"], r["payload"], r["fault"]) ==
                   ("potential", "circle", "none"))
     assert f"| potential | {reached}/{n};" in text
+
+
+def test_the_scene_draws_the_goal_and_the_way_so_far():
+    from swarm_sim import scene
+    m = scene.markers(["fb0"], np.zeros((1, 3)), [True], [False], preset("square").vertices, (0.0, 0.0),
+                      {"fb0": "TRANSPORT"}, goal=(3.0, 1.0), path=[(0.0, 0.0), (0.5, 0.2)])
+    by = {x.ns: x for x in m}
+    assert (by["goal"].x, by["goal"].y) == (3.0, 1.0) and len(by["path"].points) == 2
+    assert by["robots"].color == scene.STATE_COLORS["TRANSPORT"]
+    from swarm_agent.states import State
+    assert set(State.__members__) <= set(scene.STATE_COLORS)        # every state has its colour in the scene
+    assert "goal" not in {x.ns for x in scene.markers(["fb0"], np.zeros((1, 3)), [True], [False],
+                                                     preset("square").vertices, (0.0, 0.0))}
