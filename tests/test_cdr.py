@@ -19,10 +19,10 @@ STAMP = (123, 456789)
 
 
 def same_wire(ours: bytes, msg):
-    """Our bytes are rclpy's bytes up to padding: same length, and rclpy reads both back as the same message
-    (``msg`` itself up to float32 rounding)."""
+    """Our bytes are rclpy's bytes up to padding: the same length (rclpy's padded to 4 bytes, as Fast DDS carries
+    every payload), and rclpy reads both back as the same message (``msg`` itself up to float32 rounding)."""
     theirs = serialize_message(msg)
-    assert len(ours) == len(theirs)
+    assert len(ours) in (len(theirs), len(theirs) + (-len(theirs)) % 4)
     assert deserialize_message(ours, type(msg)) == deserialize_message(theirs, type(msg))
     return theirs
 
@@ -91,8 +91,11 @@ def test_actuation_matches_rclpy(frame, data, gripper):
 
 def test_an_actuation_recorded_before_the_gripper_reads_as_open():
     """Bags of earlier runs hold Actuation without the gripper byte: it decodes, gripper False."""
-    old = cdr.encode_actuation(STAMP, "fb0/base_link", (0.1, 0.0, 0.0), (0.0, 0.0, 0.2), b"S\x01")[:-1]
-    assert cdr.decode_actuation(old)[-2:] == (b"S\x01", False)
+    w = cdr._twist_stamped(STAMP, "fb0/base_link", (0.1, 0.0, 0.0), (0.0, 0.0, 0.2))
+    w.octets(b"S\x01")                           # the message as it was: no gripper byte, with or without padding
+    for old in (bytes(w.b), bytes(w.b) + bytes((-len(w.b)) % 4)):
+        assert cdr.decode_actuation(old)[-2:] == (b"S\x01", False)
+    assert cdr.decode_actuation(cdr.encode_actuation(STAMP, "fb0/base_link", data=b"S\x01", gripper=True))[-1]
 
 
 @pytest.mark.parametrize("frame", FRAMES)

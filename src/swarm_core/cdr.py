@@ -281,10 +281,13 @@ def decode_rab_data(r: _Reader):
 # ---- swarm_msgs/Actuation -----------------------------------------------------------------------------------------
 def encode_actuation(stamp, frame_id: str, linear=(0.0, 0.0, 0.0), angular=(0.0, 0.0, 0.0), data: bytes = b"",
                      gripper: bool = False) -> bytes:
-    """Actuation is a TwistStamped followed by the broadcast bytes and the gripper (a bool)."""
+    """Actuation is a TwistStamped followed by the broadcast bytes and the gripper (a bool), padded to 4 bytes as
+    the DDS wire carries it (Fast DDS pads every payload so: a bundle's packet must be the bytes a reader of the
+    robot's own topic gets, so that a bag is the same either way)."""
     w = _twist_stamped(stamp, frame_id, linear, angular)
     w.octets(bytes(data))
     w.b.append(1 if gripper else 0)
+    w.b += bytes(_pad(len(w.b), 4))
     return bytes(w.b)
 
 
