@@ -320,7 +320,8 @@ class World:
         # are written back as read.
         here, robot_rows, ctrl_rows = self._rows()
         v, w = self._cmd[here, 0], self._cmd[here, 1]
-        gripped = [(k, self.bodies[i]) for k, i in enumerate(here.tolist()) if self.gripped[i]]
+        gripped = [(k, self.bodies[here[k]]) for k in np.flatnonzero(self.gripped[here]).tolist()] \
+            if self._grips else ()
         measure = self.goal is not None or bool(self._grips)
         if measure:
             impulse = np.zeros(self.n)
