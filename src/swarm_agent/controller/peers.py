@@ -48,6 +48,8 @@ class PeerParams:
 
 
 _TRANSPORTING = (State.TRANSPORT, State.ARRIVED)
+_BEACONS = frozenset((BEACON, GOAL))     # the emitters that are not robots
+_STILL = (State.DONE, State.HOLD)        # a peer announcing these says it stands still
 
 
 class Peer(NamedTuple):
@@ -94,10 +96,11 @@ class PeerModel:
         t, heard, decode, make = s.t, self.last_heard, protocol.decode_cached, _PEER
         for r in s.rab:
             sender, rng, bearing, data = r
-            if sender == BEACON:
-                beacon = r
-            elif sender == GOAL:
-                self.goal = r
+            if sender in _BEACONS:
+                if sender == BEACON:
+                    beacon = r
+                else:
+                    self.goal = r
             else:
                 robots.append(r)
                 heard[sender] = make((t, rng, bearing, decode(bytes(data[:4]))))
@@ -196,10 +199,11 @@ class PeerModel:
         for r in robots:
             px, py = world_position(s.pose, r)
             data = self.last_heard[r.sender].data
-            if data is not None and data.state in _TRANSPORTING:   # it moves with the payload: no speed to judge
+            state = None if data is None else data.state
+            if state in _TRANSPORTING:                     # it moves with the payload: no speed to judge
                 self._anchor.pop(r.sender, None)
                 continue
-            still = data is not None and data.state in (State.DONE, State.HOLD)
+            still = state in _STILL
             t0, x0, y0, still0 = self._anchor.get(r.sender, (s.t, px, py, still))
             still0 = still0 and still
             if s.t - t0 >= self.p.distrust_window - 1e-9:

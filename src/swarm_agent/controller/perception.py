@@ -58,7 +58,7 @@ def payload_rays(p: PerceptionParams, proximity, rab) -> list[tuple[float, float
     """(angle, reading) of the rays that see the payload: hits not explained by a nearby robot (RAB)."""
     reach = 2 * footbot.RADIUS + footbot.PROXIMITY_RANGE + p.robot_ray_reach
     robots = [(r.bearing, math.asin(min(1.0, footbot.RADIUS / max(r.range, MIN_RANGE))) + p.robot_ray_margin)
-              for r in rab if r.sender != BEACON and r.sender != GOAL and r.range < reach]
+              for r in rab if r.range < reach and r.sender != BEACON and r.sender != GOAL]
     out = []
     pi, tau = math.pi, 2 * math.pi
     for ang, val in zip(footbot.PROXIMITY_ANGLES, proximity):

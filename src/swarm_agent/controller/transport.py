@@ -54,7 +54,7 @@ class Transport(Behaviour):
     def before(self, v: Percept) -> None:
         """Every tick, before the state's handler: whether to start the transport now."""
         c = self.c
-        if c.state in _MOVING or c.state == State.FAILED or c.peers.goal is None:
+        if c.peers.goal is None or c.state in _MOVING or c.state == State.FAILED:
             return
         t, p = v.t, c.p
         peers = c.peers.trusted(t)
