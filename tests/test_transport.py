@@ -291,3 +291,10 @@ def test_the_scene_draws_the_goal_and_the_way_so_far():
     assert set(State.__members__) <= set(scene.STATE_COLORS)        # every state has its colour in the scene
     assert "goal" not in {x.ns for x in scene.markers(["fb0"], np.zeros((1, 3)), [True], [False],
                                                      preset("square").vertices, (0.0, 0.0))}
+
+
+def test_no_rotation_per_metre_without_a_way():
+    t = np.arange(5) * 0.1
+    m = transport.metrics(t, np.zeros((5, 2)), np.r_[0, 0, 1e-6, 2e-6, 3e-6], np.ones((5, 2)), np.ones((5, 2), bool),
+                          [(1.0, 0.0)])
+    assert m["travelled_m"] == 0.0 and m["rotation_deg_per_m"] is None and not m["goal_reached"]

@@ -67,3 +67,18 @@ def test_the_bag_agrees_with_the_offline_loop(transported):
         assert s[key] == pytest.approx(o[key], abs=1e-9), key
     for key in ("final_goal_distance_m", "rotation_deg", "mean_total_force_n"):
         assert s[key] == pytest.approx(o[key], rel=1e-6, abs=1e-9), key
+
+
+def test_a_swarm_too_weak_for_its_payload_is_told_and_fails(tmp_path):
+    """Two foot-bots (30 N) and the circle (92 N of friction on the transport's ground): the simulator says so on
+    /swarm/events at tick 0, the summary prints it, and the run exits 1 (the goal not reached)."""
+    from helpers import env_for, fresh_domain
+    domain, bag = fresh_domain(), tmp_path / "run.mcap"
+    argv = [sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "--quiet", "--shape", "circle",
+            "-n", "2", "--goal", "2,0", "--duration", "3", "--record", str(bag)]
+    proc = subprocess.run(argv, env=env_for(domain), capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1, proc.stdout[-3000:] + proc.stderr[-2000:]
+    s = json.loads(bag.with_name("run.summary.json").read_text())
+    weak = [e for e in s["events"] if e["kind"] == "transport_too_weak"]
+    assert len(weak) == 1 and weak[0]["tick"] == 0 and "2 foot-bots x 15 N = 30 N" in weak[0]["detail"], s["events"]
+    assert "cannot move this payload" in proc.stdout

@@ -315,7 +315,7 @@ def format_summary(s: dict) -> str:
         lines.append(f"  failed robots    {brief(s['failed_robots'])} ({s['live_robots']} of {s['robots']} live)")
     for e in s["events"]:
         lines.append(f"  event            t {e['t']:.1f} s: {e['robot']} {e['kind']}"
-                     + (f" ({e['detail']})" if e["kind"] == "agent_failure" else ""))
+                     + (f" ({e['detail']})" if e["kind"] in ("agent_failure", "transport_too_weak") else ""))
     lines.append(f"  ended            {s['end_reason']}" + ("" if s["complete"] else
                  f" (INCOMPLETE run: {s['tick_gaps']} ticks missing, {s['tick_repeats']} repeated"
                  + (f", the last {s['missing_end_ticks']} not recorded" if s.get("missing_end_ticks") else "") + ")"))

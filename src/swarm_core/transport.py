@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 REACH = 0.10          # [m] the payload's CoM within this of the goal: it got there (the issue's criterion)
+MIN_TRAVEL = 0.01     # [m] a rotation per metre over less than this is noise, not a figure
 
 
 def shares(forces) -> np.ndarray:
@@ -78,7 +79,7 @@ def metrics(t, com, yaw, forces, gripped, goals, start_error: float = float("nan
         "path_error_mean_m": float(err.mean()) if len(err) else 0.0,
         "travelled_m": travelled,
         "rotation_deg": float(math.degrees(yaw[k1] - yaw[k0])),
-        "rotation_deg_per_m": float(math.degrees(turned) / travelled) if travelled > 0 else None,
+        "rotation_deg_per_m": float(math.degrees(turned) / travelled) if travelled >= MIN_TRAVEL else None,
         "robots_gripping": int(gripped[k0:k1 + 1].any(axis=0).sum()),
         "mean_force_n": {int(i): float(mean[i]) for i in np.flatnonzero(users)},
         "mean_total_force_n": float(push.sum(axis=1).mean()) if len(push) else 0.0,

@@ -142,9 +142,9 @@ class SimNode(Node):
         self.forces_pub = self.create_publisher(PayloadForces, "/swarm/forces", RELIABLE) \
             if self.world.goal is not None else None
         self._path: list = []
-        weak = transport.too_weak(self.world)
-        if weak:
-            self.get_logger().warning(weak)
+        self._weak = transport.too_weak(self.world)     # said in the log now and on /swarm/events at tick 0
+        if self._weak:
+            self.get_logger().warning(self._weak)
         self.tf_pub = self.create_publisher(TFMessage, "/tf", RELIABLE)
         self.tf_static_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED)
         self.markers_pub = self.create_publisher(MarkerArray, "/swarm/markers", RELIABLE)
@@ -274,6 +274,8 @@ class SimNode(Node):
         self.last_state = g
         if self.forces_pub is not None:
             self._publish_forces(stamp, g)
+            if self._weak and g.tick == 0:
+                self._event("payload", "transport_too_weak", self._weak)
         if not self._drift_flagged and invariants.drift_exceeded(moved, turned):
             self._drift_flagged = True        # nothing should move the payload before transport: say so, loudly
             why = (f"the payload moved {moved * 1000:.1f} mm and turned {math.degrees(turned):.1f} deg since tick 0 "
