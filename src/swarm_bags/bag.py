@@ -143,22 +143,23 @@ def load_run(path, keep_states=False) -> RunData:
     return d
 
 
-def _transport_start_index(d: RunData):
-    """The index (in ``d.t``) of the last tick before a gripper held the payload, or None (no transport)."""
-    k = next((k for k, t in enumerate(d.t) if float(t) in d.forces and d.forces[float(t)][1].any()), None)
-    return None if k is None else max(k - 1, 0)
-
-
-def transport_summary(d: RunData, names) -> dict:
-    """The transport's metrics (:mod:`swarm_core.transport`, as the offline loop gives them) from /swarm/forces and
-    /swarm/state; {} for a run without a goal."""
+def transport_series(d: RunData, n: int):
+    """(forces, gripped), one row per /swarm/state of ``d`` (zeros where no /swarm/forces came with it), or None for
+    a run without a goal."""
     if not d.forces:
-        return {}
-    n = len(names)
+        return None
     none = (np.zeros(n), np.zeros(n, bool))
     rows = [d.forces.get(float(t), none) for t in d.t]
-    forces, gripped = np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
-    k = _transport_start_index(d)
+    return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
+
+
+def transport_summary(d: RunData, names, series) -> dict:
+    """The transport's metrics (:mod:`swarm_core.transport`, as the offline loop gives them) from /swarm/forces and
+    /swarm/state (``series``: :func:`transport_series`); {} for a run without a goal."""
+    if series is None:
+        return {}
+    forces, gripped = series
+    k = transport.start_index(gripped)
     start_error = float(d.live_com_error[k]) if k is not None else math.nan
     m = transport.metrics(d.t, d.com, d.yaw, forces, gripped, d.goals, start_error)
     return transport.named(m, list(names))
@@ -215,7 +216,8 @@ def summary(path) -> dict:
     gaps, repeats = tick_continuity(d.ticks)
     # the payload's CoM in the world frame at the first and last tick (the frame's origin is not the CoM); in a
     # transport run, at the tick the transport began (before it, nothing should move the payload)
-    k = _transport_start_index(d)
+    series = transport_series(d, len(f.robots))
+    k = None if series is None else transport.start_index(series[1])
     if k is None:
         moved = float(math.hypot(f.com.x - d.first.com.x, f.com.y - d.first.com.y))
         turned = invariants.rotation(p0.theta, p1.theta)
@@ -253,7 +255,7 @@ def summary(path) -> dict:
         "complete": end_reason == "completed" and gaps == 0 and repeats == 0 and d.ticks[:1] == [0]
         and (expected is None or (d.ticks and max(d.ticks) == expected)),
         "missing_end_ticks": None if expected is None or not d.ticks else max(0, expected - max(d.ticks)),
-        **transport_summary(d, f.robots),
+        **transport_summary(d, f.robots, series),
         "method": run.get("method"),
         "dispersion": run.get("dispersion"),
         "placement": run.get("placement"),

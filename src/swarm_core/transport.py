@@ -42,6 +42,14 @@ def path_error(com, start, goals) -> np.ndarray:
     return best
 
 
+def start_index(gripped) -> int | None:
+    """The index of the transport's start in per-tick series: the last tick before a gripper held the payload (the
+    first state with a grip comes after the step the grips shut in), or None (no gripper ever held it)."""
+    g = np.asarray(gripped, bool)
+    held = np.flatnonzero(g.reshape(len(g), -1).any(axis=1)) if g.size else np.zeros(0, int)
+    return max(int(held[0]) - 1, 0) if len(held) else None
+
+
 def metrics(t, com, yaw, forces, gripped, goals, start_error: float = float("nan"), reach: float = REACH) -> dict:
     """The run's transport metrics (None where there was no transport). ``goals``: the goal, or the waypoints in
     order (the last is where the payload must get); ``start_error``: the CoM error over every live robot at the
@@ -50,13 +58,12 @@ def metrics(t, com, yaw, forces, gripped, goals, start_error: float = float("nan
     goal = None if goals is None else goals[-1]
     t = np.asarray(t, float)
     gripped = np.asarray(gripped, bool).reshape(len(t), -1) if len(t) else np.zeros((0, 0), bool)
-    held = np.flatnonzero(gripped.any(axis=1)) if gripped.size else np.zeros(0, int)
-    if goal is None or not len(held):
+    k0 = start_index(gripped)
+    if goal is None or k0 is None:
         return {"transport_start_s": None}
     com = np.asarray(com, float).reshape(-1, 2)
     yaw = np.unwrap(np.asarray(yaw, float))
     forces = np.asarray(forces, float).reshape(len(t), -1)
-    k0 = max(int(held[0]) - 1, 0)     # (the first state with a grip is after the step the grips shut in)
     dist = np.hypot(com[:, 0] - goal[0], com[:, 1] - goal[1])
     there = np.flatnonzero((dist <= reach) & (np.arange(len(t)) >= k0))
     k1 = int(there[0]) if len(there) else len(t) - 1

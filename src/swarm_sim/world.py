@@ -28,14 +28,18 @@ _ANGLE_VEL = _F.ANGLE | _F.VELOCITY | _F.ANGULAR_VELOCITY     # records [angle, 
 _POSE = _F.POSITION | _F.ANGLE                                 # records [angle, x, y]
 
 
-def plate_points(payload: Payload, n: int) -> np.ndarray:
-    """About ``n`` points on a square grid inside the payload (payload frame): where a plate's ground friction acts
-    (``friction_points``); at least one (the CoM)."""
-    step = math.sqrt(payload.area / max(n, 1))
+def _grid_inside(payload: Payload, step: float) -> np.ndarray:
+    """The centres of a square grid of ``step`` [m] over the payload's bounds that lie inside it (payload frame)."""
     x0, y0, x1, y1 = payload.polygon.bounds
     gx, gy = np.meshgrid(np.arange(x0 + step / 2, x1, step), np.arange(y0 + step / 2, y1, step))
     inside = shapely.contains_xy(payload.polygon, gx, gy)
-    pts = np.column_stack([gx[inside], gy[inside]])
+    return np.column_stack([gx[inside], gy[inside]])
+
+
+def plate_points(payload: Payload, n: int) -> np.ndarray:
+    """About ``n`` points on a square grid inside the payload (payload frame): where a plate's ground friction acts
+    (``friction_points``); at least one (the CoM)."""
+    pts = _grid_inside(payload, math.sqrt(payload.area / max(n, 1)))
     return pts if len(pts) else np.asarray([payload.com], float)
 
 
@@ -50,10 +54,8 @@ def payload_physics(payload: Payload, cfg) -> tuple[float, float, float]:
         torque = cfg.payload_friction_torque
     else:
         x0, y0, x1, y1 = payload.polygon.bounds
-        step = max(x1 - x0, y1 - y0) / 80
-        gx, gy = np.meshgrid(np.arange(x0 + step / 2, x1, step), np.arange(y0 + step / 2, y1, step))
-        inside = shapely.contains_xy(payload.polygon, gx, gy)
-        r = np.hypot(gx[inside] - payload.com[0], gy[inside] - payload.com[1])
+        pts = _grid_inside(payload, max(x1 - x0, y1 - y0) / 80)
+        r = np.hypot(pts[:, 0] - payload.com[0], pts[:, 1] - payload.com[1])
         torque = weight * float(r.mean()) if len(r) else weight * payload.size / 4
     for name, value in (("payload mass", mass), ("ground friction force", force), ("ground friction torque", torque)):
         if not (math.isfinite(value) and value > 0):
@@ -178,10 +180,9 @@ class World:
             # plate against that point's own velocity (so a sliding payload turns under a torque far below the
             # static bound), and the joints (velocity-level, implicit) apply them without overshooting a stop
             pts = plate_points(payload, cfg.friction_points) - com
-            self._plate = (pts, friction_force / len(pts), fr, tr, friction_force, friction_torque)
-            if not math.isfinite(cfg.payload_friction_torque):
+            if not math.isfinite(cfg.payload_friction_torque):     # the plate's own static torque bound
                 friction_torque = tr.max_force = friction_force * float(np.hypot(pts[:, 0], pts[:, 1]).mean())
-                self._plate = (*self._plate[:5], friction_torque)
+            self._plate = (pts, friction_force / len(pts), fr, tr, friction_force, friction_torque)
         space.add(*joints)
         self.friction = (friction_force, friction_torque)
         # transport (issue #28): the goal beacon, the grippers, the force each robot applies to the payload

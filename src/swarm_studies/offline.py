@@ -154,6 +154,6 @@ def transport_summary(r: OfflineRun) -> dict:
     w = r.world
     if w.goal is None:
         return {}
-    k0 = next((k for k, g in enumerate(r.gripped) if g.any()), None)
-    start_error = r.live_com_error[max(k0 - 1, 0)] if k0 is not None else math.nan
+    k0 = transport.start_index(r.gripped)
+    start_error = r.live_com_error[k0] if k0 is not None else math.nan
     return transport.named(transport.metrics(r.t, r.com, r.yaw, r.forces, r.gripped, w.goals, start_error), w.names)

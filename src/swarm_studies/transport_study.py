@@ -73,7 +73,7 @@ def run_case(case, series: bool = False) -> dict:
         k0 = next((k for k, g in enumerate(r.gripped) if g.any()), len(r.t))
         row["series"] = {"t": np.asarray(r.t[k0:]) - (r.t[k0] if k0 < len(r.t) else 0.0),
                          "com": np.asarray(r.com), "shares": np.array([transport.shares(f) for f in r.forces[k0:]]),
-                         "outline0": pl.vertices, "pose_end": r.world.payload_pose(), "k0": k0}
+                         "outline0": pl.vertices, "pose_end": r.world.payload_pose()}
     return row
 
 

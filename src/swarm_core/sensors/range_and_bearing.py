@@ -174,7 +174,7 @@ def simulate(scene, cfg, rng) -> list[Row]:
     return rows(scene.names, scene.poses, scene.alive, scene.rab_data, scene.com, rng, cfg.rab_range,
                 cfg.rab_range_noise, cfg.rab_bearing_noise, cfg.rab_drop,
                 scene.polygon if cfg.rab_occlusion else None, beacon_range=cfg.beacon_range,
-                goal=getattr(scene, "goal", None), goal_range=cfg.goal_range)
+                goal=scene.goal, goal_range=cfg.goal_range)
 
 
 def value(reading: list[Reading]) -> list[Reading]:
