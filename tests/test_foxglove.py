@@ -28,7 +28,7 @@ class Viewer:
         from websockets.sync.client import connect
         self._cm = connect(f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"], open_timeout=timeout)
         self.ws = self._cm.__enter__()
-        self.channels, self.subs, self.timeout = {}, {}, timeout
+        self.channels, self.subs, self.timeout, self.retries = {}, {}, timeout, 0
 
     def _read(self):
         m = self.ws.recv(timeout=self.timeout)
@@ -36,6 +36,12 @@ class Viewer:
             d = json.loads(m)
             if d.get("op") == "advertise":
                 self.channels.update({c["topic"]: c for c in d["channels"]})
+            elif d.get("op") == "status" and d.get("message", "").startswith("Unknown channel ID: "):
+                # the SDK can advertise a channel a moment before it takes subscriptions to it: ask again
+                cid = int(d["message"].rsplit(" ", 1)[1])
+                self.retries += 1
+                if self.retries <= 20:
+                    self._subscribe([t for t, c in self.channels.items() if c["id"] == cid])
             return None
         op, sub, stamp = struct.unpack_from("<BIQ", m)
         return (self.subs[sub], stamp, m[13:]) if op == 1 and sub in self.subs else None
@@ -43,6 +49,9 @@ class Viewer:
     def subscribe(self, *topics):
         while not all(t in self.channels for t in topics):
             self._read()
+        self._subscribe(topics)
+
+    def _subscribe(self, topics):
         subs = []
         for t in topics:
             sid = len(self.subs) + 1
@@ -138,6 +147,22 @@ def test_the_transforms_put_every_robot_and_the_payload_in_world():
     assert xyz == (1.0, 2.0, 0.0) and q == pytest.approx((0, 0, math.sqrt(0.5), math.sqrt(0.5)))
     (st,) = scene.static_transforms((0, 0), (0.05, -0.02))
     assert st[1:4] == ("payload", "payload/com", (0.05, -0.02, 0.0))
+
+
+def test_a_viewer_the_run_waits_for_is_one_the_simulator_waits_to_know():
+    """With --foxglove and --wait-subscribers 1 the simulator holds tick 0 until it knows the bridge as a reader of
+    every scene topic (its own view: a reader that has seen the publisher can still be unknown to it, and what is
+    published meanwhile is lost); without the wait, or without the viewer, it waits for no viewer."""
+    from swarm_bringup import composition, launch
+    from swarm_core import run
+    from swarm_core.payload import preset
+
+    def sim(*args):
+        o = launch.build_parser().parse_args(["-n", "3", *args])
+        launch.validate(o)
+        return composition.parameters(o, run.robot_names(3), preset("cross"), np.zeros((3, 3)), None, False)["swarm_sim"]
+    assert sim("--foxglove", "0", "--wait-subscribers", "1")["wait_for_viewers"] == ["foxglove_view"]
+    assert "wait_for_viewers" not in sim("--foxglove", "0") and "wait_for_viewers" not in sim("--wait-subscribers", "1")
 
 
 # ---- live and from a bag, over the protocol ---------------------------------------------------------------------------

@@ -16,6 +16,7 @@ from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_core import actuators, bundles, footbot, run, sensors, transport
 from swarm_core.payload import Payload, beacon_range_for
+from swarm_view import foxglove_view
 
 
 @dataclass
@@ -90,6 +91,8 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
            "state_subscribers": 1 + (1 if recording else 0) + max(0, opts.wait_subscribers)}
     if recording:
         sim["wait_for_readers"] = ["recorder"]
+    if getattr(opts, "foxglove", None) is not None and opts.wait_subscribers > 0:
+        sim["wait_for_viewers"] = [foxglove_view.BRIDGE_NODE]      # the live view sees the run from tick 0 on
     if getattr(opts, "fault", None):
         sim["faults"] = list(opts.fault)
     if getattr(opts, "faults", None):

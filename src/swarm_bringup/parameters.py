@@ -68,6 +68,7 @@ def validate_file(path, run_values: dict | None = None) -> None:
 LAUNCHER_SETS = {
     "swarm_sim": {"num_robots", "seed", "duration", "mode", "rate_factor", "executor", "startup_timeout",
                   "initial_poses", "publish_odom", "min_subscribers", "state_subscribers", "wait_for_readers",
+                  "wait_for_viewers",
                   "payload_file", "payload_shape", "slots", "faults", "faults_file", "fail_rate", "malicious",
                   "payload_scale", "beacon_range", "external", "tick_rate", "robot_names", "robot_prefix",
                   # --goal / --goal-file: the goal beacon and the transport's ground (swarm_core.transport)

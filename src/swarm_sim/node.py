@@ -84,6 +84,7 @@ class SimNode(Node):
         self.min_subscribers = g("min_subscribers")
         self.state_subscribers = g("state_subscribers")
         self.wait_for_readers = [n for n in g("wait_for_readers") if n]
+        self.wait_for_viewers = [n for n in g("wait_for_viewers") if n]
         self.report_file = g("report_file")
         self.startup_grace = g("startup_grace")
         self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
@@ -388,20 +389,32 @@ class SimNode(Node):
         unit = actuators.wheels if n in self.barrier.external else actuators.actuation
         return f"/{n}/{unit.NAME}"
 
-    def _readers_missing(self) -> list:
-        """(topic, node) pairs of ``wait_for_readers`` not yet subscribed to a topic this node publishes."""
-        if not self.wait_for_readers:
-            return []
-        topics = ["/clock", "/swarm/state", "/swarm/events", "/payload/polygon", "/payload/com"]
-        topics += ["/swarm/forces"] if self.forces_pub is not None else []
+    def _scene_topics(self) -> list:
+        """The topics of this node a viewer draws from (what ``wait_for_viewers`` nodes must read before tick 0)."""
+        topics = ["/swarm/state", "/swarm/events", "/payload/polygon", "/payload/com"]
         topics += (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"] if self.markers_period >= 0
                                                                         else [])
-        topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units if n not in self.group_of]
-        topics += [t for grp in self.links for t in (bundles.readings_topic(grp), bundles.answers_topic(grp))]
+        return topics + [f"/{n}/proximity" for n in self.names if ("proximity", n) in self.outlets]
+
+    def _readers_missing(self) -> list:
+        """(topic, node) pairs of ``wait_for_readers`` not yet subscribed to a topic this node publishes, and of
+        ``wait_for_viewers`` not yet subscribed to a scene topic. (A reader that has seen this node's publisher can
+        still be unknown to it: what it publishes meanwhile is lost, so the wait is on this side's view.)"""
+        wanted = []
+        if self.wait_for_readers:
+            topics = ["/clock", "/swarm/state", "/swarm/events", "/payload/polygon", "/payload/com"]
+            topics += ["/swarm/forces"] if self.forces_pub is not None else []
+            topics += (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"]
+                                                                            if self.markers_period >= 0 else [])
+            topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units if n not in self.group_of]
+            topics += [t for grp in self.links for t in (bundles.readings_topic(grp), bundles.answers_topic(grp))]
+            wanted += [(t, self.wait_for_readers) for t in topics]
+        if self.wait_for_viewers:
+            wanted += [(t, self.wait_for_viewers) for t in self._scene_topics()]
         out = []
-        for t in topics:
+        for t, nodes in wanted:
             readers = {i.node_name for i in self.get_subscriptions_info_by_topic(t)}
-            out += [(t, r) for r in self.wait_for_readers if r not in readers]
+            out += [(t, r) for r in nodes if r not in readers]
         return out
 
     def _check_alone(self):

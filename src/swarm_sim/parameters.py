@@ -41,6 +41,8 @@ NODE = {
                            "recorder, so that a bag misses nothing)"),
     "state_subscribers": (0, "before tick 0, wait for this many readers of /swarm/state and /clock"),
     "wait_for_readers": ([""], "before tick 0, wait until these nodes (e.g. recorder) read every sim topic"),
+    "wait_for_viewers": ([""], "before tick 0, wait until these nodes (e.g. foxglove_view) read every scene topic "
+                               "(/swarm/state, /swarm/events, /swarm/markers, /tf, /tf_static, /payload/*, the scans)"),
     "publish_tf": (True, "publish /tf (world -> <robot>/base_link, world -> payload) every tick and the latched "
                          "/tf_static (payload -> payload/com)"),
     "markers_period": (0.0, "sim seconds between scenes on /swarm/markers (visualization_msgs/MarkerArray); 0 = every "

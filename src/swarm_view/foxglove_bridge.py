@@ -20,14 +20,14 @@ from rclpy.node import Node
 from swarm_core.msgdefs import SchemaError, message_definition
 from swarm_ros_util import LATCHED, RELIABLE, message_class
 
-from .foxglove_view import DEFAULT_PORT, LATCHED_TOPICS, channel, selected, start_server
+from .foxglove_view import BRIDGE_NODE, DEFAULT_PORT, LATCHED_TOPICS, channel, selected, start_server
 
 STATE_TOPIC = "/swarm/state"
 
 
 class Bridge(Node):
     def __init__(self, viewers, wait_viewer: bool):
-        super().__init__("foxglove_view")
+        super().__init__(BRIDGE_NODE)
         self.viewers, self.wait_viewer = viewers, wait_viewer
         self.channels, self.subs = {}, []
         self._viewer_at = 0.0

@@ -23,6 +23,7 @@ DEFAULT_PORT = 8765
 VIEW_TOPICS = re.compile(r"^(/swarm/(markers|state|status|events)|/tf|/tf_static|/payload/(polygon|com)"
                          r"|/[^/]+/proximity)$")
 LATCHED_TOPICS = {"/tf_static", "/payload/polygon", "/payload/com"}
+BRIDGE_NODE = "foxglove_view"          # the live bridge's node name (the simulator can wait for it)
 
 
 def selected(topic: str) -> bool:

@@ -28,6 +28,7 @@ swarm_sim:
     # min_subscribers: 1    # set by swarm-launch (its options, the method); before tick 0, wait for this many readers of each robot's topics (2 = its agent and a recorder, so that a bag misses nothing)
     # state_subscribers: 0    # set by swarm-launch (its options, the method); before tick 0, wait for this many readers of /swarm/state and /clock
     # wait_for_readers: [""]    # set by swarm-launch (its options, the method); before tick 0, wait until these nodes (e.g. recorder) read every sim topic
+    # wait_for_viewers: [""]    # set by swarm-launch (its options, the method); before tick 0, wait until these nodes (e.g. foxglove_view) read every scene topic (/swarm/state, /swarm/events, /swarm/markers, /tf, /tf_static, /payload/*, the scans)
     publish_tf: true    # publish /tf (world -> <robot>/base_link, world -> payload) every tick and the latched /tf_static (payload -> payload/com)
     markers_period: 0.0    # sim seconds between scenes on /swarm/markers (visualization_msgs/MarkerArray); 0 = every tick; negative = no scene
     markers_wall_rate: 10.0    # realtime mode: at most this many scenes per wall second (0 = no cap)
