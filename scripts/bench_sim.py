@@ -177,7 +177,8 @@ def floor(n: int, seconds: float, layout: str, readings: int, domain: int) -> di
     """The messaging floor with the same layout and readings (scripts/bench_bare.py)."""
     k = per_process(n, layout)
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    env.update(dds.environment(-(-n // k) + 1, "LOCALHOST", Path(tempfile.gettempdir()) / f"bench-dds-{os.getpid()}"))
+    env.update(dds.environment(-(-n // k) + 1, "LOCALHOST", Path(tempfile.gettempdir()) / f"bench-dds-{os.getpid()}",
+                               robots=n if layout == "default" and k > 1 else 0))     # as the launcher's
     script = str(HERE / "bench_bare.py")
     with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
         report = f.name

@@ -337,6 +337,32 @@ def test_past_32_participants_the_run_gets_a_loopback_discovery_profile(tmp_path
     assert root.find(".//d:useBuiltinTransports", ns).text == "false"
 
 
+def test_a_big_swarms_ticks_get_a_shared_memory_segment_that_holds_them(tmp_path):
+    """Past ~104 robots a tick's readings outgrow Fast DDS's 512 kB shared-memory segment (the bundles were repaired
+    late: lockstep stalls): the run gets a profile with a segment of four ticks' bytes beside loopback UDP, and
+    nothing changes for smaller runs, a user's own profile or more than 32 participants (the loopback profile)."""
+    import xml.etree.ElementTree as ET
+
+    from swarm_bringup import dds
+    assert dds.environment(7, "LOCALHOST", tmp_path, environ={}, robots=100) == {}
+    assert dds.environment(7, "LOCALHOST", tmp_path, environ={"FASTDDS_DEFAULT_PROFILES_FILE": "m.xml"}, robots=200) == {}
+    assert dds.environment(7, "SUBNET", tmp_path, environ={}, robots=200) == {}
+    assert dds.shm_segment(200) >= 4 * 200 * 200 * dds.READING_BYTES and dds.shm_segment(5000) == dds.SHM_MAX
+    env = dds.environment(7, "LOCALHOST", tmp_path, environ={}, robots=200)
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SUBNET"
+    ns = {"d": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
+    root = ET.parse(env["FASTRTPS_DEFAULT_PROFILES_FILE"]).getroot()
+    kinds = {d.find("d:transport_id", ns).text: d.find("d:type", ns).text
+             for d in root.findall(".//d:transport_descriptor", ns)}
+    assert kinds == {"swarm_shm": "SHM", "swarm_loopback": "UDPv4"}
+    assert int(root.find(".//d:segment_size", ns).text) == dds.shm_segment(200)
+    assert [a.text for a in root.findall(".//d:address", ns)] == ["127.0.0.1", "127.0.0.1"]   # loopback only
+    assert [t.text for t in root.findall(".//d:userTransports/d:transport_id", ns)] == ["swarm_shm", "swarm_loopback"]
+    assert root.find(".//d:useBuiltinTransports", ns).text == "false"
+    big = ET.parse(dds.environment(205, "LOCALHOST", tmp_path, environ={}, robots=200)["FASTRTPS_DEFAULT_PROFILES_FILE"])
+    assert big.getroot().find(".//d:segment_size", ns) is None          # past 32 participants: no shared memory
+
+
 def test_the_launcher_scales_the_payload_only_when_the_swarm_does_not_fit():
     from oddrugs_planner import grasp
     from swarm_bringup import launch
