@@ -119,3 +119,26 @@ def test_the_grouping_of_agents_changes_no_byte_of_a_run(tmp_path, ros_context):
     assert len(robots) == 12
     for t in robots + ["/swarm/state"]:
         assert len(a[t]) == 61 and a[t] == b[t], t
+
+
+@pytest.mark.slow
+def test_a_node_on_fast_dds_defaults_hears_a_big_swarm_on_the_shared_memory_profile():
+    """Past ~104 robots the run's nodes use the launcher's Fast DDS profile (a big shared-memory segment, loopback
+    UDP, swarm_bringup.dds); a user's node on rmw_fastrtps' defaults (localhost discovery, no profile) still finds
+    the run and hears a robot's scan and /swarm/state."""
+    from sensor_msgs.msg import LaserScan
+    from swarm_msgs.msg import SwarmState
+    domain = fresh_domain()
+    scan = Listener(domain, LaserScan, "/fb1/proximity", name="viewer")
+    state = Listener(domain, SwarmState, "/swarm/state", name="monitor")
+    run = subprocess.Popen([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "-n", "120",
+                            "--duration", "600", "--no-record", "--quiet", "--startup-timeout", "300"],
+                           env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        heard = wait_until(lambda: len(scan.msgs) >= 2 and len(state.msgs) >= 2, timeout=240.0)
+    finally:
+        out = stop(run, timeout=60.0)
+        scan.close()
+        state.close()
+    assert heard, out
+    assert "a 4 MB shared-memory segment" in out and len(state.msgs[-1].robots) == 120
