@@ -37,10 +37,10 @@ SHM_MAX = 32 * 1024 * 1024    # the largest segment a run asks for [bytes]
 READING_BYTES = 48            # one range-and-bearing reading on the wire, about (sender, range, bearing, data) [bytes]
 
 PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
-<!-- written by swarm-launch: localhost-only discovery for {participants} participants (swarm_bringup/dds.py) -->
+<!-- written by swarm-launch: {what} (swarm_bringup/dds.py) -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <transport_descriptors>
+    <transport_descriptors>{shm_descriptor}
       <transport_descriptor>
         <transport_id>swarm_loopback</transport_id>
         <type>UDPv4</type>
@@ -50,7 +50,7 @@ PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
     </transport_descriptors>
     <participant profile_name="swarm_localhost" is_default_profile="true">
       <rtps>
-        <userTransports>
+        <userTransports>{shm_transport}
           <transport_id>swarm_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -64,43 +64,14 @@ PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
   </profiles>
 </dds>
 """
-
-
-SHM_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
-<!-- written by swarm-launch: a {segment_mb} MB shared-memory segment for {robots} robots' ticks, loopback UDP
-     beside it, localhost-only discovery (swarm_bringup/dds.py) -->
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <profiles>
-    <transport_descriptors>
+SHM_DESCRIPTOR = """
       <transport_descriptor>
         <transport_id>swarm_shm</transport_id>
         <type>SHM</type>
         <segment_size>{segment}</segment_size>
-      </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>swarm_loopback</transport_id>
-        <type>UDPv4</type>
-        <maxInitialPeersRange>{peers}</maxInitialPeersRange>
-        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-      </transport_descriptor>
-    </transport_descriptors>
-    <participant profile_name="swarm_localhost" is_default_profile="true">
-      <rtps>
-        <userTransports>
-          <transport_id>swarm_shm</transport_id>
-          <transport_id>swarm_loopback</transport_id>
-        </userTransports>
-        <useBuiltinTransports>false</useBuiltinTransports>
-        <builtin>
-          <initialPeersList>
-            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-          </initialPeersList>
-        </builtin>
-      </rtps>
-    </participant>
-  </profiles>
-</dds>
-"""
+      </transport_descriptor>"""
+SHM_TRANSPORT = """
+          <transport_id>swarm_shm</transport_id>"""
 
 
 def shm_segment(robots: int) -> int | None:
@@ -123,11 +94,14 @@ def environment(participants: int, discovery: str, folder: Path, environ=None, r
             or "FASTDDS_DEFAULT_PROFILES_FILE" in environ:
         return {}
     segment = shm_segment(robots)
+    peers = participants + SPARE
     if participants > LOCALHOST_PEERS:
-        text = PROFILE.format(participants=participants, peers=participants + SPARE)
+        text = PROFILE.format(what=f"localhost-only discovery for {participants} participants", peers=peers,
+                              shm_descriptor="", shm_transport="")
     elif segment is not None:
-        text = SHM_PROFILE.format(segment=segment, segment_mb=segment // 2**20, robots=robots,
-                                  peers=participants + SPARE)
+        text = PROFILE.format(what=f"a {segment // 2**20} MB shared-memory segment for {robots} robots' ticks, "
+                              "loopback UDP beside it, localhost-only discovery", peers=peers,
+                              shm_descriptor=SHM_DESCRIPTOR.format(segment=segment), shm_transport=SHM_TRANSPORT)
     else:
         return {}
     folder.mkdir(parents=True, exist_ok=True)
