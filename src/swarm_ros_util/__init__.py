@@ -6,6 +6,7 @@ import sys
 import rclpy
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from swarm_core import memory
 from swarm_core.units import s_to_stamp, stamp_to_s
 
 # static data (payload outline, CoM): late joiners get the last message
@@ -93,6 +94,7 @@ def run_nodes(nodes, executor, loop=None) -> int:
     """Spin ``nodes`` (or call ``loop()`` which spins itself) until shutdown; Ctrl-C and SIGTERM end it cleanly."""
     for n in nodes:
         executor.add_node(n)
+    memory.settle()                 # the nodes are built: the tick loop's collector (swarm_core.memory)
     code = 0
     try:
         if loop is not None:

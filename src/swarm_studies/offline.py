@@ -15,7 +15,7 @@ from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_agent.controller import Sensors
 from swarm_bringup.composition import lane_radius
-from swarm_core import attacks, footbot, invariants, support, timeline, transport
+from swarm_core import attacks, footbot, invariants, memory, support, timeline, transport
 from swarm_core import run as run_contract
 from swarm_core.payload import Payload
 from swarm_sim import loop as sim_loop
@@ -128,7 +128,8 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
             out.gripped.append(g.gripped)
         return said
 
-    sim_loop.run(world, schedule, lambda: world.t >= duration - 1e-9, lambda sensed: None, answer)
+    with memory.fewer_collections():          # a big swarm's readings: swarm_core.memory
+        sim_loop.run(world, schedule, lambda: world.t >= duration - 1e-9, lambda sensed: None, answer)
     return out
 
 
