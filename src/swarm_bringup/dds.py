@@ -84,26 +84,33 @@ def shm_segment(robots: int) -> int | None:
     return min(SHM_MAX, 1 << math.ceil(math.log2(4 * tick)))
 
 
+def plan(participants: int, robots: int) -> tuple[str, int | None] | None:
+    """Whether a run of ``participants`` and ``robots`` (bundled lockstep robots; 0 for any other run) needs a
+    profile of its own: (why, in a line; its shared-memory segment [bytes] or None), or None when Fast DDS's
+    defaults do. Past 32 participants the loopback profile, without shared memory; else, for a big swarm's ticks,
+    the shared-memory one."""
+    if participants > LOCALHOST_PEERS:
+        return (f"{participants} DDS participants on this host: localhost discovery (rmw_fastrtps' own reaches "
+                f"{LOCALHOST_PEERS})", None)
+    segment = shm_segment(robots)
+    if segment is None:
+        return None
+    return f"{robots} robots' ticks: a {segment // 2**20} MB shared-memory segment and localhost discovery", segment
+
+
 def environment(participants: int, discovery: str, folder: Path, environ=None, robots: int = 0) -> dict:
     """The environment variables for every process of a run of ``participants`` DDS participants (processes) and
-    ``robots`` robots: nothing within Fast DDS's localhost reach and defaults, with SUBNET discovery, or when the
-    user set a profile; else one of the profiles above, written to ``folder`` (past 32 participants the loopback
-    one, without shared memory; else, for a big swarm's ticks, the shared-memory one)."""
+    ``robots`` robots: nothing with SUBNET discovery, when the user set a profile, or when :func:`plan` needs none;
+    else that profile, written to ``folder``."""
     environ = os.environ if environ is None else environ
+    chosen = plan(participants, robots)
     if discovery != "LOCALHOST" or "FASTRTPS_DEFAULT_PROFILES_FILE" in environ \
-            or "FASTDDS_DEFAULT_PROFILES_FILE" in environ:
+            or "FASTDDS_DEFAULT_PROFILES_FILE" in environ or chosen is None:
         return {}
-    segment = shm_segment(robots)
-    peers = participants + SPARE
-    if participants > LOCALHOST_PEERS:
-        text = PROFILE.format(what=f"localhost-only discovery for {participants} participants", peers=peers,
-                              shm_descriptor="", shm_transport="")
-    elif segment is not None:
-        text = PROFILE.format(what=f"a {segment // 2**20} MB shared-memory segment for {robots} robots' ticks, "
-                              "loopback UDP beside it, localhost-only discovery", peers=peers,
-                              shm_descriptor=SHM_DESCRIPTOR.format(segment=segment), shm_transport=SHM_TRANSPORT)
-    else:
-        return {}
+    what, segment = chosen
+    text = PROFILE.format(what=what, peers=participants + SPARE,
+                          shm_descriptor="" if segment is None else SHM_DESCRIPTOR.format(segment=segment),
+                          shm_transport="" if segment is None else SHM_TRANSPORT)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "fastdds_localhost.xml"
     path.write_text(text)

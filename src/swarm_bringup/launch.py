@@ -235,7 +235,8 @@ class Launcher:
         composition.bundle_readers(agent_procs, recording)
         # launcher, simulator, planner, recorder, viewer bridge and the agents' processes
         participants = len(agent_procs) + 5
-        self.dds_env = dds.environment(participants, o.discovery, self.logs, robots=o.robots if bundled else 0)
+        dds_robots = o.robots if bundled else 0            # (the shared-memory segment is for bundled ticks)
+        self.dds_env = dds.environment(participants, o.discovery, self.logs, robots=dds_robots)
         self.join_domain()
         env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain), ROS_AUTOMATIC_DISCOVERY_RANGE=o.discovery,
                    PYTHONUNBUFFERED="1")
@@ -262,11 +263,8 @@ class Launcher:
         if warning:
             print(warning)
         if "FASTRTPS_DEFAULT_PROFILES_FILE" in self.dds_env:
-            why = (f"{participants} DDS participants on this host: localhost discovery" if participants >
-                   dds.LOCALHOST_PEERS else f"{o.robots} robots' ticks: a {dds.shm_segment(o.robots) // 2**20} MB "
-                   "shared-memory segment and localhost discovery")
-            print(f"{why} through the Fast DDS profile {self.dds_env['FASTRTPS_DEFAULT_PROFILES_FILE']}"
-                  + (" (rmw_fastrtps' own reaches 32)" if participants > dds.LOCALHOST_PEERS else ""))
+            why, _ = dds.plan(participants, dds_robots)
+            print(f"{why} through the Fast DDS profile {self.dds_env['FASTRTPS_DEFAULT_PROFILES_FILE']}")
         if o.agents_per_process == "auto" and k > 1:
             print(f"{o.robots} robots: {k} agent nodes per process, one process per core (--agents-per-process 1 "
                   "for one process each)")

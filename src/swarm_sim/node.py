@@ -389,28 +389,26 @@ class SimNode(Node):
         unit = actuators.wheels if n in self.barrier.external else actuators.actuation
         return f"/{n}/{unit.NAME}"
 
-    def _scene_topics(self) -> list:
-        """The topics of this node a viewer draws from (what ``wait_for_viewers`` nodes must read before tick 0)."""
+    def _run_topics(self) -> list:
+        """This node's run-wide topics a viewer draws from (the scene, ground truth, the payload, the events)."""
         topics = ["/swarm/state", "/swarm/events", "/payload/polygon", "/payload/com"]
-        topics += (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"] if self.markers_period >= 0
-                                                                        else [])
-        return topics + [f"/{n}/proximity" for n in self.names if ("proximity", n) in self.outlets]
+        return topics + (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"]
+                                                                              if self.markers_period >= 0 else [])
 
     def _readers_missing(self) -> list:
         """(topic, node) pairs of ``wait_for_readers`` not yet subscribed to a topic this node publishes, and of
-        ``wait_for_viewers`` not yet subscribed to a scene topic. (A reader that has seen this node's publisher can
-        still be unknown to it: what it publishes meanwhile is lost, so the wait is on this side's view.)"""
+        ``wait_for_viewers`` not yet subscribed to a scene topic (the run-wide ones and every robot's scan). (A
+        reader that has seen this node's publisher can still be unknown to it: what it publishes meanwhile is
+        lost, so the wait is on this side's view.)"""
         wanted = []
         if self.wait_for_readers:
-            topics = ["/clock", "/swarm/state", "/swarm/events", "/payload/polygon", "/payload/com"]
-            topics += ["/swarm/forces"] if self.forces_pub is not None else []
-            topics += (["/tf", "/tf_static"] if self.publish_tf else []) + (["/swarm/markers"]
-                                                                            if self.markers_period >= 0 else [])
+            topics = ["/clock", *self._run_topics()] + (["/swarm/forces"] if self.forces_pub is not None else [])
             topics += [f"/{n}/{u.NAME}" for n in self.names for u in self.units if n not in self.group_of]
             topics += [t for grp in self.links for t in (bundles.readings_topic(grp), bundles.answers_topic(grp))]
             wanted += [(t, self.wait_for_readers) for t in topics]
         if self.wait_for_viewers:
-            wanted += [(t, self.wait_for_viewers) for t in self._scene_topics()]
+            scans = [f"/{n}/proximity" for n in self.names if ("proximity", n) in self.outlets]
+            wanted += [(t, self.wait_for_viewers) for t in self._run_topics() + scans]
         out = []
         for t, nodes in wanted:
             readers = {i.node_name for i in self.get_subscriptions_info_by_topic(t)}
