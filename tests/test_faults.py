@@ -211,6 +211,7 @@ def test_a_stopped_peer_becomes_a_ghost_that_is_not_payload_and_blocks_the_way()
     from swarm_agent.controller.perception import payload_rays, wrap
     c, w = ghost_after("stop")
     assert np.hypot(*(np.array(c.peers.ghosts["fb1"]) - w.poses()[1][:2])) < 0.01      # where its body is
+    assert "fb1" in c.peers.ghosts_felt        # a body the ring feels: not counted as a carrier (relay's estimate)
     toward = _toward_fb1(w)
     assert c.motion.blocked([], toward)
     rays = payload_rays(c.p, w.sense().readings["proximity"][0].intensities, list(c.peers.ghost_now))

@@ -48,6 +48,27 @@ def test_a_relayed_carrier_counts_in_the_estimate_and_drops_out_when_its_news_ge
     assert ex2 == pytest.approx((0.0 + 1.0) / 2 - 0.5, abs=1e-6)      # too old: not counted
 
 
+def test_a_carrier_gone_out_of_hearing_still_counts_while_its_relayed_news_is_fresh():
+    """80 robots round a 6.5 m tray: most carriers are beyond a robot's 3 m hearing, their relayed news 2-3 s old,
+    older than peer_timeout. fb0 heard fb1 (a carrier 1 m ahead) at t=0, then only fb2, which relays fb1 2.5 s old:
+    fb1 is a ghost to fb0 (silent, its news older than peer_timeout) but out of the ring's reach, so it still counts
+    in fb0's centroid. Before: every such ghost was left out, and each robot's estimate leant towards its own side
+    (0.5 m rms off the true error at 80 robots; the 80-robot runs ended 0.3 m off)."""
+    c = Controller("fb0", Params(relay=True, num_robots=3, ghosts=True))
+    beacon = Reading(BEACON, 0.5, 0.0, b"")
+    fb1 = protocol.encode(5, 0, True, True) + protocol.encode_relay((1.0, 0.0), [])
+    c.step(_sensors(0.0, (0.0, 0.0, 0.0), [Reading("fb1", 1.0, 0.0, fb1), beacon]))
+    t = 0.0
+    for _ in range(30):
+        t += 0.1
+        fb2 = protocol.encode(5, 0, True, True) + protocol.encode_relay((0.0, 1.0), [(1, True, 1.0, 0.0, 2.5)])
+        c.step(_sensors(t, (0.0, 0.0, 0.0), [Reading("fb2", 1.0, math.pi / 2, fb2), beacon]))
+    assert "fb1" in c.peers.ghosts            # silent to fb0, its news older than peer_timeout: a ghost, far off
+    c.contact = True
+    ex, ey, _ = c.centroid_error(beacon, [Reading("fb2", 1.0, math.pi / 2, fb2)])
+    assert (ex, ey) == pytest.approx(((0.0 + 0.0 + 1.0) / 3 - 0.5, (0.0 + 1.0 + 0.0) / 3), abs=1e-5)
+
+
 def test_relayed_news_never_gets_fresher_hop_by_hop():
     """Two robots that relay a silent third to each other: its age only grows (rounded up, plus the tick the bytes
     take to arrive), so it drops out after relay_age instead of being kept alive by the relay itself."""

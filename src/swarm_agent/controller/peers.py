@@ -73,6 +73,7 @@ class PeerModel:
         self.ghosts: dict[str, tuple] = {}        # ``ghosts``: silent peers' bodies (world x, y) still seen there
         self._last_seen: dict[str, tuple] = {}    # ``ghosts``: where each peer was last heard (world x, y)
         self.ghost_now: tuple = ()                # this tick's readings of the ghosts (bodies in the way)
+        self.ghosts_felt: set[str] = set()        # the ghosts within the proximity ring's reach this tick: bodies
         self.goal: Reading | None = None          # this tick's reading of the transport goal's beacon, if heard
         self.distrusted: set[str] = set()         # ``distrust``: peers whose motion no honest agent would show
         self._anchor: dict[str, tuple] = {}        # ``distrust``: name -> (t, x, y, still all along) of the window
@@ -135,14 +136,16 @@ class PeerModel:
                 self.ghosts.pop(name, None)
             elif name not in self.ghosts and name in self._last_seen and s.t - peer.heard > self.p.peer_timeout:
                 self.ghosts[name] = self._last_seen[name]
-        out = []
+        out, self.ghosts_felt = [], set()
         for name, (gx, gy) in list(self.ghosts.items()):
             d = math.hypot(gx - x, gy - y)
             b = wrap(math.atan2(gy - y, gx - x) - yaw)
-            d = self._ghost_fit(d, b, s.proximity)
+            d, felt = self._ghost_fit(d, b, s.proximity)
             if d is None:
                 del self.ghosts[name], self._last_seen[name]
                 continue
+            if felt:
+                self.ghosts_felt.add(name)
             self.ghosts[name] = (x + d * math.cos(yaw + b), y + d * math.sin(yaw + b))
             out.append(Reading("~" + name, d, b))
         return tuple(out)
@@ -164,18 +167,18 @@ class PeerModel:
                 out.append((hit, footbot.proximity_distance(v)))
         return out
 
-    def _ghost_fit(self, d: float, b: float, proximity) -> float | None:
+    def _ghost_fit(self, d: float, b: float, proximity) -> tuple[float | None, bool]:
         """A ghost's range checked against the proximity ring: None if the ring says the body is not there (more
         than half of the rays that should hit it read ``ghost_tolerance`` further or nothing: the robot was taken
         away; a place that would overlap this robot is checked at touching range); else the range, moved out by
         what the rays say (up to ``ghost_track``: a dead body pushed away). A body out of the ring's reach is kept
-        as it is."""
+        as it is. -> (range or None, whether the ring's rays checked it)."""
         # a remembered place that overlaps this robot is off by the noise of the last reading, or the body was
         # pushed: it is checked where it would touch this robot (the rays forget it if nothing is there)
         d = max(d, 2 * footbot.RADIUS)
         rays = self._ghost_rays(d, b, proximity)
         if not rays:
-            return d
+            return d, False
         seen = sorted(m - hit for hit, m in rays if math.isfinite(m))
         if seen:
             shift = seen[len(seen) // 2]
@@ -183,7 +186,7 @@ class PeerModel:
                 d += shift
                 rays = self._ghost_rays(d, b, proximity)
         farther = sum(m > hit + self.p.ghost_tolerance for hit, m in rays)
-        return d if 2 * farther <= len(rays) else None
+        return (d if 2 * farther <= len(rays) else None), True
 
     # ---- distrust ---------------------------------------------------------------------------------------------
     def check_claims(self, s: Sensors, robots) -> None:
@@ -227,8 +230,11 @@ class PeerModel:
                     r.sender in self.distrusted and self.moving.get(r.sender, True)):
                 xs.append(r.range * math.cos(r.bearing))
                 ys.append(r.range * math.sin(r.bearing))
-        if self.relay is not None and pose is not None:   # the carriers it cannot hear, as peers relay them
-            for bx, by in self.relay.unheard_carriers(pose, now, self.rogue | self.distrusted | self.ghosts.keys()):
+        # the carriers it cannot hear, as peers relay them. A ghost out of the ring's reach is only a peer this robot
+        # no longer hears (in a big swarm most are alive beyond range, their relayed news 2-3 s old): the relay's
+        # age drops it if it is dead; a ghost the ring feels is a dead body beside this robot, not counted
+        if self.relay is not None and pose is not None:
+            for bx, by in self.relay.unheard_carriers(pose, now, self.rogue | self.distrusted | self.ghosts_felt):
                 xs.append(bx)
                 ys.append(by)
         if not xs or beacon is None:
