@@ -270,6 +270,26 @@ def test_detour_goes_round_a_robot_in_the_way_on_the_side_with_fewer_robots():
     assert left - right > 0.1 and c.approach.detour_side == -1
 
 
+def test_detour_keeps_its_side_round_a_crowd_through_a_moment_of_free_way():
+    """Going round a crowd's rows, the way in is free for a tick between two of them, then blocked again with most
+    robots heard on the side it is going: it keeps going round the way it chose. Before, the side was chosen again
+    at each new block, and the 80-robot L's last robots went up and down outside a packed face for 100 s
+    (``detour_hold``, off by default: docs/controller.md)."""
+    crowd = [peer(f"fb{i}", 1.0, -1.0 - 0.1 * i, READY, ready=True) for i in range(2, 5)]
+    ahead = peer("fb1", R2 + 0.01, 0.0, READY, ready=True)
+    c = approaching(detour=True, detour_hold=3.0)
+    c.step(Sensors(0.0, NOTHING, [Reading("payload", 1.0, 0.0), ahead, *crowd]))
+    assert c.approach.detour_side == 1
+    left, right = c.step(Sensors(0.1, NOTHING, [Reading("payload", 1.0, 0.0), *crowd]))
+    assert left == pytest.approx(right) and left > 0 and c.approach.detour_side == 1   # in, the side kept
+    mirrored = [r._replace(bearing=-r.bearing) for r in crowd]         # now most of them on the left
+    left, right = c.step(Sensors(0.2, NOTHING, [Reading("payload", 1.0, 0.0), ahead, *mirrored]))
+    assert c.approach.detour_side == 1 and right - left > 0.1             # still round on the left
+    c.step(Sensors(3.3, NOTHING, [Reading("payload", 1.0, 0.0), *crowd]))
+    c.step(Sensors(3.3 + c.p.detour_hold, NOTHING, [Reading("payload", 1.0, 0.0), *crowd]))
+    assert c.approach.detour_side == 0                                    # free for detour_hold: a new choice
+
+
 def test_detour_takes_a_gap_wide_enough_for_the_robot():
     """Two touching robots 4R apart, one of them across the way to the beacon (up and to the left): the robot goes
     in through the gap between them (straight ahead), not round them."""

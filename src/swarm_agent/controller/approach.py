@@ -27,6 +27,9 @@ class ApproachParams:
     detour_gap: float = P(0.03, "[m] detour: a body this close (rim to rim) whose disc lies across the straight way "
                                 "in blocks it")
     detour_keep: float = P(0.01, "[m] detour: rim-to-rim gap kept to the body followed")
+    detour_hold: float = P(0.0, "[s] detour: the side chosen round a crowd is kept until the way in has been free "
+                                "this long (a gap between a crowd's rows does not turn the robot back; 0: chosen "
+                                "again at each block; measured both ways in docs/controller.md)")
 
 
 class Approach(Behaviour):
@@ -36,6 +39,7 @@ class Approach(Behaviour):
     def __init__(self, controller):
         super().__init__(controller)
         self.detour_side = 0        # ``detour``: +1 round the crowd to the left of the way in, -1 right
+        self._free_since = None     # ``detour``: sim time since when the way in has been free (None: blocked)
 
     def on_align(self, v: Percept):
         c = self.c
@@ -70,20 +74,22 @@ class Approach(Behaviour):
     def _detour(self, beacon, robots) -> tuple[float, float] | None:
         """``detour``: while a body touching this robot (``detour_gap``) lies across the straight way to the beacon,
         go through a gap between two bodies wide enough for it (:func:`gap_in`), else round the crowd with it on
-        the inside (the side chosen when the way was first blocked, the side of the line to the beacon with fewer of
-        the robots heard, is kept), steering to keep ``detour_keep`` from it. None once the way in is free."""
+        the inside, steering to keep ``detour_keep`` from it. The side is chosen when the way is first blocked: the
+        side of the line to the beacon with fewer of the robots heard; it is kept until the way in has been free
+        for ``detour_hold``. None while the way in is free."""
         c, p = self.c, self.c.p
         r2 = 2 * footbot.RADIUS
         near = [r for r in (*robots, *c.peers.ghost_now) if r.range - r2 < p.detour_gap]
         blocking = [r for r in near if r.range * math.cos(r.bearing - beacon.bearing) > 0.0
                     and abs(r.range * math.sin(r.bearing - beacon.bearing)) < r2]
-        if not blocking:
-            self.detour_side = 0
-            return None
-        gap = gap_in(beacon, near)
-        if gap is not None:                  # two bodies with room between them for this robot: in through it
-            self.detour_side = 0
-            return c.motion.drive(gap, p.approach_speed)
+        gap = gap_in(beacon, near) if blocking else None
+        if not blocking or gap is not None:  # the way in is free, or a gap between two bodies leads in
+            if self._free_since is None:
+                self._free_since = c.now
+            if c.now - self._free_since >= p.detour_hold - 1e-9:
+                self.detour_side = 0         # free long enough: the next crowd is a new choice
+            return None if gap is None else c.motion.drive(gap, p.approach_speed)
+        self._free_since = None
         if self.detour_side == 0:       # round the side of the way in with fewer robots heard
             right = sum(math.sin(r.bearing - beacon.bearing) < 0.0 for r in robots)
             self.detour_side = 1 if 2 * right >= len(robots) else -1
