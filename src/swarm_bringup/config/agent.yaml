@@ -32,7 +32,7 @@
     # detour: false    # set by swarm-launch (its options, the method); approach: head straight for the beacon (no avoidance at a distance: its push back held robots still behind a row); a robot whose way in a touching body (a robot, a ghost) blocks goes through a gap wide enough for it, else round the crowd's edge on the side with fewer robots heard, until the way in is free (docs/controller.md)
     detour_gap: 0.03    # [m] detour: a body this close (rim to rim) whose disc lies across the straight way in blocks it
     detour_keep: 0.01    # [m] detour: rim-to-rim gap kept to the body followed
-    detour_hold: 3.0    # [s] detour: the side chosen round a crowd is kept until the way in has been free this long (a gap between a crowd's rows does not turn the robot back)
+    detour_hold: 0.0    # [s] detour: the side chosen round a crowd is kept until the way in has been free this long (a gap between a crowd's rows does not turn the robot back; 0: chosen again at each block; measured both ways in docs/controller.md)
     contact_threshold: 0.5    # proximity reading that counts as touching (0.5 = 2 cm from the rim)
     contact_release: 0.25    # touching ends below this reading (about 4 cm): hysteresis, so that a robot rounding a corner does not flicker in and out of the others' estimate
     robot_ray_margin: 0.15    # [rad] a proximity ray this close to a heard robot's disc sees that robot, not the payload
