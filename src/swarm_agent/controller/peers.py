@@ -124,6 +124,7 @@ class PeerModel:
         at that place, kept while the proximity ring agrees with a body there (a stopped robot) and forgotten as
         soon as a ray that should hit it sees further (a removed robot; :meth:`_ghost_fit`). -> this tick's
         readings of the ghosts (sender ``~name``, no data)."""
+        self.ghosts_felt = set()
         if s.pose is None:
             return ()
         x, y, yaw = s.pose
@@ -136,7 +137,7 @@ class PeerModel:
                 self.ghosts.pop(name, None)
             elif name not in self.ghosts and name in self._last_seen and s.t - peer.heard > self.p.peer_timeout:
                 self.ghosts[name] = self._last_seen[name]
-        out, self.ghosts_felt = [], set()
+        out = []
         for name, (gx, gy) in list(self.ghosts.items()):
             d = math.hypot(gx - x, gy - y)
             b = wrap(math.atan2(gy - y, gx - x) - yaw)
