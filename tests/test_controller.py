@@ -323,6 +323,24 @@ def test_refine_push_a_blocked_neighbour_behind_makes_this_one_make_way():
     assert protocol.decode(c.broadcast()).push == 1
 
 
+def test_refine_push_a_gradient_all_but_normal_to_the_side_does_not_hold_a_packed_row_back():
+    """The estimated error is nearly normal to this robot's side, with 2 % of it along the payload towards the
+    pusher (at 80 robots the surface bearing's noise gives that much): the robot makes way. Before, any gradient
+    above the dead band the other way held it, and two packed rows stalled the machine base at 0.25 m, their pushes
+    stopped by the first robot of the face between them. A gradient of 10 % of the error still holds."""
+    behind = Reading("fb1", R2 + 0.01, math.pi, protocol.encode(REFINE, 0, True, True, push=1))
+    mid = (R2 + 0.01) / 2
+
+    def beacon(along):                                       # the CoM beacon: error (along, -0.5) in base_link
+        return Reading("payload", math.hypot(mid + along, 0.5), math.atan2(0.5, -mid - along))
+    c, p = refining(refine_push=True)
+    left, right = c.step(Sensors(0.0, p, [beacon(0.01), behind]))
+    assert c.estimate[0] == pytest.approx(0.01, abs=1e-6) and left > 0 and right > 0   # makes way, ccw
+    c, p = refining(refine_push=True)
+    assert c.step(Sensors(0.0, p, [beacon(0.05), behind])) == (0.0, 0.0)                # holds: blocked by it
+    assert protocol.decode(c.broadcast()).push == -1
+
+
 def test_refine_room_carriers_slide_away_from_a_peer_out_of_contact():
     outsider = Reading("fb1", R2 + 0.02, math.atan2(-0.17, -0.1), protocol.encode(State.APPROACH, 0, False, False))
     beacon = Reading("payload", 0.5, math.pi / 2)                # the robot alone carries, right at the CoM's side

@@ -36,6 +36,10 @@ class RefineParams:
                                  "it the other way (whatever it does when the push makes room for a robot out of "
                                  "reach), makes way and says so in turn when it is blocked itself: a packed row "
                                  "shifts as a whole (docs/controller.md)")
+    push_hold: float = P(0.05, "REFINE, ``refine_push``: a robot holds against a neighbour's push only while its own "
+                               "gradient along the payload (the other way) is at least this share of the estimated "
+                               "error; below it the error is all but normal to its side and the gradient's sign is "
+                               "the surface bearing's noise (a face normal to the error held two packed rows back)")
     close_in_speed: float = P(0.03, "[m/s] REFINE out of contact (pushed off, or wedged beside a dead body): speed "
                                     "back to the payload, or along it to a free place when a body is in the way")
 
@@ -97,7 +101,8 @@ class Refine(Behaviour):
         want = 0 if abs(g) < p.refine_deadband else (-1 if g > 0 else 1)
         if p.refine_push:
             pushed, for_room = self._pushed_by(robots, surface)
-            if pushed and (for_room or want != -pushed):   # a blocked neighbour behind wants to come this way
+            firm = want if abs(g) >= p.push_hold * e else 0     # a gradient that can hold against the push
+            if pushed and (for_room or firm != -pushed):   # a blocked neighbour behind wants to come this way
                 c.side = pushed
                 if m.blocked(robots, tangent(surface, pushed)):
                     c.push, c.for_room = pushed, for_room

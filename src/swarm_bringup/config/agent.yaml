@@ -84,6 +84,7 @@
     explore_give_up_margin: 0.005    # [m] ... plus this margin
     # refine_room: 0.0    # set by swarm-launch (its options, the method); [m] REFINE: a carrier slides away (at make_room_speed) from a live peer out of contact whose rim is closer than this to its own (a robot looking for a place on a full outline; 0 = never)
     # refine_push: false    # set by swarm-launch (its options, the method); REFINE: a robot that the gradient sends along the payload but a neighbour blocks says so in its broadcast; the neighbour ahead, if its own gradient does not send it the other way (whatever it does when the push makes room for a robot out of reach), makes way and says so in turn when it is blocked itself: a packed row shifts as a whole (docs/controller.md)
+    push_hold: 0.05    # REFINE, ``refine_push``: a robot holds against a neighbour's push only while its own gradient along the payload (the other way) is at least this share of the estimated error; below it the error is all but normal to its side and the gradient's sign is the surface bearing's noise (a face normal to the error held two packed rows back)
     close_in_speed: 0.03    # [m/s] REFINE out of contact (pushed off, or wedged beside a dead body): speed back to the payload, or along it to a free place when a body is in the way
     # goal: [.nan, .nan]    # set by swarm-launch (its options, the method); (x, y) world-frame slot for GOTO_SLOT; empty = potential methods
     goal_tolerance: 0.004    # [m] a slot is reached within this distance
