@@ -103,13 +103,15 @@ def test_a_viewer_of_one_robots_scan_gets_it_from_a_bundled_run():
 def test_the_grouping_of_agents_changes_no_byte_of_a_run(tmp_path, ros_context):
     """Determinism across groupings: the same bundled run with one agent process of four robots, then four of one
     (per-robot topics: a process of one robot has no bundle) records the same per-robot channels and /swarm/state,
-    byte for byte, including the range-and-bearing messages the simulator encodes in one pass."""
+    byte for byte, including the range-and-bearing messages the simulator encodes in one pass (lockstep: the
+    actuation of tick k is answered before tick k+1; broadcast bytes take effect at the next tick whatever their
+    order), over 15 s of the run."""
     runs = {}
     for per in ("4", "1"):
         domain = fresh_domain()
         bag = tmp_path / f"per{per}.mcap"
         r = subprocess.run([sys.executable, "-m", "swarm_bringup.launch", "--domain-id", domain, "--shape", "square",
-                            "-n", "4", "--agents-per-process", per, "--duration", "6", "--record", str(bag),
+                            "-n", "4", "--agents-per-process", per, "--duration", "15", "--record", str(bag),
                             "--quiet", "--seed", "3"], env=env_for(domain), capture_output=True, text=True,
                            timeout=300)
         assert r.returncode in (0, 1), r.stdout + r.stderr
@@ -118,7 +120,7 @@ def test_the_grouping_of_agents_changes_no_byte_of_a_run(tmp_path, ros_context):
     robots = [t for t in a if t.split("/")[-1] in ("proximity", "rab", "actuation")]
     assert len(robots) == 12
     for t in robots + ["/swarm/state"]:
-        assert len(a[t]) == 61 and a[t] == b[t], t
+        assert len(a[t]) == 151 and a[t] == b[t], t
 
 
 @pytest.mark.slow

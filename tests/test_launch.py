@@ -344,25 +344,3 @@ def test_the_planned_survivors_replan_through_the_service(tmp_path):
     logs = "".join(p.read_text() for p in (tmp_path / "replan.logs").glob("agent-*.log"))
     assert logs.count("re-planned for 9 robots, from t = ") == 9
     assert s["final_com_error_m"] <= 0.01
-
-
-def _states(bag) -> list:
-    """Every /swarm/state of a bag as (tick, poses, contact): what must repeat bit for bit."""
-    from swarm_bags.bag import iter_messages
-    return [(m.tick, [(p.x, p.y, p.theta) for p in m.poses], list(m.contact))
-            for _, _, _, _, m in iter_messages(bag, {"/swarm/state"})]
-
-
-def test_the_same_seed_gives_the_same_run_whatever_the_agent_grouping(tmp_path):
-    """One process per robot and all four in one: the same ground truth, tick for tick, bit for bit (lockstep, the
-    actuation of tick k answered before tick k+1; RAB bytes take effect at the next tick whatever their order)."""
-    runs = {}
-    for k in ("1", "4"):
-        domain = fresh_domain()
-        bag = tmp_path / f"k{k}.mcap"
-        proc = launch(domain, "--shape", "square", "-n", "4", "--duration", "15", "--seed", "3",
-                      "--agents-per-process", k, "--record", str(bag), "--quiet")
-        out, _ = proc.communicate(timeout=240)
-        assert proc.returncode in (0, 1), out
-        runs[k] = _states(bag)
-    assert len(runs["1"]) == 151 and runs["1"] == runs["4"]

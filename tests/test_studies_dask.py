@@ -13,8 +13,9 @@ from swarm_bags.bag import summary
 from swarm_studies import experiments, sweep
 
 DASK = str(Path(sys.executable).with_name("dask"))
+# (the paper's planner-only study, which a graph sweep writes by default, is the same whatever the scheduler)
 STUDY = ["--methods", "potential-refine", "oddrugs", "--shapes", "circle", "--sizes", "3", "--seeds", "1",
-         "--duration", "5"]
+         "--duration", "5", "--no-planner-study"]
 
 
 @pytest.fixture
@@ -51,6 +52,7 @@ def test_a_graph_sweep_on_a_hand_started_cluster_equals_the_local_one(tmp_path, 
     local = experiments.read_rows(tmp_path / "local" / "runs.csv")
     cluster = experiments.read_rows(tmp_path / "cluster" / "runs.csv")
     assert [r["method"] for r in local] == ["potential-refine", "oddrugs"]
+    assert (tmp_path / "local" / "summary.md").exists() and not (tmp_path / "local" / "planner-study.md").exists()
     assert [{k: r[k] for k in experiments.DETERMINISTIC} for r in local] == \
         [{k: r[k] for k in experiments.DETERMINISTIC} for r in cluster]
     assert all(Path(r["bag"]).parent == tmp_path / "bags-cluster" and Path(r["bag"]).exists() for r in cluster)

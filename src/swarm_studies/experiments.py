@@ -469,6 +469,9 @@ def _main(argv=None) -> int:
                     help="one seed, circle and cross, 3 and 10 robots, all methods (under 10 minutes here)")
     execution.add_argument(ap)
     ap.add_argument("--resume", action="store_true", help="skip runs whose bag already exists and is complete")
+    ap.add_argument("--planner-study", action=argparse.BooleanOptionalAction, default=True,
+                    help="after a graph sweep, also the paper's planner-only study (OddRuGS against exact on the "
+                         "reference circle and box: planner-study.md and .png; about 15 s): on by default")
     ap.add_argument("--out", default=None, help="output folder (default docs/results, or docs/results/quick)")
     ap.add_argument("--bags", default=None, help="bag folder (default runs/experiments[-quick])")
     o = ap.parse_args(argv)
@@ -514,7 +517,8 @@ def _main(argv=None) -> int:
     write_table(rows, out / "summary.md", o.seeds)
     write_acceptance(rows, out / "acceptance.md", o.seeds)
     figures(rows, out, o.shapes, o.sizes)
-    planner_study(out, seeds=5 if o.quick else 20)
+    if o.planner_study:
+        planner_study(out, seeds=5 if o.quick else 20)
     rtf = [r["real_time_factor"] for r in rows if r.get("real_time_factor")]
     if rtf:
         print(f"real-time factor: median {statistics.median(rtf):.1f}x over {len(rtf)} runs")
