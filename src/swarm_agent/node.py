@@ -232,7 +232,7 @@ class AgentNode(Node):
             self.outlet.publish(stamp, self.robot, (twist[0], twist[1], data, grip))
             return
         raw = actuators.actuation.encode(stamp, self.robot, (twist[0], twist[1], data, grip))
-        self.hub.answer(stamp, (self.outlet.publisher.topic_name, actuators.actuation.MSG_TYPE, raw))
+        self.hub.answer(stamp, (self.outlet.topic, actuators.actuation.MSG_TYPE, raw))
         if self.outlet.get_subscription_count():        # someone reads this robot's own topic: it gets it too
             self.outlet.publisher.publish(raw)
 

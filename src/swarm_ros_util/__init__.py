@@ -49,6 +49,7 @@ class Outlet:
 
     def __init__(self, node, unit, topic: str, raw: bool, qos=None):
         self.publisher = node.create_publisher(message_class(unit.MSG_TYPE), topic, qos or RELIABLE)
+        self.topic = self.publisher.topic_name      # (rclpy's property asks rcl each time: this is read every tick)
         self._encode = unit.encode if raw else unit.to_message
 
     def publish(self, stamp, robot: str, value) -> None:

@@ -252,7 +252,7 @@ class SimNode(Node):
                 if grp is None:
                     outlet.publisher.publish(data)
                     continue
-                packets[grp].append((outlet.publisher.topic_name, u.MSG_TYPE, data))
+                packets[grp].append((outlet.topic, u.MSG_TYPE, data))
                 if outlet.get_subscription_count():         # a viewer, a foreign node: its own topic too
                     outlet.publisher.publish(data)
         for grp, link in self.links.items():

@@ -4,6 +4,7 @@ every robot's place as peers relay it (``relay``), and from all that its estimat
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -93,18 +94,22 @@ class PeerModel:
         return beacon, robots
 
     def read(self, s: Sensors) -> tuple[Reading | None, list[Reading]]:
-        beacon, robots, self.goal = None, [], None
-        t, heard, decode, make = s.t, self.last_heard, protocol.decode_cached, _PEER
-        for r in s.rab:
-            sender, rng, bearing, data = r
-            if sender in _BEACONS:
-                if sender == BEACON:
+        """This tick's readings -> (the CoM beacon's, the robots'), every robot heard remembered (``last_heard``).
+        Built in C-level passes (comprehensions, ``zip``, ``map``, ``dict.update``), not one Python step per reading:
+        a robot of a big swarm hears a hundred peers a tick (issue #26)."""
+        rab = s.rab
+        robots = [r for r in rab if r[0] not in _BEACONS]
+        beacon = self.goal = None
+        if len(robots) < len(rab):
+            for r in rab:
+                if r[0] == BEACON:
                     beacon = r
-                else:
+                elif r[0] == GOAL:
                     self.goal = r
-            else:
-                robots.append(r)
-                heard[sender] = make((t, rng, bearing, decode(bytes(data[:4]))))
+        if robots:
+            senders, ranges, bearings, data = zip(*robots)
+            self.last_heard.update(zip(senders, map(_PEER, zip(itertools.repeat(s.t), ranges, bearings, map(
+                protocol.decode_cached, map(bytes, [d[:4] for d in data]))))))
         return beacon, robots
 
     def live(self, t: float) -> dict[str, Peer]:
