@@ -225,6 +225,18 @@ def realtime_limit(sizes, seconds: float) -> list:
     return out
 
 
+def sections(runs: list) -> str:
+    """Where the simulator's lockstep tick went (its report: wall ms per tick, median over the runs): the physics
+    and the readings, publishing the readings, the ground truth (/swarm/state, built while the agents work) and the
+    wait for the answers."""
+    if not runs:
+        return "no sections"
+    keys = ("physics_sensors", "publish", "state", "wait")
+    ms = {k: statistics.median(r["sim_cpu_s"].get(k, float("nan")) * 1000 / max(1, r["ticks"]) for r in runs)
+          for k in keys}
+    return "simulator tick ms: " + ", ".join(f"{k} {v:.2f}" for k, v in ms.items())
+
+
 def summary(values: list) -> tuple[float, str]:
     if not values:
         return float("nan"), "[failed]"
@@ -268,7 +280,7 @@ def main():
                 print(f"  {layout}, recording {'on ' if rec else 'off'}: {m:.1f} ticks/s {rr} = {m / 10:.2f}x real "
                       f"time ({len(tps)}/{opts.repeats} runs), {m / pure:.0%} of the pure loop; stalls {stalls}; CPU "
                       f"ms/tick: " + ", ".join(f"{kind} {v:.2f}" + (" each" if kind == "agents" else "")
-                                              for kind, v in cpu.items() if v), flush=True)
+                                              for kind, v in cpu.items() if v) + "; " + sections(runs), flush=True)
             runs = got[False]
             readings = round(statistics.mean(r["rab_readings_per_robot"] for r in runs)) if runs else n
             floors = []

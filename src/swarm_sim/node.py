@@ -87,7 +87,9 @@ class SimNode(Node):
         self.wait_for_viewers = [n for n in g("wait_for_viewers") if n]
         self.report_file = g("report_file")
         self.startup_grace = g("startup_grace")
-        self.timing = {"physics_sensors": 0.0, "publish": 0.0, "wait": 0.0}
+        # wall seconds of the lockstep loop's sections (the report): physics and readings, publishing the readings,
+        # the ground truth (/swarm/state, built while the agents already work), waiting for the answers
+        self.timing = {"physics_sensors": 0.0, "publish": 0.0, "state": 0.0, "wait": 0.0}
         self.late_ticks = 0               # realtime: ticks that could not keep to the wall clock
         self.resends = 0                  # lockstep: waits that ran out resend_period (stalls)
         self._rab_readings = [0, 0]       # readings published, robot-ticks (for the benchmark's messaging floor)
@@ -258,7 +260,9 @@ class SimNode(Node):
         for grp, link in self.links.items():
             link.send(raw_stamp, packets[grp])
         if only is None:
+            c = time.perf_counter()
             self._publish_state(stamp)
+            self.timing["state"] += time.perf_counter() - c
 
     def _publish_state(self, stamp):
         g = self.world.state()
@@ -463,12 +467,13 @@ class SimNode(Node):
             tm["physics_sensors"] += c1 - mark[0]          # the step, the faults, the readings
             self.barrier.begin(self.world.tick, time.monotonic())
             self._future = Future()
+            state0 = tm["state"]
             self._publish_tick(sensed)
             rab = [r for r in sensed.readings.get("rab", ()) if r is not None]
             self._rab_readings[0] += sum(map(len, rab))
             self._rab_readings[1] += len(rab)
             mark[0] = time.perf_counter()
-            tm["publish"] += mark[0] - c1
+            tm["publish"] += mark[0] - c1 - (tm["state"] - state0)
 
         def answer(sensed):
             while not self.barrier.complete() and rclpy.ok():
