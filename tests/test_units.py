@@ -193,6 +193,7 @@ def test_composition_writes_every_node_parameter_once(tmp_path):
     assert f["/**/agent"]["ros__parameters"]["method"] == "hybrid"
     assert f["/**/agent"]["ros__parameters"]["use_sim_time"] is False     # agents keep time from their input stamps
     assert f["oddrugs_planner"]["ros__parameters"]["use_sim_time"] is False   # it keeps no time: no /clock for it
+    assert f["swarm_sim"]["ros__parameters"]["use_sim_time"] is False     # it is the clock: not a reader of it
     assert f["/fb2/agent"]["ros__parameters"]["goal"] == [-1.0, 0.0]
     assert f["recorder"]["ros__parameters"]["metadata"] == "{}"
     groups = composition.agent_groups(["fb0", "fb1", "fb2"], 2)

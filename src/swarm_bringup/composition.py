@@ -128,6 +128,8 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
         sim["slots"] = [float(v) for g in goals for v in g[:2]]
     # (a later entry of a parameter file overrides an earlier one: "/**" first)
     # the planner keeps no time (it answers requests): off /clock, which cost an idle planner 3-7 ms of CPU a tick
+    # the simulator is the clock: on sim time it subscribed to its own /clock, a delivery a tick to read nothing
+    sim["use_sim_time"] = False
     out = {"/**": {"use_sim_time": True}, "swarm_sim": sim, "/**/agent": agents,
            "oddrugs_planner": {"use_sim_time": False}}
     if goals is not None:

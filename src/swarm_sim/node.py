@@ -440,9 +440,8 @@ class SimNode(Node):
                 first = ", ".join(f"{n} ({why})" for n, why in list(missing.items())[:5])
                 self.get_logger().info(f"after {said - start:.0f} s still waiting for {len(missing)} robots: {first}"
                                        + (", ..." if len(missing) > 5 else ""))
-            state_ok = (self.state_pub.get_subscription_count() >= self.state_subscribers
-                        and self.clock_pub.get_subscription_count() >= min(self.state_subscribers, 1)
-                        and not self._readers_missing())
+            # (a reader of /clock that must see tick 0, the recorder, is named in wait_for_readers)
+            state_ok = self.state_pub.get_subscription_count() >= self.state_subscribers and not self._readers_missing()
             if not missing and state_ok:
                 executor.spin_until_future_complete(Future(), timeout_sec=max(0.0, self.startup_grace))
                 self._check_alone()

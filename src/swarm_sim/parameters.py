@@ -39,7 +39,8 @@ NODE = {
                      "the bytes on the wire are the same either way"),
     "min_subscribers": (1, "before tick 0, wait for this many readers of each robot's topics (2 = its agent and a "
                            "recorder, so that a bag misses nothing)"),
-    "state_subscribers": (0, "before tick 0, wait for this many readers of /swarm/state and /clock"),
+    "state_subscribers": (0, "before tick 0, wait for this many readers of /swarm/state (a node that must see "
+                             "every tick from tick 0 on, /clock included: wait_for_readers)"),
     "wait_for_readers": ([""], "before tick 0, wait until these nodes (e.g. recorder) read every sim topic"),
     "wait_for_viewers": ([""], "before tick 0, wait until these nodes (e.g. foxglove_view) read every scene topic "
                                "(/swarm/state, /swarm/events, /swarm/markers, /tf, /tf_static, /payload/*, the scans)"),

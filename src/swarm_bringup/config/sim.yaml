@@ -26,7 +26,7 @@ swarm_sim:
     # executor: events    # set by swarm-launch (its options, the method); events (rclpy EventsExecutor, 1.5x faster here) | single
     raw_io: true    # per-robot topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion; the bytes on the wire are the same either way
     # min_subscribers: 1    # set by swarm-launch (its options, the method); before tick 0, wait for this many readers of each robot's topics (2 = its agent and a recorder, so that a bag misses nothing)
-    # state_subscribers: 0    # set by swarm-launch (its options, the method); before tick 0, wait for this many readers of /swarm/state and /clock
+    # state_subscribers: 0    # set by swarm-launch (its options, the method); before tick 0, wait for this many readers of /swarm/state (a node that must see every tick from tick 0 on, /clock included: wait_for_readers)
     # wait_for_readers: [""]    # set by swarm-launch (its options, the method); before tick 0, wait until these nodes (e.g. recorder) read every sim topic
     # wait_for_viewers: [""]    # set by swarm-launch (its options, the method); before tick 0, wait until these nodes (e.g. foxglove_view) read every scene topic (/swarm/state, /swarm/events, /swarm/markers, /tf, /tf_static, /payload/*, the scans)
     publish_tf: true    # publish /tf (world -> <robot>/base_link, world -> payload) every tick and the latched /tf_static (payload -> payload/com)
