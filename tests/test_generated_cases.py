@@ -10,7 +10,8 @@ import pytest
 import scenarios
 
 FUZZ = int(os.environ.get("SWARM_FUZZ_CASES", "0"))
-FIXED = [3, 7, 11, 20, 26, 41]          # the seeded handful of `make test` (the fuzzer's first finds among them)
+FIXED = [3, 7, 11, 20, 26, 41, 115, 131]   # the seeded handful of `make test`: the fuzzer's finds (115, 131:
+# hybrid robots left out of contact on a full corner, or re-planning for ever; make fuzz N=200, 2026-12-21)
 
 
 def _check(seed):

@@ -36,19 +36,24 @@ class Method:
         return Params.from_dict({**(reading.params if reading else {}), **self.params, **values})
 
 
+# the refinement of both methods that refine (potential-refine after its dispersion, hybrid after its slots): a
+# crowd makes room for the robots out of contact and shifts as a row, at twice the base speed (issue #24; on
+# hybrid since the generated cases showed a robot left outside a full corner, docs/controller.md)
+REFINEMENT = {"refine_room": 0.1, "refine_push": True, "refine_max_speed": 0.06}
+
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("potential", "the paper's artificial-potential controller (Eq. 1 dispersion, Eq. 2 wall following, "
                         "N loops)"),
     # one dispersion, then the refinement: the paper's wall-follow loops would leave it no time in 60 s; a short
     # READY wait, a detour round the crowd and a refinement that makes room are what large swarms need (issue #24)
     Method("potential-refine", "one dispersion, then this project's on-board refinement of the support centroid",
-           params={"refine": True, "loops": 0, "ghosts": True, "relay": True, "detour": True, "refine_room": 0.1,
-                   "refine_push": True, "refine_max_speed": 0.06, "ready_timeout": 10.0}, needs_odometry=True),
+           params={"refine": True, "loops": 0, "ghosts": True, "relay": True, "detour": True, **REFINEMENT,
+                   "ready_timeout": 10.0}, needs_odometry=True),
     Method("oddrugs", "grasp slots planned by OddRuGS (/plan_grasp), one assigned to each robot, reached with the "
                       "positioning sensor", params={"replan": True}, needs_plan=True, needs_odometry=True),
     Method("hybrid", "the paper's proposed combination: the planned slots as the start, then the on-board refinement",
-           params={"hold_then_refine": True, "ghosts": True, "replan": True, "relay": True}, needs_plan=True,
-           needs_odometry=True),
+           params={"hold_then_refine": True, "ghosts": True, "replan": True, "relay": True, **REFINEMENT},
+           needs_plan=True, needs_odometry=True),
 )}
 NAMES = tuple(METHODS)
 

@@ -41,9 +41,9 @@ class SlotParams:
     hold_timeout: float = P(30.0, "[s] hybrid: longest wait in HOLD for the others to hold their slots (a robot "
                                   "that never gets there must not block the rest)")
     replan: bool = P(False, "planned methods: when the robots heard change (a peer of the plan silent for "
-                            "peer_timeout, or a robot not in it heard), ask for a plan for the ones heard and go to "
-                            "the new slot (the agent node asks /plan_grasp; every survivor computes the same "
-                            "assignment)")
+                            "peer_timeout and, with relay, heard by nobody within relay_age, or a robot not in it "
+                            "heard), ask for a plan for the ones heard and go to the new slot (the agent node asks "
+                            "/plan_grasp; every survivor computes the same assignment)")
     replan_delay: float = P(10.0, "[s] a re-plan's slots take effect this long after the robots heard changed: the "
                                  "same tick for every survivor however long the planner takes (that tick waits up "
                                  "to 3 s wall for a late answer), so a run stays deterministic")
@@ -92,6 +92,8 @@ class Slots(Behaviour):
         if c.plan_roster is None or c.replan_request is not None or not c.p.goal or c.state == State.FAILED:
             return
         live = set(c.peers.live(t)) | {c.name}
+        if c.peers.relay is not None:     # a robot of the plan beyond hearing that others still hear is alive
+            live |= {n for n in c.plan_roster if c.peers.relay.alive(n, t, c.p.relay_age)}
         lost = any(n != c.name and n in c.peers.last_heard and n not in live for n in c.plan_roster)
         if lost or not live <= c.plan_roster:
             c.replan_request = tuple(sorted(live))
