@@ -96,13 +96,11 @@ def main() -> None:
             pass
         return
     import rclpy
-    env = dict(os.environ)
-    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    env.setdefault("ROS_DOMAIN_ID", str(60 + os.getpid() % 30))
-    os.environ.update(env)
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")     # (the reader inherits both)
+    os.environ.setdefault("ROS_DOMAIN_ID", str(60 + os.getpid() % 30))
     rclpy.init()
     for kind in ("reliable", "best-effort"):
-        reader = subprocess.Popen([sys.executable, __file__, "--reader", kind], env=env)
+        reader = subprocess.Popen([sys.executable, __file__, "--reader", kind])
         try:
             cpu, wall, size = publisher(topic, kind == "best-effort", o)
         finally:

@@ -11,6 +11,7 @@ Usage: scripts/generated_stats.py [--seeds 200] [--method hybrid] [--as potentia
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import sys
 from pathlib import Path
@@ -35,7 +36,7 @@ def main() -> None:
         out, truths = scenarios.run_offline(case, record_every=100)
         problems = scenarios.check_offline(case, out, truths)
         g = truths[-1]
-        err = g.live_com_error * 1000 if g.live_com_error == g.live_com_error else float("inf")   # NaN: nobody carries
+        err = float("inf") if math.isnan(g.live_com_error) else g.live_com_error * 1000   # NaN: nobody carries
         rows.append((case.robots, err))
         print(f"seed {seed:3d}: {case.robots:2d} robots, {case.method}, final {err:7.1f} mm over "
               f"every live robot, carrying {int(g.contact.sum())} of {int(g.live.sum())}"
