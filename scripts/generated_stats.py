@@ -6,7 +6,7 @@ the pure closed loop as drawn, or with ``--as`` another method on the same cases
 every live robot, carriers / live and the invariants' problems; then the median error and how many end within 5 mm
 (all cases, and those of 4 robots or more: 1-3 robots can rarely put their centroid on the CoM).
 
-Usage: scripts/generated_stats.py [--seeds 200] [--method hybrid] [--as potential-refine]
+Usage: scripts/generated_stats.py [--seeds 200] [--method hybrid] [--as potential-refine] [--set NAME=VALUE ...]
 """
 from __future__ import annotations
 
@@ -25,7 +25,11 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=200, help="seeds 0..N-1 of the generator")
     ap.add_argument("--method", choices=scenarios.METHODS, default="hybrid", help="the cases drawn with this method")
     ap.add_argument("--as", dest="run_as", choices=scenarios.METHODS, help="run those cases with this method instead")
+    ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
+                    help="agent parameters (YAML values) over each case's own, e.g. detour_reversals=4")
     o = ap.parse_args()
+    import yaml
+    overrides = {k: yaml.safe_load(v) for k, _, v in (a.partition("=") for a in o.set)}
     rows = []
     for seed in range(o.seeds):
         case = scenarios.generate(seed)
@@ -33,6 +37,7 @@ def main() -> None:
             continue
         if o.run_as:
             case.method = o.run_as
+        case.agent_params = {**case.agent_params, **overrides}
         out, truths = scenarios.run_offline(case, record_every=100)
         problems = scenarios.check_offline(case, out, truths)
         g = truths[-1]

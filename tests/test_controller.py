@@ -290,6 +290,30 @@ def test_detour_keeps_its_side_round_a_crowd_through_a_moment_of_free_way():
     assert c.approach.detour_side == 0                                    # free for detour_hold: a new choice
 
 
+def test_detour_keeps_its_side_once_it_has_turned_back_detour_reversals_times():
+    """A robot going round a packed face whose crowd count tips the other way at each end turned back and forth for
+    120 s (a generated case: two discs, 10 robots). After ``detour_reversals`` reversals on the way in the side is
+    kept, through free ways and counts the other way, until the robot reaches the payload; then a new choice."""
+    crowd = [peer(f"fb{i}", 1.0, -1.0 - 0.1 * i, READY, ready=True) for i in range(2, 5)]
+    mirrored = [r._replace(bearing=-r.bearing) for r in crowd]
+    ahead = peer("fb1", R2 + 0.01, 0.0, READY, ready=True)
+    c = approaching(detour=True)
+    t, sides = 0.0, []
+    for k in range(c.p.detour_reversals + 2):
+        c.step(Sensors(t, NOTHING, [Reading("payload", 1.0, 0.0), ahead, *(crowd if k % 2 == 0 else mirrored)]))
+        sides.append(c.approach.detour_side)
+        c.step(Sensors(t + 0.1, NOTHING, [Reading("payload", 1.0, 0.0), *crowd]))   # a tick of free way
+        t += 0.2
+    n = c.p.detour_reversals
+    assert sides[:n + 1] == [1, -1] * (n // 2) + [1] and sides[n + 1] == 1    # reversed n times, then kept
+    assert c.approach.detour_side == 1                                        # kept through the free way too
+    c.step(Sensors(t, [1.0] + [0.0] * 23, [Reading("payload", 1.0, 0.0), *crowd]))   # touching the payload
+    assert c.state == READY
+    c.state = APPROACH                                                        # pushed off, on its way in again
+    c.step(Sensors(t + 0.1, NOTHING, [Reading("payload", 1.0, 0.0), ahead, *mirrored]))
+    assert c.approach.detour_side == -1                                       # a new choice
+
+
 def test_detour_takes_a_gap_wide_enough_for_the_robot():
     """Two touching robots 4R apart, one of them across the way to the beacon (up and to the left): the robot goes
     in through the gap between them (straight ahead), not round them."""

@@ -14,8 +14,14 @@ FIXED = [3, 7, 11, 20, 26, 41, 115, 131]   # the seeded handful of `make test`: 
 # hybrid robots left out of contact on a full corner, or re-planning for ever; make fuzz N=200, 2026-12-21)
 
 
-def _check(seed):
+AS_OTHER = [(60, "potential-refine"), (71, "potential-refine")]   # hybrid cases run with another method: a robot
+# left outside, turning back at each end of a packed face (detour_reversals, docs/controller.md; 2026-12-21)
+
+
+def _check(seed, method=None):
     case = scenarios.generate(seed)
+    if method:
+        case.method = method
     out, truths = scenarios.run_offline(case)
     problems = scenarios.check_offline(case, out, truths)
     assert not problems, case.describe() + "\n" + "\n".join(problems)
@@ -24,6 +30,11 @@ def _check(seed):
 @pytest.mark.parametrize("seed", FIXED)
 def test_generated_case_keeps_every_invariant(seed):
     _check(seed)
+
+
+@pytest.mark.parametrize("seed,method", AS_OTHER)
+def test_generated_case_keeps_every_invariant_with_another_method(seed, method):
+    _check(seed, method)
 
 
 @pytest.mark.skipif(not FUZZ, reason="make fuzz N=... (SWARM_FUZZ_CASES) runs many generated cases")

@@ -30,6 +30,10 @@ class ApproachParams:
     detour_hold: float = P(0.0, "[s] detour: the side chosen round a crowd is kept until the way in has been free "
                                 "this long (a gap between a crowd's rows does not turn the robot back; 0: chosen "
                                 "again at each block; measured both ways in docs/controller.md)")
+    detour_reversals: int = P(4, "detour: once the side round a crowd has been reversed this many times on the "
+                                 "way in, it is kept until the robot reaches the payload (a robot that turns back "
+                                 "at each end of a packed face goes on round it instead; 0: chosen again at each "
+                                 "block, always)")
 
 
 class Approach(Behaviour):
@@ -40,9 +44,12 @@ class Approach(Behaviour):
         super().__init__(controller)
         self.detour_side = 0        # ``detour``: +1 round the crowd to the left of the way in, -1 right
         self._free_since = None     # ``detour``: sim time since when the way in has been free (None: blocked)
+        self._last_side = 0         # ``detour_reversals``: the side taken last since ALIGN
+        self._reversals = 0         # ``detour_reversals``: how often the side has been reversed since ALIGN
 
     def on_align(self, v: Percept):
         c = self.c
+        self._last_side, self._reversals = 0, 0
         if v.beacon is None:
             return c.motion.turn(c.p.search_turn)
         if abs(v.beacon.bearing) < c.p.align_tolerance:
@@ -52,6 +59,9 @@ class Approach(Behaviour):
 
     def on_approach(self, v: Percept):
         if v.p_max >= self.c.p.contact_threshold:        # arrival needs the threshold itself (no hysteresis)
+            if self._kept():
+                self.detour_side = 0     # arrived: a side kept for this way in is not kept for the next
+            self._last_side, self._reversals = 0, 0
             self.c.enter(State.READY, v.t)
             return 0.0, 0.0
         return self.approach(v.beacon, v.robots)
@@ -86,13 +96,16 @@ class Approach(Behaviour):
         if not blocking or gap is not None:  # the way in is free, or a gap between two bodies leads in
             if self._free_since is None:
                 self._free_since = c.now
-            if c.now - self._free_since >= p.detour_hold - 1e-9:
+            if c.now - self._free_since >= p.detour_hold - 1e-9 and not self._kept():
                 self.detour_side = 0         # free long enough: the next crowd is a new choice
             return None if gap is None else c.motion.drive(gap, p.approach_speed)
         self._free_since = None
         if self.detour_side == 0:       # round the side of the way in with fewer robots heard
             right = sum(math.sin(r.bearing - beacon.bearing) < 0.0 for r in robots)
             self.detour_side = 1 if 2 * right >= len(robots) else -1
+            if self._last_side and self.detour_side != self._last_side:
+                self._reversals += 1
+            self._last_side = self.detour_side
         side = self.detour_side
         travel = beacon.bearing + side * math.pi / 2          # round the beacon, the crowd on the inside
         inside = [r.range - r2 for r in near if abs(wrap(r.bearing - beacon.bearing)) < math.pi / 2]
@@ -107,6 +120,10 @@ class Approach(Behaviour):
         if abs(heading) > p.slide_turn_first:
             return c.motion.turn(heading)
         return c.motion.drive(heading, p.approach_speed)
+
+    def _kept(self) -> bool:
+        """``detour_reversals``: the side has been reversed often enough since ALIGN to be kept from now on."""
+        return 0 < self.c.p.detour_reversals <= self._reversals
 
 
 def gap_in(beacon, near) -> float | None:

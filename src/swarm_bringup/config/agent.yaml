@@ -33,6 +33,7 @@
     detour_gap: 0.03    # [m] detour: a body this close (rim to rim) whose disc lies across the straight way in blocks it
     detour_keep: 0.01    # [m] detour: rim-to-rim gap kept to the body followed
     detour_hold: 0.0    # [s] detour: the side chosen round a crowd is kept until the way in has been free this long (a gap between a crowd's rows does not turn the robot back; 0: chosen again at each block; measured both ways in docs/controller.md)
+    detour_reversals: 4    # detour: once the side round a crowd has been reversed this many times on the way in, it is kept until the robot reaches the payload (a robot that turns back at each end of a packed face goes on round it instead; 0: chosen again at each block, always)
     contact_threshold: 0.5    # proximity reading that counts as touching (0.5 = 2 cm from the rim)
     contact_release: 0.25    # touching ends below this reading (about 4 cm): hysteresis, so that a robot rounding a corner does not flicker in and out of the others' estimate
     robot_ray_margin: 0.15    # [rad] a proximity ray this close to a heard robot's disc sees that robot, not the payload
