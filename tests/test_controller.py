@@ -380,3 +380,25 @@ def test_protocol_carries_push_and_room():
         for room in (False, True):
             d = protocol.decode(protocol.encode(REFINE, 3, True, False, push=push, room=room))
             assert (d.state, d.cycle, d.ready, d.contact, d.push, d.room) == (REFINE, 3, True, False, push, room)
+
+
+# ---- the planned methods' travel lane (GOTO_SLOT) -------------------------------------------------------------------
+def test_the_outline_lane_follows_the_payload_the_short_way_round_then_leaves_it_for_the_slot():
+    """``lane_outline``: a 3 m x 0.5 m payload whose CoM is at one end, a robot above its other end and a slot on
+    the far side of its middle. The steering target is on the lane (``lane_offset`` off the outline), ahead the
+    short way round, where the circle round the CoM would send the robot out 1.9 m from it; within ``lane_join``
+    of the slot along the lane, the target is the slot."""
+    from shapely.geometry import Point, Polygon
+    outline = Polygon([(-1.5, -0.25), (1.5, -0.25), (1.5, 0.25), (-1.5, 0.25)])
+    goal = (0.0, -0.25 - footbot.RADIUS - 0.002)
+    c = Controller("fb0", Params(num_robots=2, goal=goal,
+                                 lane_outline=tuple(v for xy in outline.exterior.coords[:-1] for v in xy)))
+    slots = c.slots
+    tx, ty = slots._outline_target(-1.2, 0.6, *goal)
+    assert outline.exterior.distance(Point(tx, ty)) == pytest.approx(c.p.lane_offset, abs=0.01)   # (corners: chords)
+    assert tx < -1.2 and ty > 0.0                           # round the near (left) end: the short way to the slot
+    tx, ty = slots._outline_target(-1.6, -0.4, *goal)     # past the left end, below it: along the bottom
+    assert tx > -1.6 and ty < -0.25
+    assert slots._outline_target(-0.05, -0.25 - c.p.lane_offset, *goal) == goal    # beside the slot: in to it
+    left, right = c.step(Sensors(0.0, NOTHING, [Reading("payload", 1.6, 0.0)], pose=(-1.2, 0.6, math.pi)))
+    assert c.state == State.GOTO_SLOT and left > 0 and right > 0                      # heading for the lane

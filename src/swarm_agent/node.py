@@ -80,6 +80,11 @@ class AgentNode(Node):
         plan = values.pop("plan")
         goal = values.pop("goal")
         values["goal"] = tuple(goal[:2]) if len(goal) >= 2 and not any(math.isnan(g) for g in goal[:2]) else ()
+        outline = values.pop("lane_outline")
+        values["lane_outline"] = () if any(math.isnan(v) for v in outline) else tuple(float(v) for v in outline)
+        if values["lane_outline"] and (len(outline) < 6 or len(outline) % 2):
+            raise ParameterError(f"parameter 'lane_outline': {len(outline)} numbers, not x, y pairs of at least "
+                                 "3 vertices")
         if method.needs_plan and not values["goal"]:
             raise ParameterError(f"method {method.name} needs parameter 'goal' (the robot's planned slot [x, y])")
         self.controller = method.controller(self.robot, Params.from_dict(values))

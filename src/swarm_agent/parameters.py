@@ -22,8 +22,14 @@ NODE = {
 def controller_defaults(values: Params) -> dict:
     """{name: (default as a ROS parameter value, description)} of the controller's parameters."""
     docs = Params.descriptions()
-    return {f.name: ([float("nan"), float("nan")] if f.name == "goal" else getattr(values, f.name), docs[f.name])
+    return {f.name: ([float("nan"), float("nan")] if f.name in FLOAT_ARRAYS and not getattr(values, f.name)
+                     else getattr(values, f.name), docs[f.name])
             for f in fields(Params)}
+
+
+# controller parameters that are arrays of floats, empty by default: a ROS parameter's type comes from its default,
+# so these are declared as [nan, nan] and read back as () while they hold a NaN (swarm_agent.node)
+FLOAT_ARRAYS = ("goal", "lane_outline")
 
 
 def table() -> dict:

@@ -66,6 +66,12 @@ def lane_radius(payload: Payload) -> float:
     return float(np.hypot(*(payload.vertices - payload.com).T).max() + footbot.RADIUS * 3 + 0.05)
 
 
+def lane_outline(payload: Payload) -> list[float]:
+    """The planned methods' outline lane: the payload's outline in the world frame at launch (x0, y0, x1, y1, ...;
+    the payload's own frame, where the slots are planned), which the agents follow at ``lane_offset``."""
+    return [float(v) for xy in np.asarray(payload.vertices, float) for v in xy]
+
+
 DURATION = 60.0              # [s] a run's default length in sim time ...
 TRANSPORT_DURATION = 180.0   # ... and a transport run's (the distribution, then the way to the goal)
 
@@ -122,6 +128,7 @@ def parameters(opts, names: list, payload: Payload, poses: np.ndarray, goals, re
         agents["dispersion"] = opts.dispersion
     if goals is not None:
         agents["lane_radius"] = lane_radius(payload)
+        agents["lane_outline"] = lane_outline(payload)
         if method.params_with().replan:
             agents["plan"] = json.dumps(slots.plan_description(payload, names, goals, opts.planner_algorithm,
                                                                opts.seed))

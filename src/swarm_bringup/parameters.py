@@ -73,7 +73,7 @@ LAUNCHER_SETS = {
                   "payload_scale", "beacon_range", "external", "tick_rate", "robot_names", "robot_prefix",
                   # --goal / --goal-file: the goal beacon and the transport's ground (swarm_core.transport)
                   "goal_x", "goal_y", "goal_waypoints", "ground_friction", "friction_points"},
-    "agent": {"method", "num_robots", "tick_rate", "lane_radius", "goal", "refine", "loops", "hold_then_refine",
+    "agent": {"method", "num_robots", "tick_rate", "lane_radius", "lane_outline", "goal", "refine", "loops", "hold_then_refine",
               "dispersion", "b", "attack", "ghosts", "replan", "plan", "relay", "detour", "refine_room",
               "refine_push", "refine_max_speed", "ready_timeout", "make_room_speed"},
 }

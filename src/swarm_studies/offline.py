@@ -14,7 +14,7 @@ from oddrugs_planner import plan as planner
 from oddrugs_planner import slots
 from swarm_agent import methods
 from swarm_agent.controller import Sensors
-from swarm_bringup.composition import lane_radius
+from swarm_bringup.composition import lane_outline, lane_radius
 from swarm_core import attacks, footbot, invariants, memory, support, timeline, transport
 from swarm_core import run as run_contract
 from swarm_core.payload import Payload
@@ -89,6 +89,7 @@ def run(payload: Payload, n: int, duration: float, placement="cluster", seed: in
         if goals is not None:           # as the launcher sets them (composition.parameters)
             d["goal"] = tuple(goals[i])
             d.setdefault("lane_radius", lane_radius(payload))
+            d.setdefault("lane_outline", tuple(lane_outline(payload)))
         if malicious and name in malicious:
             d["attack"] = malicious[name]
         ctrls.append(m.controller(name, m.params_with(d)))

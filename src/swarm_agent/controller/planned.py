@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+from shapely.geometry import Point, Polygon
+
 from swarm_core import footbot
 
 from ..states import State
@@ -22,6 +24,13 @@ class SlotParams:
     goal_turn_first: float = P(0.6, "[rad] on the way to a slot, a larger heading error turns in place first")
     lane_radius: float = P(0.0, "[m] radius round the CoM of the travel lane (0 = slot distance + lane_margin)")
     lane_margin: float = P(0.25, "[m] default lane radius beyond the slot's distance from the CoM")
+    lane_outline: tuple = P((), "[m] the payload's outline in the world frame (x0, y0, x1, y1, ...; the launcher "
+                                "sets it): the travel lane follows the outline at lane_offset instead of a circle "
+                                "round the CoM; empty = the circle (lane_radius)")
+    lane_offset: float = P(round(3 * footbot.RADIUS + 0.05, 4),
+                           "[m] outline lane: its distance from the payload (clear of the robots holding slots)")
+    lane_join: float = P(0.12, "[m] outline lane: closer than this along it to the slot, leave it for the slot")
+    lane_ahead: float = P(0.35, "[m] outline lane: how far ahead along it the steering target is")
     lane_join_angle: float = P(0.12, "[rad] farther round the CoM than this from the slot, travel along the lane")
     lane_carrot: float = P(0.35, "[rad] how far ahead round the lane the steering target is")
     lane_band: float = P(0.05, "[m] within this of the lane radius, the robot is on the lane")
@@ -56,6 +65,7 @@ class Slots(Behaviour):
     def __init__(self, controller):
         super().__init__(controller)
         self._closest, self._closest_t = math.inf, 0.0      # GOTO_SLOT's progress: nearest to the slot, and when
+        self._ring = None                                   # ``lane_outline``: (its vertices, the lane) once built
 
     def entered(self, state, t: float) -> None:
         if state == State.GOTO_SLOT:
@@ -126,7 +136,9 @@ class Slots(Behaviour):
             c.enter(State.HOLD, s.t)
             return 0.0, 0.0
         tx, ty = gx, gy
-        if beacon is not None:
+        if p.lane_outline:
+            tx, ty = self._outline_target(x, y, gx, gy)
+        elif beacon is not None:
             bx = x + beacon.range * math.cos(yaw + beacon.bearing)
             by = y + beacon.range * math.sin(yaw + beacon.bearing)
             lane = p.lane_radius or math.hypot(gx - bx, gy - by) + p.lane_margin
@@ -148,6 +160,24 @@ class Slots(Behaviour):
         if abs(err) > p.goal_turn_first:
             return c.motion.turn(err)
         return c.motion.drive(err, speed)
+
+    def _outline_target(self, x: float, y: float, gx: float, gy: float) -> tuple[float, float]:
+        """``lane_outline``: the steering target on the lane that follows the payload's outline at ``lane_offset``:
+        ``lane_ahead`` along it from this robot's nearest point, the short way round to the slot's; the slot itself
+        once the two are within ``lane_join`` along the lane."""
+        p = self.c.p
+        if self._ring is None or self._ring[0] != p.lane_outline:
+            v = p.lane_outline
+            ring = Polygon(list(zip(v[0::2], v[1::2]))).buffer(p.lane_offset, quad_segs=4).exterior
+            self._ring = (p.lane_outline, ring)
+        ring = self._ring[1]
+        length = ring.length
+        s_me, s_goal = ring.project(Point(x, y)), ring.project(Point(gx, gy))
+        ds = (s_goal - s_me + length / 2) % length - length / 2       # the short way round, signed
+        if abs(ds) <= p.lane_join:
+            return gx, gy
+        q = ring.interpolate((s_me + math.copysign(min(abs(ds), p.lane_ahead), ds)) % length)
+        return q.x, q.y
 
     def _hold(self, s: Sensors) -> tuple[float, float]:
         c, p = self.c, self.c.p
