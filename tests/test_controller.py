@@ -402,3 +402,10 @@ def test_the_outline_lane_follows_the_payload_the_short_way_round_then_leaves_it
     assert slots._outline_target(-0.05, -0.25 - c.p.lane_offset, *goal) == goal    # beside the slot: in to it
     left, right = c.step(Sensors(0.0, NOTHING, [Reading("payload", 1.6, 0.0)], pose=(-1.2, 0.6, math.pi)))
     assert c.state == State.GOTO_SLOT and left > 0 and right > 0                      # heading for the lane
+
+
+def test_the_lane_is_outline_or_circle():
+    assert Params().lane == "outline"
+    assert Params.from_dict({"lane": "circle"}).lane == "circle"
+    with pytest.raises(ValueError, match="unknown lane 'ring'; choose one of outline, circle"):
+        Params.from_dict({"lane": "ring"})

@@ -87,7 +87,10 @@ class AgentNode(Node):
                                  "3 vertices")
         if method.needs_plan and not values["goal"]:
             raise ParameterError(f"method {method.name} needs parameter 'goal' (the robot's planned slot [x, y])")
-        self.controller = method.controller(self.robot, Params.from_dict(values))
+        try:
+            self.controller = method.controller(self.robot, Params.from_dict(values))
+        except ValueError as exc:
+            raise ParameterError(str(exc)) from None
         self._plan = self._plan_client = None
         self._asked = None           # the roster of the re-plan asked for
         self._plan_answer = None     # its (goal or None, why), once answered

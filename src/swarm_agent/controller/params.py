@@ -28,6 +28,9 @@ class AttackParams:
 
 
 # (a dataclass's fields come from its bases in reverse order: the parameters are listed from ReadyParams on)
+LANES = ("outline", "circle")    # SlotParams.lane
+
+
 @dataclass
 class Params(TransportParams, AttackParams, SlotParams, RefineParams, PeerParams, StepParams, WallFollowParams, MotionParams,
              PerceptionParams, ApproachParams, DispersionParams, ReadyParams):
@@ -43,6 +46,8 @@ class Params(TransportParams, AttackParams, SlotParams, RefineParams, PeerParams
         if out.attack != attacks.HONEST and out.attack not in attacks.ATTACKS:
             raise ValueError(f"unknown attack {out.attack!r}; choose one of "
                              f"{', '.join((repr(attacks.HONEST), *attacks.NAMES))}")
+        if out.lane not in LANES:
+            raise ValueError(f"unknown lane {out.lane!r}; choose one of {', '.join(LANES)}")
         if out.dispersion not in DISPERSIONS:
             raise ValueError(f"unknown dispersion {out.dispersion!r}; choose one of {', '.join(DISPERSIONS)}")
         return out

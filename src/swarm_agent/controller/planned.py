@@ -24,9 +24,11 @@ class SlotParams:
     goal_turn_first: float = P(0.6, "[rad] on the way to a slot, a larger heading error turns in place first")
     lane_radius: float = P(0.0, "[m] radius round the CoM of the travel lane (0 = slot distance + lane_margin)")
     lane_margin: float = P(0.25, "[m] default lane radius beyond the slot's distance from the CoM")
+    lane: str = P("outline", "the planned methods' travel lane to a slot: 'outline' (along the payload's outline, "
+                             "lane_outline) or 'circle' (round the CoM, lane_radius; measured both ways in "
+                             "docs/controller.md)")
     lane_outline: tuple = P((), "[m] the payload's outline in the world frame (x0, y0, x1, y1, ...; the launcher "
-                                "sets it): the travel lane follows the outline at lane_offset instead of a circle "
-                                "round the CoM; empty = the circle (lane_radius)")
+                                "sets it) for lane 'outline'; empty = the circle (lane_radius)")
     lane_offset: float = P(round(3 * footbot.RADIUS + 0.05, 4),
                            "[m] outline lane: its distance from the payload (clear of the robots holding slots)")
     lane_join: float = P(0.12, "[m] outline lane: closer than this along it to the slot, leave it for the slot")
@@ -136,7 +138,7 @@ class Slots(Behaviour):
             c.enter(State.HOLD, s.t)
             return 0.0, 0.0
         tx, ty = gx, gy
-        if p.lane_outline:
+        if p.lane == "outline" and p.lane_outline:
             tx, ty = self._outline_target(x, y, gx, gy)
         elif beacon is not None:
             bx = x + beacon.range * math.cos(yaw + beacon.bearing)
@@ -162,14 +164,14 @@ class Slots(Behaviour):
         return c.motion.drive(err, speed)
 
     def _outline_target(self, x: float, y: float, gx: float, gy: float) -> tuple[float, float]:
-        """``lane_outline``: the steering target on the lane that follows the payload's outline at ``lane_offset``:
-        ``lane_ahead`` along it from this robot's nearest point, the short way round to the slot's; the slot itself
-        once the two are within ``lane_join`` along the lane."""
+        """``lane`` 'outline': the steering target on the lane that follows the payload's outline at
+        ``lane_offset``: ``lane_ahead`` along it from this robot's nearest point, the short way round to the slot's;
+        the slot itself once the two are within ``lane_join`` along the lane."""
         p = self.c.p
-        if self._ring is None or self._ring[0] != p.lane_outline:
+        key = (p.lane_outline, p.lane_offset)
+        if self._ring is None or self._ring[0] != key:      # (once per outline: not on the hot path)
             v = p.lane_outline
-            ring = Polygon(list(zip(v[0::2], v[1::2]))).buffer(p.lane_offset, quad_segs=4).exterior
-            self._ring = (p.lane_outline, ring)
+            self._ring = (key, Polygon(list(zip(v[0::2], v[1::2]))).buffer(p.lane_offset, quad_segs=4).exterior)
         ring = self._ring[1]
         length = ring.length
         s_me, s_goal = ring.project(Point(x, y)), ring.project(Point(gx, gy))

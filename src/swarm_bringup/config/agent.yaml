@@ -94,7 +94,8 @@
     goal_turn_first: 0.6    # [rad] on the way to a slot, a larger heading error turns in place first
     # lane_radius: 0.0    # set by swarm-launch (its options, the method); [m] radius round the CoM of the travel lane (0 = slot distance + lane_margin)
     lane_margin: 0.25    # [m] default lane radius beyond the slot's distance from the CoM
-    # lane_outline: [.nan, .nan]    # set by swarm-launch (its options, the method); [m] the payload's outline in the world frame (x0, y0, x1, y1, ...; the launcher sets it): the travel lane follows the outline at lane_offset instead of a circle round the CoM; empty = the circle (lane_radius)
+    lane: outline    # the planned methods' travel lane to a slot: 'outline' (along the payload's outline, lane_outline) or 'circle' (round the CoM, lane_radius; measured both ways in docs/controller.md)
+    # lane_outline: [.nan, .nan]    # set by swarm-launch (its options, the method); [m] the payload's outline in the world frame (x0, y0, x1, y1, ...; the launcher sets it) for lane 'outline'; empty = the circle (lane_radius)
     lane_offset: 0.3051    # [m] outline lane: its distance from the payload (clear of the robots holding slots)
     lane_join: 0.12    # [m] outline lane: closer than this along it to the slot, leave it for the slot
     lane_ahead: 0.35    # [m] outline lane: how far ahead along it the steering target is
