@@ -78,7 +78,9 @@ clean:
 distclean: clean
 	rm -rf $(VENV)
 
-# generated user cases (tests/scenarios.py) checked by invariants: N seeds; pytest lists the failing ones by seed
+# generated user cases (tests/scenarios.py) checked by invariants: N seeds; pytest lists the failing ones by seed;
+# AS=METHOD runs every case with that method instead of the one it drew
 N ?= 100
+AS ?=
 fuzz: install
-	SWARM_FUZZ_CASES=$(N) $(VPY) -m pytest -q -rf tests/test_generated_cases.py -k fuzz $(PYTEST_ARGS)
+	SWARM_FUZZ_CASES=$(N) SWARM_FUZZ_AS=$(AS) $(VPY) -m pytest -q -rf tests/test_generated_cases.py -k fuzz $(PYTEST_ARGS)

@@ -10,6 +10,7 @@ import pytest
 import scenarios
 
 FUZZ = int(os.environ.get("SWARM_FUZZ_CASES", "0"))
+FUZZ_AS = os.environ.get("SWARM_FUZZ_AS") or None   # make fuzz AS=METHOD: every case run with that method instead
 FIXED = [3, 7, 11, 20, 26, 41, 115, 131]   # the seeded handful of `make test`: the fuzzer's finds (115, 131:
 # hybrid robots left out of contact on a full corner, or re-planning for ever; make fuzz N=200, 2026-12-21)
 
@@ -40,7 +41,9 @@ def test_generated_case_keeps_every_invariant_with_another_method(seed, method):
 @pytest.mark.skipif(not FUZZ, reason="make fuzz N=... (SWARM_FUZZ_CASES) runs many generated cases")
 @pytest.mark.parametrize("seed", range(FUZZ))
 def test_fuzz(seed):
-    _check(seed)
+    if FUZZ_AS is not None and FUZZ_AS not in scenarios.METHODS:
+        pytest.fail(f"AS={FUZZ_AS}: not a method; choose one of {', '.join(scenarios.METHODS)}")
+    _check(seed, FUZZ_AS)
 
 
 def test_the_generator_draws_what_users_bring():
