@@ -14,6 +14,7 @@ import yaml
 
 from oddrugs_planner import slots
 from swarm_agent import methods
+from swarm_agent.controller import LANE_CLEARANCE
 from swarm_core import actuators, bundles, footbot, run, sensors, transport
 from swarm_core.payload import Payload, beacon_range_for
 from swarm_view import foxglove_view
@@ -63,7 +64,7 @@ def bundle_groups(procs: list[Process]) -> dict:
 
 def lane_radius(payload: Payload) -> float:
     """The planned methods' travel lane: a circle round the CoM that clears the payload and the held slots."""
-    return float(np.hypot(*(payload.vertices - payload.com).T).max() + footbot.RADIUS * 3 + 0.05)
+    return float(np.hypot(*(payload.vertices - payload.com).T).max() + LANE_CLEARANCE)
 
 
 def lane_outline(payload: Payload) -> list[float]:

@@ -15,7 +15,8 @@ from .dispersion import DISPERSIONS, repulsion
 from .machine import FAMILIES, Controller
 from .params import Params
 from .perception import Percept, Sensors, wrap
+from .planned import LANE_CLEARANCE
 from .wall_follow import wall_follow_wheels
 
-__all__ = ["BEACON", "DISPERSIONS", "FAMILIES", "Controller", "Params", "Percept", "Reading", "Sensors", "State",
-           "repulsion", "wall_follow_wheels", "wrap"]
+__all__ = ["BEACON", "DISPERSIONS", "FAMILIES", "LANE_CLEARANCE", "Controller", "Params", "Percept", "Reading",
+           "Sensors", "State", "repulsion", "wall_follow_wheels", "wrap"]

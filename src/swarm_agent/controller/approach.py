@@ -44,8 +44,8 @@ class Approach(Behaviour):
         super().__init__(controller)
         self.detour_side = 0        # ``detour``: +1 round the crowd to the left of the way in, -1 right
         self._free_since = None     # ``detour``: sim time since when the way in has been free (None: blocked)
-        self._last_side = 0         # ``detour_reversals``: the side taken last since ALIGN
-        self._reversals = 0         # ``detour_reversals``: how often the side has been reversed since ALIGN
+        self._last_side = 0         # ``detour_reversals``: the side taken last on this way in
+        self._reversals = 0         # ``detour_reversals``: how often the side has been reversed on it
 
     def on_align(self, v: Percept):
         c = self.c
@@ -122,7 +122,8 @@ class Approach(Behaviour):
         return c.motion.drive(heading, p.approach_speed)
 
     def _kept(self) -> bool:
-        """``detour_reversals``: the side has been reversed often enough since ALIGN to be kept from now on."""
+        """``detour_reversals``: the side has been reversed often enough on this way in (since ALIGN or the
+        last arrival) to be kept until the robot reaches the payload."""
         return 0 < self.c.p.detour_reversals <= self._reversals
 
 

@@ -14,6 +14,10 @@ from .behaviour import Behaviour
 from .motion import avoid
 from .perception import P, Percept, Sensors, wrap
 
+# [m] the travel lane's clearance beyond the payload (the circle's beyond its farthest vertex, the outline lane's
+# beyond the outline): a robot holding its slot and a robot passing by it do not touch
+LANE_CLEARANCE = 3 * footbot.RADIUS + 0.05
+
 
 @dataclass
 class SlotParams:
@@ -29,7 +33,7 @@ class SlotParams:
                              "docs/controller.md)")
     lane_outline: tuple = P((), "[m] the payload's outline in the world frame (x0, y0, x1, y1, ...; the launcher "
                                 "sets it) for lane 'outline'; empty = the circle (lane_radius)")
-    lane_offset: float = P(round(3 * footbot.RADIUS + 0.05, 4),
+    lane_offset: float = P(round(LANE_CLEARANCE, 4),
                            "[m] outline lane: its distance from the payload (clear of the robots holding slots)")
     lane_join: float = P(0.12, "[m] outline lane: closer than this along it to the slot, leave it for the slot")
     lane_ahead: float = P(0.35, "[m] outline lane: how far ahead along it the steering target is")
