@@ -344,3 +344,20 @@ def test_the_planned_survivors_replan_through_the_service(tmp_path):
     logs = "".join(p.read_text() for p in (tmp_path / "replan.logs").glob("agent-*.log"))
     assert logs.count("re-planned for 9 robots, from t = ") == 9
     assert s["final_com_error_m"] <= 0.01
+
+
+def test_a_run_whose_agents_are_slow_to_stop_is_a_complete_bag(tmp_path):
+    """Agent processes that take 4 s each to exit once stopped (a loaded machine: stopping 10-50 of them takes
+    seconds): the launcher tells the recorder the run has ended once the simulator has exited, before it stops the
+    agents, so the bag is whole and says how the run ended. Before: the recorder saw the simulator gone with no word
+    from a launcher for 2 s (recorder.SIM_GONE_GRACE), gave up, and the bag was incomplete ("the simulator left the
+    graph (no end announced by a launcher)")."""
+    domain = fresh_domain()
+    bag = tmp_path / "slow.mcap"
+    slow = f"{sys.executable} {Path(__file__).with_name('slow_exit.py')} 4"
+    proc = launch(domain, "--shape", "square", "-n", "3", "--duration", "5", "--record", str(bag), "--quiet",
+                  "--agent-prefix", slow)
+    out, _ = proc.communicate(timeout=300)
+    assert proc.returncode == 1, out      # a completed run, not viable yet at 5 s
+    s = json.loads((tmp_path / "slow.summary.json").read_text())
+    assert (s["complete"], s["end_reason"]) == (True, "completed"), out

@@ -25,7 +25,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.serialization import deserialize_message
 
 from swarm_core.msgdefs import SchemaError, message_definition
-from swarm_ros_util import PARAMETERS_TOPIC, RUN_END_TOPIC, ParameterError, declare_table, fail, parameter_help
+from swarm_ros_util import LAUNCHER_NODE, PARAMETERS_TOPIC, RUN_END_TOPIC, ParameterError, declare_table, fail, parameter_help
 
 from .parameters import table
 
@@ -125,11 +125,15 @@ class Recorder(Node):
             now = time.monotonic()
             self._sim_gone = self._sim_gone or now
             gone, quiet = now - self._sim_gone, now - self._last_msg
-            # a recorder behind the run (a loaded machine) still has messages queued: record them all first
-            if (quiet >= QUIET and (gone >= SIM_GONE_GRACE or (self.run_end is not None and gone >= 0.3))) or \
-                    gone >= DRAIN_MAX:
+            # a recorder behind the run (a loaded machine) still has messages queued: record them all first; a
+            # launcher still in the graph will announce the end (it stops the simulator first): wait for its word
+            grace = gone >= SIM_GONE_GRACE and not self._launcher_present()
+            if (quiet >= QUIET and (grace or (self.run_end is not None and gone >= 0.3))) or gone >= DRAIN_MAX:
                 self.stop_reason = self.stop_reason or "the simulator left the graph"
                 self.stop_requested = True
+
+    def _launcher_present(self) -> bool:
+        return any(name == LAUNCHER_NODE for name, _ in self.get_node_names_and_namespaces())
 
     def _scan(self):
         self._watch_simulator()

@@ -5,10 +5,10 @@ from __future__ import annotations
 import json
 import time
 
-from swarm_ros_util import LATCHED, RUN_END_TOPIC
+from swarm_ros_util import LATCHED, LAUNCHER_NODE, RUN_END_TOPIC
 
 # node names of this project's graph: finding one on a domain means another run (or orphans of one) is there
-SWARM_NODES = {"swarm_sim", "agent", "recorder", "oddrugs_planner", "swarm_launch", "swarm_replay"}
+SWARM_NODES = {"swarm_sim", "agent", "recorder", "oddrugs_planner", LAUNCHER_NODE, "swarm_replay"}
 
 
 def graph_on_domain(node, seconds: float, settle: float = 1.0, longest: float = 6.0) -> tuple[list, list]:
@@ -53,7 +53,7 @@ def announce_end(node, reason: str, code: int, reader: bool, timeout: float = 3.
     from rclpy.duration import Duration
     from std_msgs.msg import String
     pub = node.create_publisher(String, RUN_END_TOPIC, LATCHED)
-    # sent once every other node of the run has exited (the launcher stops them first)
+    # sent once the simulator has exited (the launcher stops it first, the other nodes after)
     pub.publish(String(data=json.dumps({"end_reason": reason, "exit_code": code, "simulator_exited": True})))
     end = time.monotonic() + timeout
     while reader and time.monotonic() < end:

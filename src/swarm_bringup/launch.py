@@ -30,6 +30,7 @@ from swarm_agent.controller import DISPERSIONS
 from swarm_core import attacks, bundles, footbot, run, support, transport
 from swarm_core.payload import PRESETS, PayloadError, load_payload_file, preset, scaled
 from swarm_core.usage import UsageError, check_writable
+from swarm_ros_util import LAUNCHER_NODE
 from swarm_sim.placement import NEAR_GAP, PLACEMENTS, PlacementError, initial_poses
 from swarm_view import foxglove_view
 
@@ -203,7 +204,7 @@ class Launcher:
             os.environ["ROS_DOMAIN_ID"] = str(dom)
             # the launcher handles SIGINT/SIGTERM itself (stop the children in order, finalize the bag)
             rclpy.init(domain_id=dom, signal_handler_options=SignalHandlerOptions.NO)
-            node = rclpy.create_node("swarm_launch")
+            node = rclpy.create_node(LAUNCHER_NODE)
             swarm, others = graph.graph_on_domain(node, DOMAIN_CHECK)
             if not swarm:
                 self.node, self.domain, self.lease = node, dom, lease
@@ -293,15 +294,19 @@ class Launcher:
     def finish(self, code: int) -> int:
         if self.sup is None:                          # nothing was started
             return code
-        # every node but the recorder first (the simulator, the agents, the planner), then the end of the run is
-        # announced: the recorder, told that the simulator has exited, finishes as soon as its backlog is written
-        # (without the announcement it waits until the simulator has left the graph, which for a killed simulator
-        # is when DDS declares its participant lost: about 20 s)
-        self.sup.stop([c.name for c in self.sup.children if c.name != "recorder"])
+        # the simulator first, then the end of the run is announced, then the other nodes (the agents, the planner,
+        # the viewer bridge) are stopped: the recorder, told that the simulator has exited, finishes as soon as its
+        # backlog is written. Announced before the agents stop, not after: stopping 10-50 agent processes takes
+        # seconds on a loaded machine, and a recorder that sees the simulator gone with no word from a launcher
+        # gives up waiting (recorder.SIM_GONE_GRACE) and calls the bag incomplete. Without the announcement it waits
+        # until the simulator has left the graph, which for a killed simulator is when DDS declares its
+        # participant lost: about 20 s.
+        self.sup.stop(["sim"])
         if self.node is not None:
             reason = self.end_reason or ("completed" if code in (0, 1) else f"launcher error (exit {code})")
             graph.announce_end(self.node, reason, code, reader=self.bag is not None and
                                any(c.name == "recorder" and c.proc.poll() is None for c in self.sup.children))
+        self.sup.stop([c.name for c in self.sup.children if c.name != "recorder"])
         # the recorder finishes by itself once the simulator has left and its backlog is written: let it
         from swarm_bags.recorder import DRAIN_MAX
         for c in self.sup.children:

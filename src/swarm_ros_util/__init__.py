@@ -180,6 +180,7 @@ def declare_table(node, table: dict, node_label: str | None = None) -> dict:
 
 PARAMETERS_TOPIC = "/swarm/parameters"
 RUN_END_TOPIC = "/swarm/run_end"     # the launcher's end of a run (std_msgs/String JSON, latched)
+LAUNCHER_NODE = "swarm_launch"       # the launcher's own node: while it is in the graph, it will announce the end
 
 
 def parameter_help(table: dict) -> str:
