@@ -335,6 +335,40 @@ def test_a_blocked_slot_is_given_up_for_the_refinement_after_goto_give_up():
     assert first_leave(Controller("fb0", Params(goal=(1.0, 0.0), replan=True)), stuck) == (None, State.GOTO_SLOT)
 
 
+
+def test_a_robot_going_round_a_concave_payload_on_the_outline_lane_does_not_give_its_slot_up():
+    """hybrid, lane 'outline': a robot that travels along the lane at 3 cm/s round the outer corner of an L to a
+    slot on its inner face moves away from the slot in a straight line for 15 s; its progress is along the lane,
+    so it keeps going (before, measured straight, it gave the slot up after goto_give_up: at 80 robots on the L
+    38 of 80 robots did, most in their first 30 s). The circle lane still measures straight."""
+    from shapely.geometry import Point, Polygon
+
+    from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
+    from swarm_agent.states import State
+    outline = [(0.0, 0.0), (3.0, 0.0), (3.0, 1.0), (1.0, 1.0), (1.0, 3.0), (0.0, 3.0)]
+    goal = (1.085, 2.5)                                                    # on the inner face of the upright
+    ring = Polygon(outline).buffer(Params().lane_offset, quad_segs=4).exterior
+    s0, sg = ring.project(Point(-0.3051, 2.5)), ring.project(Point(*goal))
+    way = 1.0 if (sg - s0) % ring.length < ring.length / 2 else -1.0       # the short way round: up, over the top
+
+    def pose_at(t):
+        q = ring.interpolate((s0 + way * 0.03 * t) % ring.length)
+        return q.x, q.y, 0.0
+
+    def first_leave(**kw):
+        c = Controller("fb0", Params(goal=goal, hold_then_refine=True, goto_give_up=12.0,
+                                     lane_outline=tuple(v for xy in outline for v in xy), **kw))
+        for k in range(301):
+            t = 0.1 * k
+            c.step(Sensors(t, [0.0] * 24, [Reading(BEACON, 1.5, 0.0)], pose=pose_at(t)))
+            if c.state != State.GOTO_SLOT:
+                return round(t, 1), c.state
+        return None, c.state
+    straight = [math.hypot(goal[0] - pose_at(0.1 * k)[0], goal[1] - pose_at(0.1 * k)[1]) for k in range(151)]
+    assert min(straight) == straight[0]                   # for 15 s never closer in a straight line than at the start
+    assert first_leave() == (None, State.GOTO_SLOT)
+    assert first_leave(lane="circle")[1] == State.READY
+
 # ---- re-planning (planned methods; controller and slots, pure) ------------------------------------------------------
 def hear(c, t, names):
     from swarm_agent import protocol

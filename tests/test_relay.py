@@ -94,3 +94,34 @@ def test_every_live_robot_carries_after_a_neighbour_dies():
     idle = [n for n, live, c in zip(g.names, g.live, g.contact) if live and not c]
     assert not idle and g.live_com_error <= 0.005, (idle, g.live_com_error)
     assert np.isclose(g.live_com_error, g.com_error)
+
+
+def _silent_for(n: int, silent: float):
+    """A planned robot (hybrid's relay and replan) of an ``n``-robot plan: it heard fb1 and fb5 at t = 0, then
+    only fb1; every other robot of the plan stays fresh in its relay, fb5's news ages from t = 0. Its re-plan
+    request after ``silent`` s (None: fb5 still counts as alive)."""
+    from swarm_agent.states import State
+    names = [f"fb{i}" for i in range(n)]
+    c = Controller("fb0", Params(goal=(0.6, 0.0), replan=True, relay=True, num_robots=n))
+    c.plan_roster = frozenset(names)
+    data = protocol.encode(State.HOLD, 0, False, True)
+    beacon = Reading(BEACON, 0.5, 0.0, b"")
+    for k in range(int(round(silent * 10)) + 1):
+        t = 0.1 * k
+        for name in names[2:]:
+            if name != "fb5":
+                c.peers.relay.known[name] = (1.0, 1.0, True, t)
+        heard = [Reading("fb1", 0.4, 0.0, data)] + ([Reading("fb5", 0.4, 1.0, data)] if k == 0 else [])
+        c.step(_sensors(t, (0.6, 0.0, 0.0), [beacon, *heard]))
+    return c.replan_request
+
+
+def test_a_robot_of_a_big_plan_beyond_hearing_is_not_lost_while_its_news_can_still_be_coming_round():
+    """80 robots: each robot relays 4 of the ~80 it knows per tick, so a given robot's news waits up to a turn of
+    that round robin (2 s) at each hop, and news is relayed while it is younger than relay_age (6 s): it can reach a
+    robot 8 s old. With relay_age as the window, live robots were called lost (23 re-plan requests in one
+    fault-free 80-robot hybrid run on the L, each for a roster missing a live robot). The window is now relay_age
+    and one turn: 8 s at 80 robots, 6.3 s at 10."""
+    assert _silent_for(80, 7.5) is None
+    assert _silent_for(80, 8.5) is not None and "fb5" not in _silent_for(80, 8.5)
+    assert _silent_for(10, 7.0) is not None and "fb5" not in _silent_for(10, 7.0)

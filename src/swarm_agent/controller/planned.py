@@ -52,7 +52,8 @@ class SlotParams:
     hold_then_refine: bool = P(False, "hybrid: after every robot holds its slot, refine")
     goto_give_up: float = P(15.0, "[s] hybrid: a slot not come 1 cm closer for this long is given up (a body on it, "
                                   "e.g. a robot that died there): READY, then the refinement, which finds a free "
-                                  "place along the payload; 0 = never")
+                                  "place along the payload; 0 = never. Closer along the way it travels: on the "
+                                  "outline lane, round the payload")
     hold_timeout: float = P(30.0, "[s] hybrid: longest wait in HOLD for the others to hold their slots (a robot "
                                   "that never gets there must not block the rest)")
     replan: bool = P(False, "planned methods: when the robots heard change (a peer of the plan silent for "
@@ -88,7 +89,7 @@ class Slots(Behaviour):
         c = self.c
         if not (c.p.hold_then_refine and c.p.goto_give_up > 0) or s.pose is None or not c.p.goal:
             return False
-        dist = math.hypot(c.p.goal[0] - s.pose[0], c.p.goal[1] - s.pose[1])
+        dist = self._way_left(s.pose[0], s.pose[1], *c.p.goal)
         if dist < self._closest - 0.01:
             self._closest, self._closest_t = dist, t
         return t - self._closest_t >= c.p.goto_give_up
@@ -108,8 +109,10 @@ class Slots(Behaviour):
         if c.plan_roster is None or c.replan_request is not None or not c.p.goal or c.state == State.FAILED:
             return
         live = set(c.peers.live(t)) | {c.name}
-        if c.peers.relay is not None:     # a robot of the plan beyond hearing that others still hear is alive
-            live |= {n for n in c.plan_roster if c.peers.relay.alive(n, t, c.p.relay_age)}
+        unheard = [n for n in c.plan_roster if n not in live]
+        if c.peers.relay is not None and unheard:   # a robot of the plan beyond hearing that others hear is alive
+            within = c.peers.relay.news_window(c.p.relay_age, t, c.period)
+            live |= {n for n in unheard if c.peers.relay.alive(n, t, within)}
         lost = any(n != c.name and n in c.peers.last_heard and n not in live for n in c.plan_roster)
         if lost or not live <= c.plan_roster:
             c.replan_request = tuple(sorted(live))
@@ -171,6 +174,15 @@ class Slots(Behaviour):
         """``lane`` 'outline': the steering target on the lane that follows the payload's outline at
         ``lane_offset``: ``lane_ahead`` along it from this robot's nearest point, the short way round to the slot's;
         the slot itself once the two are within ``lane_join`` along the lane."""
+        ring, s_me, ds = self._along_lane(x, y, gx, gy)
+        if abs(ds) <= self.c.p.lane_join:
+            return gx, gy
+        q = ring.interpolate((s_me + math.copysign(min(abs(ds), self.c.p.lane_ahead), ds)) % ring.length)
+        return q.x, q.y
+
+    def _along_lane(self, x: float, y: float, gx: float, gy: float):
+        """The outline lane (a shapely ring), this robot's place along it and the signed way along it to the
+        slot's place, the short way round."""
         p = self.c.p
         key = (p.lane_outline, p.lane_offset)
         if self._ring is None or self._ring[0] != key:      # (once per outline: not on the hot path)
@@ -179,11 +191,20 @@ class Slots(Behaviour):
         ring = self._ring[1]
         length = ring.length
         s_me, s_goal = ring.project(Point(x, y)), ring.project(Point(gx, gy))
-        ds = (s_goal - s_me + length / 2) % length - length / 2       # the short way round, signed
+        return ring, s_me, (s_goal - s_me + length / 2) % length - length / 2
+
+    def _way_left(self, x: float, y: float, gx: float, gy: float) -> float:
+        """How far the robot still has to go to its slot (``goto_give_up``'s progress): on the outline lane, along
+        it to the slot's place and in (round a concave payload, or the far side of any, the straight line to the
+        slot grows while the robot goes round); straight to the slot otherwise and once it has left the lane."""
+        p = self.c.p
+        straight = math.hypot(gx - x, gy - y)
+        if not (p.lane == "outline" and p.lane_outline):
+            return straight
+        ring, _, ds = self._along_lane(x, y, gx, gy)
         if abs(ds) <= p.lane_join:
-            return gx, gy
-        q = ring.interpolate((s_me + math.copysign(min(abs(ds), p.lane_ahead), ds)) % length)
-        return q.x, q.y
+            return straight
+        return abs(ds) + ring.distance(Point(gx, gy))
 
     def _hold(self, s: Sensors) -> tuple[float, float]:
         c, p = self.c, self.c.p

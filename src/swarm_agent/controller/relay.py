@@ -51,6 +51,15 @@ class Relay:
         """Some robot heard ``name`` itself within the last ``within`` seconds."""
         return name in self.known and t - self.known[name][3] <= within
 
+    def news_window(self, within: float, t: float, period: float) -> float:
+        """How old a live robot's news may be when it reaches this one: ``within`` (relay_age) and one turn of the
+        round robin. News is relayed while it is younger than ``max_age``, and each robot relays a given robot once
+        per turn (ceil(robots it knows / RELAY_ENTRIES) ticks), so the last hop can add a whole turn: 2 s at 80
+        robots, where relay_age alone called live robots lost (23 re-plan requests in one fault-free run on the L).
+        At 10 robots a turn is 0.3 s."""
+        known = sum(1 for k in self.known.values() if t - k[3] <= self.max_age)
+        return within + math.ceil(known / protocol.RELAY_ENTRIES) * period
+
     def entries(self, t: float, period: float) -> list:
         """The next few robots it knows of, round robin: fresh knowledge only, of robots named by the run's
         contract; each with its age when it is read (the bytes reach the next tick's readings, ``period`` on)."""

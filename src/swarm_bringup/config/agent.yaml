@@ -112,7 +112,7 @@
     hold_max_speed: 0.01    # [m/s] HOLD creep speed cap
     hold_turn_scale: 0.3    # HOLD heading gain as a share of turn_gain
     # hold_then_refine: false    # set by swarm-launch (its options, the method); hybrid: after every robot holds its slot, refine
-    goto_give_up: 15.0    # [s] hybrid: a slot not come 1 cm closer for this long is given up (a body on it, e.g. a robot that died there): READY, then the refinement, which finds a free place along the payload; 0 = never
+    goto_give_up: 15.0    # [s] hybrid: a slot not come 1 cm closer for this long is given up (a body on it, e.g. a robot that died there): READY, then the refinement, which finds a free place along the payload; 0 = never. Closer along the way it travels: on the outline lane, round the payload
     hold_timeout: 30.0    # [s] hybrid: longest wait in HOLD for the others to hold their slots (a robot that never gets there must not block the rest)
     # replan: false    # set by swarm-launch (its options, the method); planned methods: when the robots heard change (a peer of the plan silent for peer_timeout and, with relay, heard by nobody within relay_age, or a robot not in it heard), ask for a plan for the ones heard and go to the new slot (the agent node asks /plan_grasp; every survivor computes the same assignment)
     replan_delay: 10.0    # [s] a re-plan's slots take effect this long after the robots heard changed: the same tick for every survivor however long the planner takes (that tick waits up to 3 s wall for a late answer), so a run stays deterministic
