@@ -313,20 +313,28 @@ def test_hold_waits_for_the_others_at_most_hold_timeout():
     assert [t for t, s in states if s != State.HOLD][0] == 5.0
 
 
+def _first_leave(c, pose_at, beacon_range: float):
+    """Step a controller in GOTO_SLOT for 30 s at the poses ``pose_at(t)``, the beacon ahead: (when, to which state)
+    it first leaves GOTO_SLOT, or (None, its state)."""
+    from swarm_agent.controller import BEACON, Reading, Sensors
+    from swarm_agent.states import State
+    for k in range(301):
+        t = 0.1 * k
+        c.step(Sensors(t, [0.0] * 24, [Reading(BEACON, beacon_range, 0.0)], pose=pose_at(t)))
+        if c.state != State.GOTO_SLOT:
+            return round(t, 1), c.state
+    return None, c.state
+
+
 def test_a_blocked_slot_is_given_up_for_the_refinement_after_goto_give_up():
     """hybrid: a robot held off its slot (a dead body on it: the pose does not change) goes to READY once it has
     not come 1 cm closer for ``goto_give_up`` s; one that keeps closing in does not; ``oddrugs`` (no refinement)
     keeps trying."""
-    from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
+    from swarm_agent.controller import Controller, Params
     from swarm_agent.states import State
 
     def first_leave(c, pose_at):
-        for k in range(301):
-            t = 0.1 * k
-            c.step(Sensors(t, [0.0] * 24, [Reading(BEACON, 0.8, 0.0)], pose=pose_at(t)))
-            if c.state != State.GOTO_SLOT:
-                return round(t, 1), c.state
-        return None, c.state
+        return _first_leave(c, pose_at, 0.8)
     stuck = lambda t: (0.0, 0.0, 0.0)                                      # noqa: E731
     closing = lambda t: (0.02 * t, 0.0, 0.0)                               # noqa: E731  2 cm/s towards the slot
     hybrid = dict(goal=(1.0, 0.0), hold_then_refine=True, goto_give_up=12.0)
@@ -343,7 +351,7 @@ def test_a_robot_going_round_a_concave_payload_on_the_outline_lane_does_not_give
     38 of 80 robots did, most in their first 30 s). The circle lane still measures straight."""
     from shapely.geometry import Point, Polygon
 
-    from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
+    from swarm_agent.controller import Controller, Params
     from swarm_agent.states import State
     outline = [(0.0, 0.0), (3.0, 0.0), (3.0, 1.0), (1.0, 1.0), (1.0, 3.0), (0.0, 3.0)]
     goal = (1.085, 2.5)                                                    # on the inner face of the upright
@@ -356,14 +364,9 @@ def test_a_robot_going_round_a_concave_payload_on_the_outline_lane_does_not_give
         return q.x, q.y, 0.0
 
     def first_leave(**kw):
-        c = Controller("fb0", Params(goal=goal, hold_then_refine=True, goto_give_up=12.0,
-                                     lane_outline=tuple(v for xy in outline for v in xy), **kw))
-        for k in range(301):
-            t = 0.1 * k
-            c.step(Sensors(t, [0.0] * 24, [Reading(BEACON, 1.5, 0.0)], pose=pose_at(t)))
-            if c.state != State.GOTO_SLOT:
-                return round(t, 1), c.state
-        return None, c.state
+        return _first_leave(Controller("fb0", Params(goal=goal, hold_then_refine=True, goto_give_up=12.0,
+                                                     lane_outline=tuple(v for xy in outline for v in xy), **kw)),
+                            pose_at, 1.5)
     straight = [math.hypot(goal[0] - pose_at(0.1 * k)[0], goal[1] - pose_at(0.1 * k)[1]) for k in range(151)]
     assert min(straight) == straight[0]                   # for 15 s never closer in a straight line than at the start
     assert first_leave() == (None, State.GOTO_SLOT)
