@@ -10,6 +10,10 @@
    cost, seeds 0-19).
 2. General payloads with executable foot-bot plans (the service's default ``grasp="footbot"``: robot centres round
    the outline, 2R + 1 cm apart): the four presets, a jittered hexagon and an L-shape, n = 3, 5, 10, 20.
+3. The launch plans of the large-swarm runs (``scripts/large_swarms.py``): the launcher's request
+   (``oddrugs_planner.slots.request_fields``) for the example payload files at the sizes and scales of those runs
+   (20 robots x1, 40 x1.25, 80 x2.5), OddRuGS over seeds and the exact planner, beside the bound of what any
+   support of that many robots can reach (``swarm_core.support.com_reach``; below zero: reachable).
 
 Prints Markdown tables. Usage: scripts/bench_planner.py [--seeds 100] [--time-limit 10] [--quick] [--scheduler ...]
 Each row is a Dask task (swarm_studies.execution; one worker per core by default): rows run side by side, so the
@@ -105,23 +109,66 @@ def footbot_table(o, scheduler):
     print("\n".join(rows), flush=True)
 
 
+LAUNCH_CASES = ((20, 1.0), (40, 1.25), (80, 2.5))      # scripts/large_swarms.py: robots, payload scale
+
+
+def launch_payloads():
+    from pathlib import Path
+
+    from swarm_core.payload import load_payload_file
+    root = Path(__file__).resolve().parents[1] / "examples" / "payloads"
+    return [load_payload_file(root / f) for f in ("convex.yaml", "l_shape.yaml", "offset_com.yaml")]
+
+
+def launch_row(job) -> str:
+    """One row of the third table (one Dask task)."""
+    from oddrugs_planner import slots
+    from swarm_core import footbot, support
+    from swarm_core.payload import scaled
+    k, n, scale, seeds, limit = job
+    payload = scaled(launch_payloads()[k], scale)
+    reach = support.com_reach(payload.vertices, payload.com, n, footbot.RADIUS, footbot.CONTACT_TOLERANCE)
+    odd = np.array([plan(**slots.request_fields(payload, n, "oddrugs", s)).com_error for s in range(seeds)]) * 1000
+    req = slots.request_fields(payload, n, "exact", 0)
+    req["time_limit"] = limit
+    t0 = time.perf_counter()
+    ex = plan(**req)
+    t = time.perf_counter() - t0
+    return (f"| {payload.name} | {n} | {reach * 1000:.0f} | {quartiles(odd)} | {ex.com_error * 1000:.3g} | "
+            f"{'yes' if ex.proven else 'no'} | {t:.1f} s |")
+
+
+def launch_table(o, scheduler):
+    jobs = [(k, n, scale, min(o.seeds, 10), o.time_limit) for k in range(len(launch_payloads()))
+            for n, scale in LAUNCH_CASES]
+    rows, _ = execution.run(launch_row, jobs, scheduler, "launch plans", unit="row")
+    print(f"\n### Launch plans of the large-swarm runs (the launcher's request; OddRuGS {min(o.seeds, 10)} seeds; "
+          f"exact time limit {o.time_limit:g} s)\n")
+    print("| payload | n | bound [mm] | OddRuGS CoM error median [IQR] [mm] | exact CoM error [mm] | proven | "
+          "exact time |")
+    print("|---|---|---|---|---|---|---|")
+    print("\n".join(rows), flush=True)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seeds", type=int, default=100)
     ap.add_argument("--sizes", type=int, nargs="+", default=[3, 5, 10, 20])
     ap.add_argument("--time-limit", type=float, default=10.0, help="exact planner limit per case [s]")
     ap.add_argument("--quick", action="store_true", help="20 seeds, 2 s limit")
-    ap.add_argument("--only", choices=("reference", "footbot"), help="one of the two tables")
+    ap.add_argument("--only", choices=("reference", "footbot", "launch"), help="one of the three tables")
     execution.add_argument(ap)
     o = ap.parse_args()
     scheduler = execution.scheduler_of(o, ap)
     if o.quick:
         o.seeds, o.time_limit = 20, 2.0
     t0 = time.perf_counter()
-    if o.only != "footbot":
+    if o.only in (None, "reference"):
         reference_table(o, scheduler)
-    if o.only != "reference":
+    if o.only in (None, "footbot"):
         footbot_table(o, scheduler)
+    if o.only in (None, "launch"):
+        launch_table(o, scheduler)
     print(f"\n({time.perf_counter() - t0:.0f} s in all)")
 
 
