@@ -130,3 +130,16 @@ def test_the_launcher_warns_when_no_support_of_the_swarm_balances_the_payload():
     assert line.startswith("warning: no support of 80 robots balances l_shape-x2")
     assert float(line.split("at least ")[1].split(" mm")[0]) > 50
     assert launch.balance_warning(l_shape, 20) is None and launch.balance_warning(scaled(l_shape, 2.5), 80) is None
+
+
+def test_the_launcher_suggests_the_exact_planner_when_the_oddrugs_plan_is_far_off():
+    """The L of examples/ with 20 robots: the launcher's OddRuGS plan is 17.2 cm off its CoM (the exact planner's
+    is 0.01 mm: README, planner benchmark); its plan line says so. The peanut preset with 10 robots: OddRuGS is
+    within 1 cm there, no hint."""
+    from oddrugs_planner import plan as planner
+    from oddrugs_planner import slots
+    from swarm_core.payload import preset
+    far = planner.plan(**slots.request_fields(load_payload_file(EXAMPLES / "l_shape.yaml"), 20, "oddrugs", 0))
+    near = planner.plan(**slots.request_fields(preset("peanut"), 10, "oddrugs", 0))
+    assert far.com_error > 0.05 and launch.plan_line(far).endswith("; --planner-algorithm exact may plan closer")
+    assert near.com_error <= 0.01 and "--planner-algorithm" not in launch.plan_line(near)

@@ -273,8 +273,7 @@ class Launcher:
         if method.needs_plan:
             from oddrugs_planner.client import plan_slots
             goals, res = plan_slots(self.node, payload, poses, o.planner_algorithm, o.seed, wait=o.startup_timeout)
-            print(f"plan ({res.algorithm}): CoM error {res.com_error * 100:.2f} cm, supported {res.supported}, "
-                  f"{res.message}")
+            print(plan_line(res))
             composition.write_parameters(composition.parameters(o, self.names, payload, poses, goals, recording,
                                                                 meta, groups), self.params_file)
         # the simulator before the agents: in LOCALHOST discovery only the first 32 participants on the machine
@@ -321,6 +320,20 @@ class Launcher:
             self.node.destroy_node()
             rclpy.try_shutdown()
         return live.report(code, self.live, self.bag, self.o)
+
+
+PLAN_HINT_ERROR = 0.01        # [m] an OddRuGS launch plan farther off than this gets the hint to try the exact planner
+
+
+def plan_line(res) -> str:
+    """The launcher's line about its launch plan; an OddRuGS plan more than ``PLAN_HINT_ERROR`` off the CoM adds
+    that the exact planner may do better (on the example payload files it did at every size measured: README,
+    planner benchmark, "The launch plans of the large-swarm runs")."""
+    line = (f"plan ({res.algorithm}): CoM error {res.com_error * 100:.2f} cm, supported {res.supported}, "
+            f"{res.message}")
+    if res.algorithm == "oddrugs" and res.com_error > PLAN_HINT_ERROR:
+        line += "; --planner-algorithm exact may plan closer"
+    return line
 
 
 def balance_warning(payload, robots: int) -> str | None:
