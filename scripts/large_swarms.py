@@ -35,14 +35,14 @@ FILES = [ROOT / "examples" / "payloads" / f for f in ("convex.yaml", "l_shape.ya
 
 
 def one(job) -> dict:
-    path, n, seed, duration, method, placement, scale, overrides = job
+    path, n, seed, duration, method, placement, scale, overrides, algorithm = job
     payload = load_payload_file(path)
     if scale != 1.0:
         from swarm_core.payload import scaled
         payload = scaled(payload, scale)
     starts = initial_poses(payload, n, placement, seed)
     cfg = WorldConfig(seed=seed, publish_odom=True, beacon_range=beacon_range_for(payload, footbot.RAB_RANGE, starts))
-    goals = offline.plan_goals(payload, n, placement, seed) if methods.get(method).needs_plan else None
+    goals = offline.plan_goals(payload, n, placement, seed, algorithm) if methods.get(method).needs_plan else None
     t0 = time.monotonic()
     live_err, t = [], []
 
@@ -68,6 +68,7 @@ def one(job) -> dict:
     moved, _ = r.world.payload_drift()
     reach = support.com_reach(payload.vertices, payload.com, n, footbot.RADIUS, footbot.CONTACT_TOLERANCE)
     return {"payload": payload.name, "reach_mm": reach * 1000, "robots": n, "seed": seed, "method": method,
+            "planner": algorithm if methods.get(method).needs_plan else None,
             "viable_s": first(np.isfinite(e)), "to_1cm_s": first(e <= 0.01), "settled_5mm_s": settled(e <= 0.005),
             "final_live_mm": float(g.live_com_error) * 1000, "final_carriers_mm": float(g.com_error) * 1000,
             "carriers": int(g.contact.sum()), "live": int(g.live.sum()), "drift_mm": moved * 1000,
@@ -86,6 +87,8 @@ def main():
     ap.add_argument("--duration", type=float, default=120.0)
     ap.add_argument("--method", default="potential-refine")
     ap.add_argument("--placement", default="cluster")
+    ap.add_argument("--planner-algorithm", choices=("oddrugs", "exact"), default="oddrugs",
+                    help="the launch plan of the planned methods (swarm-launch's option of that name)")
     ap.add_argument("--scale", type=float, default=1.0, help="enlarge every payload file (40 robots: 1.25, 80: 2.5)")
     execution.add_argument(ap)
     ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
@@ -94,7 +97,7 @@ def main():
     o = ap.parse_args()
     import yaml
     overrides = {k: yaml.safe_load(v) for k, _, v in (a.partition("=") for a in o.set)}
-    jobs = [(p, n, s, o.duration, o.method, o.placement, o.scale, overrides)
+    jobs = [(p, n, s, o.duration, o.method, o.placement, o.scale, overrides, o.planner_algorithm)
             for p in o.payloads for n in o.robots for s in o.seeds]
     rows, _ = execution.run(one, jobs, execution.scheduler_of(o, ap), "large swarms")
     if o.json:
