@@ -57,9 +57,10 @@ class SlotParams:
     hold_timeout: float = P(30.0, "[s] hybrid: longest wait in HOLD for the others to hold their slots (a robot "
                                   "that never gets there must not block the rest)")
     replan: bool = P(False, "planned methods: when the robots heard change (a peer of the plan silent for "
-                            "peer_timeout and, with relay, heard by nobody within relay_age, or a robot not in it "
-                            "heard), ask for a plan for the ones heard and go to the new slot (the agent node asks "
-                            "/plan_grasp; every survivor computes the same assignment)")
+                            "peer_timeout and, with relay, heard by nobody within relay_age and one turn of the "
+                            "relay's round robin, or a robot not in it heard), ask for a plan for the ones heard "
+                            "and go to the new slot (the agent node asks /plan_grasp; every survivor computes the "
+                            "same assignment)")
     replan_delay: float = P(10.0, "[s] a re-plan's slots take effect this long after the robots heard changed: the "
                                  "same tick for every survivor however long the planner takes (that tick waits up "
                                  "to 3 s wall for a late answer), so a run stays deterministic")
@@ -73,6 +74,7 @@ class Slots(Behaviour):
         super().__init__(controller)
         self._closest, self._closest_t = math.inf, 0.0      # GOTO_SLOT's progress: nearest to the slot, and when
         self._ring = None                                   # ``lane_outline``: (its vertices, the lane) once built
+        self._lane_at = None                                # the last place asked along it: (arguments, answer)
 
     def entered(self, state, t: float) -> None:
         if state == State.GOTO_SLOT:
@@ -188,10 +190,14 @@ class Slots(Behaviour):
         if self._ring is None or self._ring[0] != key:      # (once per outline: not on the hot path)
             v = p.lane_outline
             self._ring = (key, Polygon(list(zip(v[0::2], v[1::2]))).buffer(p.lane_offset, quad_segs=4).exterior)
+            self._lane_at = None
         ring = self._ring[1]
-        length = ring.length
-        s_me, s_goal = ring.project(Point(x, y)), ring.project(Point(gx, gy))
-        return ring, s_me, (s_goal - s_me + length / 2) % length - length / 2
+        # a GOTO_SLOT tick asks twice for the same place (the give-up's progress, then the steering): project once
+        if self._lane_at is None or self._lane_at[0] != (x, y, gx, gy):
+            length = ring.length
+            s_me, s_goal = ring.project(Point(x, y)), ring.project(Point(gx, gy))
+            self._lane_at = ((x, y, gx, gy), (ring, s_me, (s_goal - s_me + length / 2) % length - length / 2))
+        return self._lane_at[1]
 
     def _way_left(self, x: float, y: float, gx: float, gy: float) -> float:
         """How far the robot still has to go to its slot (``goto_give_up``'s progress): on the outline lane, along
