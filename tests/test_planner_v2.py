@@ -235,3 +235,25 @@ def test_the_launchers_request_plans_slots_2_mm_off_and_2r_plus_1_cm_apart():
     check_executable(r, p.vertices, clearance=slots.CLEARANCE)
     q = np.asarray(r.positions)
     assert np.hypot(*(q[:, None] - q[None]).transpose(2, 0, 1))[np.triu_indices(10, 1)].min() >= 2 * R + 0.01 - 1e-9
+
+
+@pytest.mark.parametrize("file, scale, n", [("l_shape.yaml", 1.25, 40), ("offset_com.yaml", 2.5, 80)])
+def test_the_exact_planner_balances_a_swarm_that_fills_most_of_a_user_payloads_outline(file, scale, n):
+    """Issue #24, item 7: the launcher's request for a tight swarm (n of the 42 and 102 robots that fit on the
+    default candidates) on the example payload files. On those candidates every robot took 3 or 5 candidate steps of
+    room and the exact planner's plan stayed 280 and 294 mm off a CoM that com_reach shows reachable; on the fine
+    candidates of a tight swarm it is within a millimetre."""
+    from pathlib import Path
+
+    from oddrugs_planner import slots
+    from swarm_core.payload import load_payload_file, scaled
+    payload = scaled(load_payload_file(Path(__file__).resolve().parents[1] / "examples" / "payloads" / file), scale)
+    assert support.com_reach(payload.vertices, payload.com, n, footbot.RADIUS, footbot.CONTACT_TOLERANCE) < -0.1
+    f = slots.request_fields(payload, n, "exact", 0)
+    f["time_limit"] = 2.0
+    r = plan(**f)
+    assert r.success, r.message
+    check_executable(r, payload.vertices, clearance=slots.CLEARANCE)
+    assert np.hypot(*(np.asarray(r.positions)[:, None] - np.asarray(r.positions)[None]).transpose(2, 0, 1))[
+        np.triu_indices(n, 1)].min() >= slots.SLOT_SPACING - 1e-9
+    assert r.com_error <= 0.001, (r.com_error, r.message)

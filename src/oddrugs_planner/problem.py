@@ -23,6 +23,11 @@ MAX_TIME_LIMIT = 120.0
 DEFAULT_STEPS = 1000
 DEFAULT_STAY = 0.2
 DEFAULT_TIME_LIMIT = 30.0
+# the exact planner on a tight swarm (more than TIGHT_SHARE of the robots that fit on the default candidates) plans
+# on candidates at most min_spacing / FINE_STEPS apart: on coarse ones every robot takes a whole number of candidate
+# steps of room, and a swarm that fills the outline has no slack left to move its centroid (issue #24)
+TIGHT_SHARE = 2 / 3
+FINE_STEPS = 8
 
 
 class PlanError(ValueError):
@@ -160,6 +165,10 @@ def make_problem(vertices, com, n, algorithm="oddrugs", objective="com", centroi
             raise Infeasible(f"{n} robots of radius {robot_radius:g} m do not fit round this payload "
                              f"{min_spacing:.3f} m apart: {fit} fit (placed along it; no more than "
                              f"{grasping.perimeter_bound(v, min_spacing)} could)", fit)
+        if algorithm == "exact" and candidate_spacing == 0 and n > TIGHT_SHARE * fit:
+            step = max(min_spacing / FINE_STEPS, grown / MAX_VERTICES)
+            if step < grown / len(v):
+                v, contacts = grasping.candidates(outline, robot_radius, clearance, step)
     if n > len(v):
         raise PlanError(f"more robots ({n}) than vertices ({len(v)}): each robot needs its own vertex")
     if max_steps < 0:
