@@ -50,7 +50,7 @@ def one(job) -> dict:
         t.append(g.t)
         live_err.append(g.live_com_error if g.viable else math.inf)
     r = offline.run(payload, n, duration, placement=placement, seed=seed, method=method, config=cfg,
-                    params=overrides, goals=goals, observe=observe)
+                    params=overrides, goals=goals, plan_algorithm=algorithm, observe=observe)
     g = r.world.state()
     e = np.asarray(live_err, float)
     e[np.isnan(e)] = math.inf
