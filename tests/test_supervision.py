@@ -28,6 +28,9 @@ def test_kill_9_of_the_launcher_leaves_no_process_and_a_finalized_bag(tmp_path):
     s = summary(bag)                               # the recorder finished the file on its way out
     assert not s["complete"] and "before the end of the run was announced" in s["end_reason"]
     assert s["tick_gaps"] == 0 and s["tick_repeats"] == 0
+    # each child ended on its SIGTERM cleanly: a node shut down mid-tick does not die with a traceback
+    crashed = [f.name for f in (tmp_path / "killed.logs").glob("*.log") if "Traceback" in f.read_text(errors="replace")]
+    assert crashed == [], crashed
 
 
 @pytest.mark.slow

@@ -111,6 +111,11 @@ def run_nodes(nodes, executor, loop=None) -> int:
             executor.spin()
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():
+            raise
+        # shut down by a signal (SIGTERM when the launcher dies, Ctrl-C) while a callback or the tick loop was still
+        # publishing: the context is gone, so that call raised; the run is over, not broken (no traceback)
     finally:
         for n in nodes:
             try:
