@@ -97,6 +97,12 @@ def main():
     o = ap.parse_args()
     import yaml
     overrides = {k: yaml.safe_load(v) for k, _, v in (a.partition("=") for a in o.set)}
+    try:                               # bad input: one line before any run starts
+        for p in o.payloads:
+            load_payload_file(p)
+        methods.get(o.method).params_with(overrides)
+    except (ValueError, TypeError) as exc:
+        ap.error(str(exc))
     jobs = [(p, n, s, o.duration, o.method, o.placement, o.scale, overrides, o.planner_algorithm)
             for p in o.payloads for n in o.robots for s in o.seeds]
     rows, _ = execution.run(one, jobs, execution.scheduler_of(o, ap), "large swarms")

@@ -372,6 +372,26 @@ def test_a_robot_going_round_a_concave_payload_on_the_outline_lane_does_not_give
     assert first_leave() == (None, State.GOTO_SLOT)
     assert first_leave(lane="circle")[1] == State.READY
 
+
+def test_a_robot_on_its_way_out_to_the_outline_lane_does_not_give_its_slot_up():
+    """hybrid, lane 'outline': a robot at the back of a cluster start, 2 m off the payload, drives straight at the
+    lane at 3 cm/s; its place along the lane does not change on the way. Its progress counts the way out to the
+    lane too (before, only the way along it and in: 12 of 80 robots on the machine base at x2.5 gave their slots up
+    at 15 s, all from the back of the cluster, and the last of them reached the payload at 220 s)."""
+    from swarm_agent.controller import Controller, Params
+    from swarm_agent.states import State
+    from swarm_core import footbot
+    outline = (0.0, 0.0, 3.0, 0.0, 3.0, 1.0, 0.0, 1.0)
+    lane = Params().lane_offset
+
+    def pose_at(t):
+        return -2.0 + 0.03 * t, 0.5, 0.0                  # straight at the left face, along its normal
+
+    c = Controller("fb0", Params(goal=(3.0 + footbot.RADIUS, 0.5), hold_then_refine=True, goto_give_up=12.0,
+                                 lane_outline=outline))
+    assert -2.0 + 0.03 * 30 < -lane                       # still short of the lane after the 30 s
+    assert _first_leave(c, pose_at, 2.0) == (None, State.GOTO_SLOT)
+
 # ---- re-planning (planned methods; controller and slots, pure) ------------------------------------------------------
 def hear(c, t, names):
     from swarm_agent import protocol
@@ -442,3 +462,17 @@ def test_oddrugs_replans_for_the_survivors_of_a_removal():
     assert all(c.plan_roster == frozenset(f"fb{i}" for i in range(10) if i != 3) for c in r.controllers if
                c.name != "fb3")
     assert r.world.state().com_error <= 0.01
+
+
+
+def test_hybrid_replans_for_the_survivors_of_a_removal_by_a_witnessed_loss():
+    """hybrid (relay on): fb3 taken off at 20 s on the peanut; the robots near it declare it lost, the declaration is
+    relayed, and every survivor ends with the plan for the same nine (a loss is no longer judged by silence alone:
+    tests/test_relay.py)."""
+    from swarm_studies import offline
+    p = preset("peanut")
+    r = offline.run(p, 10, 45.0, seed=0, method="hybrid", goals=offline.plan_goals(p, 10, seed=0),
+                    fault_specs=["fb3:remove@20"])
+    survivors = frozenset(f"fb{i}" for i in range(10) if i != 3)
+    assert all(c.plan_roster == survivors for c in r.controllers if c.name != "fb3")
+    assert all("fb3" in c.peers.relay.lost for c in r.controllers if c.name != "fb3")

@@ -17,8 +17,8 @@ def test_relay_bytes_round_trip_within_the_foot_bots_64():
     own, got = protocol.decode_relay(data)
     assert own == pytest.approx((0.5, -0.25))
     assert [(i, c) for i, c, *_ in got] == [(3, True), (12, False), (7, True), (40, True)]
-    assert [a for *_, a in got] == pytest.approx([0.3, 6.0, 0.0, 25.5])          # ages rounded up, capped
-    assert all(a >= e[4] or a == 25.5 for a, e in zip([a for *_, a in got], entries))
+    assert [a for *_, a in got] == pytest.approx([0.3, 6.0, 0.0, 25.4])          # ages rounded up, capped
+    assert all(a >= e[4] or a == 25.4 for a, e in zip([a for *_, a in got], entries))
     assert protocol.decode_relay(protocol.encode(5, 1, True, True)) is None
 
 
@@ -96,32 +96,66 @@ def test_every_live_robot_carries_after_a_neighbour_dies():
     assert np.isclose(g.live_com_error, g.com_error)
 
 
-def _silent_for(n: int, silent: float):
-    """A planned robot (hybrid's relay and replan) of an ``n``-robot plan: it heard fb1 and fb5 at t = 0, then
-    only fb1; every other robot of the plan stays fresh in its relay, fb5's news ages from t = 0. Its re-plan
-    request after ``silent`` s (None: fb5 still counts as alive)."""
-    from swarm_agent.states import State
-    names = [f"fb{i}" for i in range(n)]
-    c = Controller("fb0", Params(goal=(0.6, 0.0), replan=True, relay=True, num_robots=n))
-    c.plan_roster = frozenset(names)
-    data = protocol.encode(State.HOLD, 0, False, True)
-    beacon = Reading(BEACON, 0.5, 0.0, b"")
+def _planned(name: str, n: int) -> Controller:
+    """A planned robot (hybrid's relay and replan) of an ``n``-robot plan."""
+    c = Controller(name, Params(goal=(0.6, 0.0), replan=True, relay=True, num_robots=n))
+    c.plan_roster = frozenset(f"fb{i}" for i in range(n))
+    return c
+
+
+_HOLD = protocol.encode(5, 0, False, True)
+_BEACON = Reading(BEACON, 0.5, 0.0, b"")
+
+
+def _silent_for(n: int, silent: float, at: float):
+    """fb0 of an ``n``-robot plan stands at (0.6, 0) hearing fb1; it heard fb5 at t = 0, ``at`` m away, then never
+    again; every other robot of the plan stays fresh in its relay, 2.9 m off (beyond hearing). -> the controller
+    after ``silent`` s."""
+    c = _planned("fb0", n)
     for k in range(int(round(silent * 10)) + 1):
         t = 0.1 * k
-        for name in names[2:]:
-            if name != "fb5":
-                c.peers.relay.known[name] = (1.0, 1.0, True, t)
-        heard = [Reading("fb1", 0.4, 0.0, data)] + ([Reading("fb5", 0.4, 1.0, data)] if k == 0 else [])
-        c.step(_sensors(t, (0.6, 0.0, 0.0), [beacon, *heard]))
-    return c.replan_request
+        for i in range(2, n):
+            if i != 5:
+                c.peers.relay.known[f"fb{i}"] = (0.6, 2.9, True, t)
+        heard = [Reading("fb1", 0.4, 0.0, _HOLD)] + ([Reading("fb5", at, 0.0, _HOLD)] if k == 0 else [])
+        c.step(_sensors(t, (0.6, 0.0, 0.0), [_BEACON, *heard]))
+    return c
 
 
-def test_a_robot_of_a_big_plan_beyond_hearing_is_not_lost_while_its_news_can_still_be_coming_round():
-    """80 robots: each robot relays 4 of the ~80 it knows per tick, so a given robot's news waits up to a turn of
-    that round robin (2 s) at each hop, and news is relayed while it is younger than relay_age (6 s): it can reach a
-    robot 8 s old. With relay_age as the window, live robots were called lost (23 re-plan requests in one
-    fault-free 80-robot hybrid run on the L, each for a roster missing a live robot). The window is now relay_age
-    and one turn: 8 s at 80 robots, 6.3 s at 10."""
-    assert _silent_for(80, 7.5) is None
-    assert _silent_for(80, 8.5) is not None and "fb5" not in _silent_for(80, 8.5)
-    assert _silent_for(10, 7.0) is not None and "fb5" not in _silent_for(10, 7.0)
+def test_silence_alone_never_makes_a_robot_of_the_plan_lost():
+    """80 robots on the machine base at x2.5: the cluster start splits the swarm both ways round its 7 m faces, and
+    from about 60 s groups of 22 and 58 robots heard nothing of each other for a minute (news 14.5-16.7 s old). Each
+    took the other for dead and re-planned for itself: 74 plans by 140 s, in a run where nobody died. A robot last
+    heard 2.8 m off (it went on out of hearing) is not lost however long it stays silent."""
+    c = _silent_for(80, 60.0, 2.8)
+    assert c.replan_request is None and not c.peers.relay.lost
+
+
+def test_a_robot_silent_where_it_would_be_heard_is_lost_and_the_loss_travels():
+    """fb5 falls silent 0.4 m from fb0 (it died there): fb0 declares it lost after peer_timeout and asks for a plan
+    without it; fb9, 4 m away, never heard fb5, hears fb0's declaration (relayed within a turn of its round robin)
+    and asks for the same roster, whichever robots each hears."""
+    c = _silent_for(10, 1.9, 0.4)
+    assert c.replan_request is None
+    c = _silent_for(10, 2.1, 0.4)
+    assert "fb5" in c.peers.relay.lost and c.replan_request == tuple(f"fb{i}" for i in range(10) if i != 5)
+    far = _planned("fb9", 10)
+    for k in range(5):                      # a turn: the 9 robots fb0 relays, 4 a tick
+        t = 2.2 + 0.1 * k
+        c.step(_sensors(t, (0.6, 0.0, 0.0), [_BEACON, Reading("fb1", 0.4, 0.0, _HOLD)]))
+        far.step(_sensors(t, (4.6, 0.0, math.pi), [Reading("fb0", 4.0, 0.0, c.broadcast())]))
+    assert far.replan_request == c.replan_request
+
+
+def test_a_lost_robot_heard_again_is_no_longer_lost():
+    c = _silent_for(10, 2.5, 0.4)
+    assert "fb5" in c.peers.relay.lost
+    c.step(_sensors(2.6, (0.6, 0.0, 0.0), [_BEACON, Reading("fb5", 0.4, 0.0, _HOLD)]))
+    assert "fb5" not in c.peers.relay.lost and "fb5" in c.peers.relay.known
+
+
+def test_lost_declarations_round_trip_and_ages_stay_below_the_marker():
+    data = protocol.encode(5, 1, True, True) + protocol.encode_relay((0.5, -0.25), [(3, False, 1.0, 2.0, math.inf),
+                                                                                    (4, True, 1.0, 2.0, 99.0)])
+    _, got = protocol.decode_relay(data)
+    assert got[0][4] == math.inf and got[1][4] == pytest.approx(25.4)

@@ -9,8 +9,10 @@ Other robots read them from their RAB readings: this is how "ready" reaches ever
 
 With ``relay`` (swarm_agent.controller) a relay section follows: ``0x52``, the sender's own world position (two
 float32, m), then up to :data:`RELAY_ENTRIES` robots it knows of, each ``uint16 index | contact << 15``, two float32
-(world x, y [m]) and the age of that knowledge (uint8, tenths of a second): how a robot learns where the carriers
-are that it cannot hear (the range-and-bearing reaches 3 m; a 2.8 m payload's far side is beyond it).
+(world x, y [m]) and the age of that knowledge (uint8, tenths of a second, at most 25.4 s): how a robot learns where
+the carriers are that it cannot hear (the range-and-bearing reaches 3 m; a 2.8 m payload's far side is beyond it).
+An entry whose age byte is :data:`LOST_AGE` (255) says instead that the robot was declared lost (a robot that should
+have heard it did not; swarm_agent.controller.relay): the planned methods re-plan without it.
 """
 from __future__ import annotations
 
@@ -29,6 +31,7 @@ ROOM_FLAG = 16
 PUSH_FOR_ROOM_FLAG = 32
 RELAY = 0x52
 RELAY_ENTRIES = 4              # 4 + 1 + 8 + 4 x 11 = 57 bytes of the foot-bot's 64
+LOST_AGE = 255                 # the age byte of a lost declaration (ages go up to 254: 25.4 s)
 _OWN = struct.Struct("<ff")
 _ENTRY = struct.Struct("<HffB")
 
@@ -72,23 +75,26 @@ def decode_cached(data: bytes) -> PeerData | None:
 
 def encode_relay(own: tuple[float, float], entries) -> bytes:
     """The relay section: ``own`` (x, y) and ``entries`` of (index, contact, x, y, age [s]), at most
-    :data:`RELAY_ENTRIES` (indices above 32767 and non-finite positions are left out)."""
+    :data:`RELAY_ENTRIES` (indices above 32767 and non-finite positions are left out). An age of ``math.inf`` is a
+    lost declaration (:data:`LOST_AGE`)."""
     out = bytearray([RELAY]) + _OWN.pack(*own)
     for index, contact, x, y, age in list(entries)[:RELAY_ENTRIES]:
         if 0 <= index < 0x8000 and math.isfinite(x) and math.isfinite(y):
             # rounded up: relayed knowledge must never look fresher than it is (it would never age, hop by hop)
-            out += _ENTRY.pack(index | (0x8000 if contact else 0), x, y, min(255, max(0, math.ceil(age * 10 - 1e-9))))
+            tenths = LOST_AGE if age == math.inf else min(LOST_AGE - 1, max(0, math.ceil(age * 10 - 1e-9)))
+            out += _ENTRY.pack(index | (0x8000 if contact else 0), x, y, tenths)
     return bytes(out)
 
 
 @lru_cache(maxsize=4096)   # one sender's bytes reach every robot in its range
 def decode_relay(data: bytes):
-    """-> (own (x, y), ((index, contact, x, y, age [s]), ...)) from a full broadcast, or None without a relay."""
+    """-> (own (x, y), ((index, contact, x, y, age [s]), ...)) from a full broadcast, or None without a relay; the
+    age of a lost declaration is ``math.inf``."""
     if len(data) < 13 or data[4] != RELAY:
         return None
     own = _OWN.unpack_from(data, 5)
     entries = []
     for off in range(13, len(data) - _ENTRY.size + 1, _ENTRY.size):
         word, x, y, age = _ENTRY.unpack_from(data, off)
-        entries.append((word & 0x7FFF, bool(word & 0x8000), x, y, age / 10))
+        entries.append((word & 0x7FFF, bool(word & 0x8000), x, y, math.inf if age == LOST_AGE else age / 10))
     return own, tuple(entries)

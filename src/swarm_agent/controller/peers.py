@@ -30,6 +30,11 @@ class PeerParams:
                            "centroid estimate (needs the positioning sensor; for payloads wider than the 3 m "
                            "range-and-bearing)")
     relay_age: float = P(6.0, "[s] relayed knowledge older than this is not counted (a silent robot drops out)")
+    witness_range: float = P(2.5, "[m] relay and replan: a robot is declared lost (and the declaration relayed) by a "
+                                  "robot that has not heard it for peer_timeout although every place it can have "
+                                  "reached since its freshest news (honest_speed times the news' age round where it "
+                                  "was) lies within this distance: the range-and-bearing's 3 m less a margin for "
+                                  "the readings' noise; silence alone is not a loss (docs/controller.md)")
     ghost_tolerance: float = P(0.02, "[m] a ray that should hit a ghost's body but reads this much further (or "
                                      "nothing) means the body is gone (the robot was taken away): it is forgotten")
     ghost_track: float = P(0.05, "[m] a ghost whose rays read up to this much further is moved out by that much (a "
@@ -80,7 +85,8 @@ class PeerModel:
         self._anchor: dict[str, tuple] = {}        # ``distrust``: name -> (t, x, y, still all along) of the window
         self.rogue: set[str] = set()              # ``distrust``: peers seen driving faster than any honest agent
         self.moving: dict[str, bool] = {}          # ``distrust``: faster than still_speed over the last window
-        self.relay = Relay(name, p.relay_age) if p.relay else None   # ``relay``: every robot's place
+        # ``relay``: every robot's place; with ``replan``, which robots are lost
+        self.relay = Relay(name, p.relay_age, declare_lost=p.replan) if p.relay else None
 
     def observe(self, s: Sensors) -> tuple[Reading | None, list[Reading]]:
         """Take in this tick's readings (and, with ``relay``, ``ghosts`` and ``distrust``, what they tell of the
@@ -88,6 +94,8 @@ class PeerModel:
         beacon, robots = self.read(s)
         if self.relay is not None:
             self.relay.update(s.pose, s.t, robots, self.last_heard)
+            self.relay.witness(s.pose, s.t, self.last_heard, self.p.peer_timeout, self.p.witness_range,
+                               self.p.honest_speed)
         self.ghost_now = self.track_ghosts(s, robots) if self.p.ghosts else ()
         if self.p.distrust:
             self.check_claims(s, robots)

@@ -56,9 +56,9 @@ class SlotParams:
                                   "outline lane, round the payload")
     hold_timeout: float = P(30.0, "[s] hybrid: longest wait in HOLD for the others to hold their slots (a robot "
                                   "that never gets there must not block the rest)")
-    replan: bool = P(False, "planned methods: when the robots heard change (a peer of the plan silent for "
-                            "peer_timeout and, with relay, heard by nobody within relay_age and one turn of the "
-                            "relay's round robin, or a robot not in it heard), ask for a plan for the ones heard "
+    replan: bool = P(False, "planned methods: when the robots change (a peer of the plan lost: silent for "
+                            "peer_timeout, or with relay declared lost by a robot that should hear it, "
+                            "witness_range; or a robot not in the plan heard), ask for a plan for the robots left "
                             "and go to the new slot (the agent node asks /plan_grasp; every survivor computes the "
                             "same assignment)")
     replan_delay: float = P(10.0, "[s] a re-plan's slots take effect this long after the robots heard changed: the "
@@ -103,18 +103,26 @@ class Slots(Behaviour):
 
     # ---- replan: the controller's planner interface (plan_roster, replan_request, replan_at, set_plan) ----------
     def check_roster(self, t: float) -> None:
-        """``replan``: ask for a new plan (``replan_request``, the sorted names of the robots heard and this one)
-        once a robot of the current plan, heard before, has been silent for ``peer_timeout``, or a robot not in the
-        plan is heard; the answer is given with :meth:`set_plan` before the step of the first tick at or after
-        ``replan_at``. A robot of the plan never heard yet (one that is to join) changes nothing."""
+        """``replan``: ask for a new plan (``replan_request``, the sorted names of the robots it counts, this one
+        included) once a robot of the current plan is lost, or a robot not in the plan is heard; the answer is given
+        with :meth:`set_plan` before the step of the first tick at or after ``replan_at``. Without ``relay`` a robot
+        of the plan, heard before, is lost once silent for ``peer_timeout``, and the request is for the robots heard.
+        With it, a robot is lost once declared so (by this robot or, relayed, by another that should have heard it:
+        :meth:`.Relay.witness`), and the request is for the plan's robots less the lost ones and with the robots
+        heard: the same roster for every robot that knows the same losses, whichever robots it hears (a swarm split
+        round a big payload re-planned each half for itself before). A robot of the plan never heard yet (one that
+        is to join) changes nothing."""
         c = self.c
         if c.plan_roster is None or c.replan_request is not None or not c.p.goal or c.state == State.FAILED:
             return
         live = set(c.peers.live(t)) | {c.name}
-        unheard = [n for n in c.plan_roster if n not in live]
-        if c.peers.relay is not None and unheard:   # a robot of the plan beyond hearing that others hear is alive
-            within = c.peers.relay.news_window(c.p.relay_age, t, c.period)
-            live |= {n for n in unheard if c.peers.relay.alive(n, t, within)}
+        relay = c.peers.relay
+        if relay is not None:
+            lost = {n for n in c.plan_roster if n in relay.lost and n != c.name}
+            if lost or not live <= c.plan_roster:
+                c.replan_request = tuple(sorted((c.plan_roster | live) - lost))
+                c.replan_at = t + c.p.replan_delay
+            return
         lost = any(n != c.name and n in c.peers.last_heard and n not in live for n in c.plan_roster)
         if lost or not live <= c.plan_roster:
             c.replan_request = tuple(sorted(live))
@@ -200,9 +208,10 @@ class Slots(Behaviour):
         return self._lane_at[1]
 
     def _way_left(self, x: float, y: float, gx: float, gy: float) -> float:
-        """How far the robot still has to go to its slot (``goto_give_up``'s progress): on the outline lane, along
-        it to the slot's place and in (round a concave payload, or the far side of any, the straight line to the
-        slot grows while the robot goes round); straight to the slot otherwise and once it has left the lane."""
+        """How far the robot still has to go to its slot (``goto_give_up``'s progress): on the outline lane, out to
+        it, along it to the slot's place and in (round a concave payload, or the far side of any, the straight line
+        to the slot grows while the robot goes round; on its way out to the lane from a cluster start, its place
+        along the lane hardly moves); straight to the slot otherwise and once it has left the lane."""
         p = self.c.p
         straight = math.hypot(gx - x, gy - y)
         if not (p.lane == "outline" and p.lane_outline):
@@ -210,7 +219,7 @@ class Slots(Behaviour):
         ring, _, ds = self._along_lane(x, y, gx, gy)
         if abs(ds) <= p.lane_join:
             return straight
-        return abs(ds) + ring.distance(Point(gx, gy))
+        return ring.distance(Point(x, y)) + abs(ds) + ring.distance(Point(gx, gy))
 
     def _hold(self, s: Sensors) -> tuple[float, float]:
         c, p = self.c, self.c.p
