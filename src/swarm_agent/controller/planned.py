@@ -119,13 +119,12 @@ class Slots(Behaviour):
         relay = c.peers.relay
         if relay is not None:
             lost = {n for n in c.plan_roster if n in relay.lost and n != c.name}
-            if lost or not live <= c.plan_roster:
-                c.replan_request = tuple(sorted((c.plan_roster | live) - lost))
-                c.replan_at = t + c.p.replan_delay
-            return
-        lost = any(n != c.name and n in c.peers.last_heard and n not in live for n in c.plan_roster)
+            roster = (c.plan_roster | live) - lost
+        else:
+            lost = {n for n in c.plan_roster if n != c.name and n in c.peers.last_heard and n not in live}
+            roster = live
         if lost or not live <= c.plan_roster:
-            c.replan_request = tuple(sorted(live))
+            c.replan_request = tuple(sorted(roster))
             c.replan_at = t + c.p.replan_delay
 
     def set_plan(self, roster, goal, t: float) -> None:
