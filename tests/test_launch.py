@@ -8,13 +8,18 @@ from pathlib import Path
 
 import pytest
 
-from helpers import Listener, env_for, fresh_domain
+from helpers import Listener, env_for, fresh_domain, wait_until
 
 pytestmark = pytest.mark.slow
 
 
 def leftovers(domain: str) -> list:
     """Processes (other than this one) started with this ROS_DOMAIN_ID."""
+    return [cmd for _, cmd in processes(domain)]
+
+
+def processes(domain: str) -> list:
+    """(pid, command line) of the project's processes (other than this one) started with this ROS_DOMAIN_ID."""
     out = []
     for p in Path("/proc").iterdir():
         if not p.name.isdigit() or int(p.name) == os.getpid():
@@ -25,7 +30,7 @@ def leftovers(domain: str) -> list:
         except OSError:
             continue
         if f"ROS_DOMAIN_ID={domain}".encode() in env and "swarm" in cmd:
-            out.append(cmd)
+            out.append((int(p.name), cmd))
     return out
 
 
@@ -230,6 +235,36 @@ def test_sigint_mid_run_leaves_a_finalized_bag(tmp_path):
     with open(bag, "rb") as f:
         assert make_reader(f).get_summary() is not None        # finished: summary and statistics written
     assert leftovers(domain) == []
+
+
+def test_a_recorder_that_falls_behind_loses_nothing(tmp_path):
+    """A recorder stopped mid-run (SIGSTOP: a loaded machine; CI once got a bag without the last 82 of 201 ticks)
+    loses nothing: the simulator holds within recorder_window (100) ticks of what the recorder has written, says so
+    in its log, and goes on when the recorder does. Without the hold it ran on past the writers' 200 ticks of history
+    and the bag began at 9.5 s."""
+    domain = fresh_domain()
+    bag = tmp_path / "paused.mcap"
+    log = Path(str(bag.with_suffix("")) + ".logs") / "sim.log"
+    listener = StateListener(domain)
+    try:
+        proc = launch(domain, "--shape", "square", "-n", "3", "--duration", "50", "--record", str(bag), "--quiet")
+        assert listener.wait_for(lambda ms: ms and ms[-1].tick >= 20, timeout=120), listener.explain(proc)
+        (rec,) = [pid for pid, cmd in processes(domain) if "swarm_bags.recorder" in cmd]
+        os.kill(rec, signal.SIGSTOP)
+        try:
+            paused = listener.msgs[-1].tick
+            held = wait_until(lambda: "for the recorder" in log.read_text() or listener.msgs[-1].tick > paused + 250,
+                              timeout=120)
+            ahead = listener.msgs[-1].tick - paused
+        finally:
+            os.kill(rec, signal.SIGCONT)
+        out, _ = proc.communicate(timeout=240)
+    finally:
+        listener.close()
+    assert held and ahead <= 100 + 12, (ahead, out)     # (+ the ticks the recorder wrote since its last report)
+    from swarm_bags.bag import load_run, summary
+    assert load_run(bag).ticks == list(range(501)), out
+    assert summary(bag)["complete"] and proc.returncode in (0, 1), out
 
 
 def test_bad_arguments_are_clear_errors(tmp_path):

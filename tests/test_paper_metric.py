@@ -55,7 +55,7 @@ def test_the_pure_loop_gives_the_graphs_run_and_both_metrics(tmp_path, ros_conte
     d = load_run(bag)
     run = offline.run(preset("square"), 5, 20.0, placement="around", seed=3, params={"dispersion": "step"})
     k = len(run.t)
-    assert k == 200 and np.allclose(d.t[:k], run.t)
+    assert k == 200 and len(d.t) > k and np.allclose(d.t[:k], run.t), r.stdout
     for graph, pure in ((d.com_error, run.com_error), (d.live_com_error, run.live_com_error)):
         assert np.allclose(graph[:k], pure, atol=1e-6, equal_nan=True)
     assert np.array_equal(d.live_viable[:k], run.live_viable) and np.array_equal(d.viable[:k], run.viable)

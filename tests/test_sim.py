@@ -9,7 +9,7 @@ from swarm_core import footbot
 from swarm_core.payload import PRESETS, make_payload, preset
 from swarm_sim import placement
 from swarm_sim.config import WorldConfig
-from swarm_sim.lockstep import Barrier
+from swarm_sim.lockstep import Barrier, RecorderGate
 from swarm_sim.world import World
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "payloads"
@@ -224,6 +224,25 @@ def test_barrier_startup_timeout_for_agents_never_seen():
     assert b.expire(2.0) == []
     (name, reason), = b.expire(3.5)
     assert "start-up timeout" in reason
+
+
+def test_recorder_gate_holds_the_simulator_within_its_window_and_lets_go_of_a_silent_recorder():
+    g = RecorderGate(window=100, timeout=30.0)
+    assert not g.blocks(500, now=0.0)                   # no recorder has reported: nothing to wait for
+    g.report(10, now=0.0)
+    assert not g.blocks(110, now=0.0) and g.blocks(111, now=1.0)
+    assert not g.expired(20.0)
+    g.report(40, now=25.0)                              # a report during the wait restarts its silence clock
+    assert not g.blocks(140, now=25.0) and g.blocks(141, now=26.0) and not g.expired(50.0)
+    assert not g.blocks(140, now=27.0)                  # (a tick within the window ends the wait)
+    assert g.blocks(200, now=30.0) and not g.blocks(40, now=30.0, window=0) and g.blocks(41, now=30.0, window=0)
+    assert not g.expired(59.0) and g.expired(61.0)      # 30 s without a report while blocked: open for good
+    assert "tick 40" in g.given_up and not g.blocks(10**6, now=62.0)
+    g.report(300, now=63.0)
+    assert not g.engaged                                # a late report does not close it again
+    off = RecorderGate(window=0)                        # recorder_window 0: never waits
+    off.report(0, now=0.0)
+    assert not off.engaged and not off.blocks(10**6, now=0.0)
 
 
 @pytest.mark.parametrize("shape", ["circle", "square", "cross", "peanut"])

@@ -255,6 +255,7 @@ def summary(path) -> dict:
         "complete": end_reason == "completed" and gaps == 0 and repeats == 0 and d.ticks[:1] == [0]
         and (expected is None or (d.ticks and max(d.ticks) == expected)),
         "missing_end_ticks": None if expected is None or not d.ticks else max(0, expected - max(d.ticks)),
+        "missing_start_ticks": min(d.ticks) if d.ticks else None,
         **transport_summary(d, f.robots, series),
         "method": run.get("method"),
         "dispersion": run.get("dispersion"),
@@ -320,6 +321,7 @@ def format_summary(s: dict) -> str:
                      + (f" ({e['detail']})" if e["kind"] in ("agent_failure", "transport_too_weak") else ""))
     lines.append(f"  ended            {s['end_reason']}" + ("" if s["complete"] else
                  f" (INCOMPLETE run: {s['tick_gaps']} ticks missing, {s['tick_repeats']} repeated"
+                 + (f", the first {s['missing_start_ticks']} not recorded" if s.get("missing_start_ticks") else "")
                  + (f", the last {s['missing_end_ticks']} not recorded" if s.get("missing_end_ticks") else "") + ")"))
     if s.get("transport_start_s") is not None:
         lines.append(format_transport(s))

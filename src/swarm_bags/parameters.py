@@ -9,6 +9,8 @@ NODE = {
     "bundled_topics": ([""], "per-robot topics that travel in lockstep bundles (/swarm/bundle/*): written from the "
                              "bundles' packets into their own channels (the same bytes), not subscribed; the bundle "
                              "topics themselves are not written (the launcher sets this)"),
+    "report_every": (10, "ticks between reports of the last /swarm/state written on /swarm/recorded "
+                         "(rosgraph_msgs/Clock); a lockstep simulator keeps within its recorder_window of them"),
     "stop_with_simulator": (True, "finish the bag when the simulator that was recorded leaves the graph, and when a "
                                   "new run's tick 0 appears: a recorder records only its own run"),
 }

@@ -25,7 +25,16 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.serialization import deserialize_message
 
 from swarm_core.msgdefs import SchemaError, message_definition
-from swarm_ros_util import LAUNCHER_NODE, PARAMETERS_TOPIC, RUN_END_TOPIC, ParameterError, declare_table, fail, parameter_help
+from swarm_ros_util import (
+    LAUNCHER_NODE,
+    PARAMETERS_TOPIC,
+    RECORDED_TOPIC,
+    RUN_END_TOPIC,
+    ParameterError,
+    declare_table,
+    fail,
+    parameter_help,
+)
 
 from .parameters import table
 
@@ -101,10 +110,21 @@ class Recorder(Node):
         self._sim_seen = False
         self._last_msg = time.monotonic()
         self._sim_gone = None
+        # progress, for a lockstep simulator that must not run away from this recorder (swarm_sim.lockstep
+        # .RecorderGate): the stamp of the last /swarm/state written, every report_every ticks and when idle
+        from rosgraph_msgs.msg import Clock as ClockMsg
+        self.report_every = p["report_every"]
+        self._progress_pub = self.create_publisher(
+            ClockMsg, RECORDED_TOPIC, QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                                                 reliability=ReliabilityPolicy.RELIABLE))
+        self._progress = ClockMsg()
+        self._written_stamp = None        # the last /swarm/state written: (tick, raw stamp)
+        self._reported_tick = None
         self._scan()
         # graph scans run on the wall clock: with use_sim_time there is no /clock before the simulator starts
         from rclpy.clock import Clock, ClockType
         self.create_timer(p["discovery_period"], self._scan, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.create_timer(0.05, self._report_progress, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"recording to {self.path}")
 
     def _watch_simulator(self):
@@ -131,6 +151,15 @@ class Recorder(Node):
             if (quiet >= QUIET and (grace or (self.run_end is not None and gone >= 0.3))) or gone >= DRAIN_MAX:
                 self.stop_reason = self.stop_reason or "the simulator left the graph"
                 self.stop_requested = True
+
+    def _report_progress(self):
+        """Say the last tick written, if it is newer than the last said."""
+        w = self._written_stamp
+        if w is None or w[0] == self._reported_tick or self._closed:
+            return
+        self._reported_tick = w[0]
+        self._progress.clock.sec, self._progress.clock.nanosec = w[1]
+        self._progress_pub.publish(self._progress)
 
     def _launcher_present(self) -> bool:
         return any(name == LAUNCHER_NODE for name, _ in self.get_node_names_and_namespaces())
@@ -212,19 +241,23 @@ class Recorder(Node):
         if self._closed or self.stop_requested:
             return
         self._last_msg = time.monotonic()
-        if topic == STATE_TOPIC and self.stop_with_simulator:
-            from swarm_core.cdr import CdrError, swarm_state_tick
+        if topic == STATE_TOPIC:
+            from swarm_core.cdr import CdrError, header_stamp, swarm_state_tick
             try:
-                tick = swarm_state_tick(data)
+                tick, stamp = swarm_state_tick(data), header_stamp(data)
             except CdrError:
-                tick = None
-            if tick == 0 and self._last_tick is not None:
+                tick = stamp = None
+            if tick == 0 and self._last_tick is not None and self.stop_with_simulator:
                 # another run's first tick on this domain: not ours
                 self.stop_reason = "a second tick 0 arrived (another run on this domain); stopped recording"
                 self.stop_requested = True
                 self.get_logger().warning(self.stop_reason)
                 return
             self._last_tick = tick if tick is not None else self._last_tick
+            if tick is not None:
+                self._written_stamp = (tick, stamp)
+                if self._reported_tick is None or tick - self._reported_tick >= self.report_every:
+                    self._report_progress()
         elif topic == PARAMETERS_TOPIC or topic == RUN_END_TOPIC:
             from std_msgs.msg import String
             try:

@@ -185,6 +185,9 @@ def declare_table(node, table: dict, node_label: str | None = None) -> dict:
 
 PARAMETERS_TOPIC = "/swarm/parameters"
 RUN_END_TOPIC = "/swarm/run_end"     # the launcher's end of a run (std_msgs/String JSON, latched)
+# a recorder's progress (rosgraph_msgs/Clock: the stamp of the last /swarm/state it wrote); a lockstep simulator
+# keeps within recorder_window ticks of it (swarm_sim.lockstep.RecorderGate)
+RECORDED_TOPIC = "/swarm/recorded"
 LAUNCHER_NODE = "swarm_launch"       # the launcher's own node: while it is in the graph, it will announce the end
 
 

@@ -78,3 +78,53 @@ class Barrier:
     def fail(self, name: str, reason: str) -> None:
         self.failed.setdefault(name, reason)
         self._got.pop(name, None)
+
+
+@dataclass
+class RecorderGate:
+    """Keeps a lockstep simulator within ``window`` ticks of what a recorder has written (pure).
+
+    A reliable KEEP_LAST writer drops a sample a slow reader has not acknowledged once ``depth`` newer ones exist, and
+    a reader's own KEEP_LAST queue drops what its node has not yet taken: a recorder that falls behind (a loaded
+    machine, a paused process) loses ticks, silently. The recorder reports the last tick it wrote
+    (``/swarm/recorded``); the simulator does not start tick k while that is older than k - ``window``. The gate is
+    open (waits for nothing) until a report has come (``engage``), and opens for good when the recorder has reported
+    nothing for ``timeout`` wall seconds while the simulator waits, or has left (``give_up``): a dead recorder must not
+    stop the run."""
+    window: int = 100               # ticks the simulator may run ahead of the recorder
+    timeout: float = 30.0           # wall seconds without a report, while blocked, before the gate opens for good
+    recorded: int = -1              # last tick the recorder reported written
+    engaged: bool = False
+    given_up: str = ""              # why the gate opened for good ('' while it holds)
+    _since: float | None = None     # wall time the current wait started, or of the last report during it
+
+    def engage(self) -> None:
+        if self.window > 0 and not self.given_up:
+            self.engaged = True
+
+    def report(self, tick: int, now: float) -> None:
+        if tick > self.recorded:
+            self.recorded = tick
+            self._since = now if self._since is not None else None
+        self.engage()
+
+    def blocks(self, tick: int, now: float, window: int | None = None) -> bool:
+        """True while tick ``tick`` must wait for the recorder (starts a wait's clock on the first call);
+        ``window`` 0: until the recorder has written ``tick`` itself (the run's last)."""
+        if not self.engaged or tick - self.recorded <= (self.window if window is None else window):
+            self._since = None
+            return False
+        if self._since is None:
+            self._since = now
+        return True
+
+    def expired(self, now: float) -> bool:
+        """True (and the gate opens for good) when a wait has seen no report for ``timeout`` seconds."""
+        if self._since is None or now - self._since < self.timeout:
+            return False
+        self.give_up(f"the recorder reported nothing for {now - self._since:.0f} s (it wrote up to tick "
+                     f"{self.recorded})")
+        return True
+
+    def give_up(self, why: str) -> None:
+        self.engaged, self.given_up, self._since = False, why, None

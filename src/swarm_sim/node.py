@@ -32,6 +32,7 @@ from swarm_core.payload import PayloadError
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
     LATCHED,
+    RECORDED_TOPIC,
     RELIABLE,
     Outlet,
     ParameterError,
@@ -49,7 +50,7 @@ from swarm_ros_util.bundle import BundleLink, split_topic
 
 from . import loop, parameters, scene
 from .config import ConfigError
-from .lockstep import AGENT, EXTERNAL, Barrier
+from .lockstep import AGENT, EXTERNAL, Barrier, RecorderGate
 from .placement import PlacementError
 from .setup import RunSetup, SetupError
 
@@ -96,7 +97,12 @@ class SimNode(Node):
         self.malicious = {n: a.name for n, a in run.malicious.items()}
         external = run.external
         self.barrier = Barrier(names, g("agent_timeout"), g("startup_timeout"), absent=set(absent), external=external)
+        if g("recorder_window") < 0 or g("recorder_timeout") <= 0:
+            raise ParameterError("recorder_window must be >= 0 and recorder_timeout positive")
+        self.recorder = RecorderGate(g("recorder_window"), g("recorder_timeout"))
+        self.recorder_wait = [0, 0.0]     # lockstep: ticks held back for a recorder, wall seconds spent so
         self._future: Future | None = None
+        self._rec_future: Future | None = None
         self._data_tick = {}
         self._grip_tick = {}
         self._drift_flagged = False
@@ -152,6 +158,7 @@ class SimNode(Node):
         self.tf_static_pub = self.create_publisher(TFMessage, "/tf_static", LATCHED)
         self.markers_pub = self.create_publisher(MarkerArray, "/swarm/markers", RELIABLE)
         self.create_subscription(AgentStatus, "/swarm/status", self._on_status, RELIABLE)
+        self.create_subscription(Clock, RECORDED_TOPIC, self._on_recorded, RELIABLE)
         self._publish_payload()
         self._params_pub = publish_parameters(self)
         self.get_logger().info(
@@ -208,6 +215,37 @@ class SimNode(Node):
 
     def _on_status(self, m):
         self._agent_states[m.robot] = m.state_name
+
+    def _on_recorded(self, m):
+        self.recorder.report(tick_of(stamp_to_s(m.clock.sec, m.clock.nanosec), self.world.config.period),
+                             time.monotonic())
+        f = self._rec_future
+        if f is not None and not f.done():
+            f.set_result(True)
+
+    def _hold_for_recorder(self, executor, tick: int, window: int | None = None):
+        """Lockstep: wait while the recorder is more than its window behind ``tick`` (``window`` 0: until it has
+        written ``tick``); go on without it, once and said in the log, when it is silent or gone."""
+        gate = self.recorder
+        if not gate.blocks(tick, time.monotonic(), window):
+            return
+        start = time.monotonic()
+        self.recorder_wait[0] += 1
+        while rclpy.ok() and gate.blocks(tick, time.monotonic(), window):
+            self._rec_future = Future()
+            executor.spin_until_future_complete(self._rec_future, timeout_sec=self.resend_period)
+            self._rec_future = None
+            if not gate.blocks(tick, time.monotonic(), window):
+                break
+            self.get_logger().info(f"holding tick {tick} for the recorder (it has written up to tick "
+                                   f"{gate.recorded})", throttle_duration_sec=10.0)
+            if self.count_publishers(RECORDED_TOPIC) == 0:
+                gate.give_up(f"the recorder left the graph (it wrote up to tick {gate.recorded})")
+            if gate.given_up or gate.expired(time.monotonic()):
+                self.get_logger().warning(f"not waiting for the recorder any more at tick {tick}: {gate.given_up}; "
+                                          "the bag may miss ticks")
+                break
+        self.recorder_wait[1] += time.monotonic() - start
 
     def _check_complete(self):
         if self._future is not None and not self._future.done() and self.barrier.complete():
@@ -457,6 +495,8 @@ class SimNode(Node):
         """The tick loop (:func:`swarm_sim.loop.run`), lockstep: each tick's readings are published, then the
         simulator waits until every live robot has answered (resending to the silent ones, failing the gone)."""
         self._wait_for_agents(executor)
+        if self.count_publishers(RECORDED_TOPIC):
+            self.recorder.engage()            # a recorder that reports its progress: never more than its window behind
         self.wall0, self.epoch0 = time.monotonic(), time.time()
         tm = self.timing
         mark = [time.perf_counter()]          # end of the last section timed
@@ -491,6 +531,7 @@ class SimNode(Node):
             said = loop.Answers(data=dict(self._data_tick), grips=dict(self._grip_tick))  # (commands: on arrival)
             self._data_tick.clear()
             self._grip_tick.clear()
+            self._hold_for_recorder(executor, self.world.tick + 1)
             c3 = time.perf_counter()
             tm["wait"] += c3 - mark[0]
             mark[0] = c3
@@ -499,7 +540,7 @@ class SimNode(Node):
         loop.run(self.world, self.faults, self._finished, present, answer, struck=self._struck,
                  stopped=lambda: not rclpy.ok())
         tm["physics_sensors"] += time.perf_counter() - mark[0]
-        self._report()
+        self._report(executor)
         return 0
 
     def _flush(self, timeout: float = 2.0):
@@ -509,15 +550,20 @@ class SimNode(Node):
         pubs = [self.clock_pub, self.state_pub, self.events_pub, self.tf_pub, self.markers_pub,
                 *(o.publisher for o in self.outlets.values()), *(k.publisher for k in self.links.values())]
         end = time.monotonic() + timeout
+        late = []
         for pub in pubs:
-            left = end - time.monotonic()
-            if left <= 0 or not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
-                self.get_logger().warning("some readers did not acknowledge the last tick's messages in time")
-                return
+            left = max(0.0, end - time.monotonic())
+            if not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
+                late.append(pub.topic_name)
+        if late:
+            self.get_logger().warning(f"readers of {', '.join(late[:5])}{', ...' if len(late) > 5 else ''} did not "
+                                      f"acknowledge the last tick's messages within {timeout:g} s")
 
-    def _report(self):
+    def _report(self, executor):
         wall = time.monotonic() - getattr(self, "wall0", time.monotonic())
         epoch1 = time.time()
+        if getattr(self, "last_state", None) is not None:
+            self._hold_for_recorder(executor, self.last_state.tick, window=0)     # the bag holds the last tick
         self._flush()
         rtf = self.world.t / wall if wall > 0 else float("nan")
         self.get_logger().info(f"finished at t = {self.world.t:.1f} s ({self.world.tick} ticks in {wall:.1f} s wall, "
@@ -531,6 +577,7 @@ class SimNode(Node):
                       "sim_cpu_s": {k: round(v, 4) for k, v in self.timing.items()},
                       "rab_readings_per_robot": self._rab_readings[0] / max(1, self._rab_readings[1]),
                       "late_ticks": self.late_ticks, "resends": self.resends,
+                      "recorder_holds": self.recorder_wait[0], "recorder_wait_s": round(self.recorder_wait[1], 3),
                       "tick0_epoch": getattr(self, "epoch0", epoch1), "end_epoch": epoch1,
                       "final_com_error_m": self.last_state.com_error, "final_viable": bool(self.last_state.viable)}
             with open(self.report_file, "w") as f:
@@ -554,7 +601,7 @@ class SimNode(Node):
 
         loop.run(self.world, self.faults, self._finished, present, answer, struck=self._struck,
                  stopped=lambda: not rclpy.ok())
-        self._report()
+        self._report(executor)
         return 0
 
 

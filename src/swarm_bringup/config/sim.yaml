@@ -23,6 +23,8 @@ swarm_sim:
     agent_timeout: 5.0    # lockstep: wall seconds an agent may stay silent before it is failed
     # startup_timeout: 60.0    # set by swarm-launch (its options, the method); lockstep: wall seconds to wait for agents to appear and first answer
     resend_period: 0.5    # lockstep: wall seconds before sensors are resent to silent agents
+    recorder_window: 100    # lockstep: run at most this many ticks ahead of the last tick a recorder reports written on /swarm/recorded (swarm-record does), so that a recorder that falls behind loses nothing; 0 = never wait for a recorder
+    recorder_timeout: 30.0    # lockstep: wall seconds without a report from a recorder the simulator waits for, before it goes on without waiting (said in the log; the bag may then miss ticks)
     # executor: events    # set by swarm-launch (its options, the method); events (rclpy EventsExecutor, 1.5x faster here) | single
     raw_io: true    # per-robot topics as serialized CDR (swarm_core.cdr), skipping rclpy's message conversion; the bytes on the wire are the same either way
     # min_subscribers: 1    # set by swarm-launch (its options, the method); before tick 0, wait for this many readers of each robot's topics (2 = its agent and a recorder, so that a bag misses nothing)
