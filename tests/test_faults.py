@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 
+from swarm_agent.states import State
 from swarm_core import footbot
 from swarm_core.payload import preset
 from swarm_sim import faults
@@ -313,14 +314,14 @@ def test_hold_waits_for_the_others_at_most_hold_timeout():
     assert [t for t, s in states if s != State.HOLD][0] == 5.0
 
 
-def _first_leave(c, pose_at, beacon_range: float):
-    """Step a controller in GOTO_SLOT for 30 s at the poses ``pose_at(t)``, the beacon ahead: (when, to which state)
-    it first leaves GOTO_SLOT, or (None, its state)."""
+def _first_leave(c, pose_at, beacon_range: float, peers=()):
+    """Step a controller in GOTO_SLOT for 30 s at the poses ``pose_at(t)``, the beacon ahead and ``peers`` (readings)
+    heard: (when, to which state) it first leaves GOTO_SLOT, or (None, its state)."""
     from swarm_agent.controller import BEACON, Reading, Sensors
     from swarm_agent.states import State
     for k in range(301):
         t = 0.1 * k
-        c.step(Sensors(t, [0.0] * 24, [Reading(BEACON, beacon_range, 0.0)], pose=pose_at(t)))
+        c.step(Sensors(t, [0.0] * 24, [Reading(BEACON, beacon_range, 0.0), *peers], pose=pose_at(t)))
         if c.state != State.GOTO_SLOT:
             return round(t, 1), c.state
     return None, c.state
@@ -336,11 +337,62 @@ def test_a_blocked_slot_is_given_up_for_the_refinement_after_goto_give_up():
     def first_leave(c, pose_at):
         return _first_leave(c, pose_at, 0.8)
     stuck = lambda t: (0.0, 0.0, 0.0)                                      # noqa: E731
-    closing = lambda t: (0.02 * t, 0.0, 0.0)                               # noqa: E731  2 cm/s towards the slot
-    hybrid = dict(goal=(1.0, 0.0), hold_then_refine=True, goto_give_up=12.0)
+    closing = lambda t: (0.008 * t, 0.0, 0.0)                              # noqa: E731  8 mm/s towards the slot
+    hybrid = dict(goal=(0.3, 0.0), hold_then_refine=True, goto_give_up=12.0)
     assert first_leave(Controller("fb0", Params(**hybrid)), stuck) == (12.0, State.READY)
     assert first_leave(Controller("fb0", Params(**hybrid)), closing) == (None, State.GOTO_SLOT)
-    assert first_leave(Controller("fb0", Params(goal=(1.0, 0.0), replan=True)), stuck) == (None, State.GOTO_SLOT)
+    assert first_leave(Controller("fb0", Params(goal=(0.3, 0.0), replan=True)), stuck) == (None, State.GOTO_SLOT)
+
+
+@pytest.mark.parametrize("beside, gives_up", [(State.GOTO_SLOT, False), (State.HOLD, True), (None, True)])
+def test_a_robot_held_up_by_traffic_far_from_its_slot_does_not_give_it_up(beside, gives_up):
+    """hybrid: farther than ``goto_give_up_range`` (0.5 m, along the way the robot travels) from its slot, the
+    give-up's clock stands still while a robot beside it is on its way to its own slot (traffic, which moves on); a
+    body on the slot stops a robot within a robot's length or two of it. Before, on the machine base at 80 robots
+    (seed 0) a robot pushed back 0.72 m from its slot by the stream gave it up at 36 s and ended without contact.
+    A robot beside it that holds its slot (or none at all) does not move on before the refinement: the clock runs
+    (on the 40-robot tray, seed 0, a robot pressed 1.16 m short against robots holding theirs waited 48 s, and with it
+    the whole swarm, until they refined)."""
+    from swarm_agent import protocol
+    from swarm_agent.controller import Controller, Params, Reading
+    held = lambda t: (0.0, 0.0, 0.0)                                       # noqa: E731  1 m short, for 30 s
+    back = lambda t: (0.0 if t > 5 else 0.15 * t, 0.0, 0.0)                # noqa: E731  pushed back after 5 s
+    peers = [] if beside is None else [Reading("fb1", 2 * footbot.RADIUS + 0.01, 1.5,
+                                               protocol.encode(int(beside), 0, False, False))]
+    hybrid = dict(goal=(1.0, 0.0), hold_then_refine=True, goto_give_up=12.0)
+    want = (12.0, State.READY) if gives_up else (None, State.GOTO_SLOT)
+    assert _first_leave(Controller("fb0", Params(**hybrid)), held, 0.8, peers) == want
+    assert _first_leave(Controller("fb0", Params(**hybrid)), back, 0.8, peers)[1] == want[1]
+    assert _first_leave(Controller("fb0", Params(**hybrid, goto_give_up_range=0.0)), held, 0.8, peers) == \
+        (12.0, State.READY)
+
+
+@pytest.mark.parametrize("kind, gives_up", [("stop", True), (None, False)])
+def test_a_robot_held_up_by_a_dead_body_far_from_its_slot_gives_it_up(kind, gives_up):
+    """hybrid: ... but a robot beside it that dies is no longer traffic (it is silent), however far the slot: a
+    survivor wedged behind a dead body frees itself for the refinement. On the real world's sensors: fb0 on the
+    square's side, its slot 1 m on past fb1, held where it is; fb1 beside it, broadcasting that it is on its way to
+    its own slot, then stopped or alive, for 30 s."""
+    from swarm_agent import protocol
+    from swarm_agent.controller import Controller, Params, Sensors
+    w = side_by_side_world()
+    x0, y0, _ = w.poses()[0]
+    c = Controller("fb0", Params(goal=(x0, y0 + 1.0), hold_then_refine=True, goto_give_up=12.0, num_robots=2))
+    w.set_rab_data("fb1", protocol.encode(int(State.GOTO_SLOT), 0, False, False))
+    left = None
+    for k in range(300):
+        if kind and k == 1:                            # (after fb0 has heard fb1 once)
+            faults.apply(w, faults.parse(f"fb1:{kind}@0", ["fb0", "fb1"]))
+        sensed = w.sense()
+        c.step(Sensors(sensed.t, **{u.FIELD: u.value(sensed.readings[u.NAME][0]) for u in w.units}))
+        if c.state not in (State.APPROACH, State.GOTO_SLOT):
+            left = (w.t, c.state)
+            break
+        w.step({"fb0": (0.0, 0.0)})                    # held where it is, 1 m of way short of its slot
+    if gives_up:      # the clock runs from the tick fb1 falls silent: goto_give_up later, READY
+        assert left[1] == State.READY and left[0] == pytest.approx(12.1, abs=0.15)
+    else:
+        assert left is None
 
 
 
@@ -365,6 +417,7 @@ def test_a_robot_going_round_a_concave_payload_on_the_outline_lane_does_not_give
 
     def first_leave(**kw):
         return _first_leave(Controller("fb0", Params(goal=goal, hold_then_refine=True, goto_give_up=12.0,
+                                                     goto_give_up_range=0.0,     # (the clock runs anywhere)
                                                      lane_outline=tuple(v for xy in outline for v in xy), **kw)),
                             pose_at, 1.5)
     straight = [math.hypot(goal[0] - pose_at(0.1 * k)[0], goal[1] - pose_at(0.1 * k)[1]) for k in range(151)]
@@ -388,7 +441,7 @@ def test_a_robot_on_its_way_out_to_the_outline_lane_does_not_give_its_slot_up():
         return -2.0 + 0.03 * t, 0.5, 0.0                  # straight at the left face, along its normal
 
     c = Controller("fb0", Params(goal=(3.0 + footbot.RADIUS, 0.5), hold_then_refine=True, goto_give_up=12.0,
-                                 lane_outline=outline))
+                                 goto_give_up_range=0.0, lane_outline=outline))     # (the clock runs anywhere)
     assert -2.0 + 0.03 * 30 < -lane                       # still short of the lane after the 30 s
     assert _first_leave(c, pose_at, 2.0) == (None, State.GOTO_SLOT)
 

@@ -17,6 +17,7 @@ from .perception import P, Percept, Sensors, wrap
 # [m] the travel lane's clearance beyond the payload (the circle's beyond its farthest vertex, the outline lane's
 # beyond the outline): a robot holding its slot and a robot passing by it do not touch
 LANE_CLEARANCE = 3 * footbot.RADIUS + 0.05
+TRAFFIC_GAP = 0.05                 # [m] rim to rim: a robot this close holds this one up (goto_give_up_range)
 
 
 @dataclass
@@ -54,6 +55,10 @@ class SlotParams:
                                   "e.g. a robot that died there): READY, then the refinement, which finds a free "
                                   "place along the payload; 0 = never. Closer along the way it travels: on the "
                                   "outline lane, round the payload")
+    goto_give_up_range: float = P(0.5, "[m] hybrid: farther than this from the slot (along the way it travels), the "
+                                       "give-up's clock stands still while a robot beside this one is on its way to "
+                                       "its own slot (traffic, which moves on; a body on the slot stops a robot "
+                                       "within a robot's length or two of it); 0 = the clock always runs")
     hold_timeout: float = P(30.0, "[s] hybrid: longest wait in HOLD for the others to hold their slots (a robot "
                                   "that never gets there must not block the rest)")
     replan: bool = P(False, "planned methods: when the robots change (a peer of the plan lost: silent for "
@@ -81,20 +86,35 @@ class Slots(Behaviour):
             self._closest, self._closest_t = math.inf, t
 
     def on_goto_slot(self, v: Percept):
-        if self._given_up(v.sensors, v.t):
+        if self._given_up(v.sensors, v.t, v.robots):
             self.c.enter(State.READY, v.t)
             return 0.0, 0.0
         return self._goto(v.sensors, v.beacon, v.robots)
 
-    def _given_up(self, s: Sensors, t: float) -> bool:
-        """``goto_give_up`` (methods that refine after their slots): no centimetre of progress for that long."""
+    def _given_up(self, s: Sensors, t: float, robots=()) -> bool:
+        """``goto_give_up`` (methods that refine after their slots): no centimetre of progress for that long; the
+        clock stands still while the robot is in traffic far from its slot (``goto_give_up_range``)."""
         c = self.c
         if not (c.p.hold_then_refine and c.p.goto_give_up > 0) or s.pose is None or not c.p.goal:
             return False
         dist = self._way_left(s.pose[0], s.pose[1], *c.p.goal)
         if dist < self._closest - 0.01:
             self._closest, self._closest_t = dist, t
+        elif 0 < c.p.goto_give_up_range < dist and self._in_traffic(robots):
+            self._closest_t = t
         return t - self._closest_t >= c.p.goto_give_up
+
+    def _in_traffic(self, robots) -> bool:
+        """Held up by traffic that moves on: a robot beside this one (rims within ``TRAFFIC_GAP``) heard this tick
+        that is itself on its way to its slot (its broadcast says GOTO_SLOT). Robots that hold, wait or refine do
+        not move out of the way before the refinement, and a dead body (silent) never does."""
+        heard = self.c.peers.last_heard
+        for r in robots:
+            peer = heard.get(r.sender)
+            if r.range < 2 * footbot.RADIUS + TRAFFIC_GAP and peer is not None and peer.data is not None \
+                    and peer.data.state == State.GOTO_SLOT:
+                return True
+        return False
 
     def on_hold(self, v: Percept):
         if self.c.p.hold_then_refine and self._hold_done(v.t):
