@@ -79,8 +79,11 @@ distclean: clean
 	rm -rf $(VENV)
 
 # generated user cases (tests/scenarios.py) checked by invariants: N seeds; pytest lists the failing ones by seed;
-# AS=METHOD runs every case with that method instead of the one it drew
+# AS=METHOD runs every case with that method instead of the one it drew (make's own default AS, the assembler
+# "as", is dropped: without it every case failed "AS=as: not a method")
 N ?= 100
-AS ?=
+ifeq ($(origin AS),default)
+AS :=
+endif
 fuzz: install
 	SWARM_FUZZ_CASES=$(N) SWARM_FUZZ_AS=$(AS) $(VPY) -m pytest -q -rf tests/test_generated_cases.py -k fuzz $(PYTEST_ARGS)

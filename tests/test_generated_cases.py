@@ -38,6 +38,18 @@ def test_generated_case_keeps_every_invariant_with_another_method(seed, method):
     _check(seed, method)
 
 
+@pytest.mark.parametrize("given, passed", [({}, ""), ({"AS": "hybrid"}, "hybrid")])
+def test_make_fuzz_runs_each_case_with_its_own_method_unless_AS_is_given(given, passed):
+    """``make fuzz N=200`` without AS: make's built-in AS (the assembler, "as") must not reach the fuzzer, which
+    failed all 200 cases with "AS=as: not a method"."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env = {k: v for k, v in os.environ.items() if not k.startswith("MAKE") and k != "AS"}
+    args = ["make", "-n", "-s", "fuzz", "N=1", *(f"{k}={v}" for k, v in given.items())]
+    out = subprocess.run(args, cwd=root, env=env, capture_output=True, text=True, timeout=60).stdout
+    line = next(x for x in out.splitlines() if "SWARM_FUZZ_CASES=1" in x)
+    assert f"SWARM_FUZZ_AS={passed} " in line
+
+
 @pytest.mark.skipif(not FUZZ, reason="make fuzz N=... (SWARM_FUZZ_CASES) runs many generated cases")
 @pytest.mark.parametrize("seed", range(FUZZ))
 def test_fuzz(seed):
