@@ -140,7 +140,6 @@ def test_refinement_rebalances_after_a_robot_is_removed():
 def test_a_liar_announces_ready_contact_and_done_whatever_is_true():
     from swarm_agent import protocol
     from swarm_agent.controller import Controller, Params
-    from swarm_agent.states import State
     honest, liar = Controller("fb0", Params()), Controller("fb1", Params(attack="lie"))
     assert protocol.decode(honest.broadcast()) == protocol.PeerData(State.ALIGN, 0, False, False)
     assert protocol.decode(liar.broadcast()) == protocol.PeerData(State.DONE, 0, True, True)
@@ -153,7 +152,6 @@ def test_a_pusher_or_dragger_drives_at_full_speed_once_in_contact(attack):
     import math
 
     from swarm_agent.controller import Controller, Params, Reading, Sensors
-    from swarm_agent.states import State
     prox = [0.0] * 24
     prox[0] = prox[23] = 1.0                                   # the payload straight ahead
     c = Controller("fb0", Params(attack=attack, num_robots=1))
@@ -261,13 +259,11 @@ def watch_peer(path, state, t_end=3.0, **params):
 
 
 def test_an_honest_still_peer_is_trusted():
-    from swarm_agent.states import State
     c = watch_peer(lambda t: (0.0, 0.4), State.DONE)
     assert not c.peers.distrusted and not c.peers.rogue and "fb1" in c.peers.trusted(3.0)
 
 
 def test_a_peer_announcing_done_while_it_drives_is_distrusted_but_counted_once_still():
-    from swarm_agent.states import State
     c = watch_peer(lambda t: (0.1 * t, 0.4), State.DONE)                  # 10 cm/s: honest speed, but "DONE"
     assert c.peers.distrusted == {"fb1"} and not c.peers.rogue and "fb1" not in c.peers.trusted(3.0)
     assert math.isnan(c.centroid_error(*c.peers.read(_sensors_at((0.3, 0.4))))[2])  # moving: not counted
@@ -277,14 +273,12 @@ def test_a_peer_announcing_done_while_it_drives_is_distrusted_but_counted_once_s
 
 
 def test_a_peer_faster_than_any_honest_agent_is_never_counted():
-    from swarm_agent.states import State
     c = watch_peer(lambda t: (min(0.3 * t, 0.6), 0.4), State.REFINE, t_end=5.0)   # 30 cm/s, then stands
     assert c.peers.rogue == {"fb1"} and "fb1" in c.peers.distrusted
     assert math.isnan(c.centroid_error(*c.peers.read(_sensors_at((0.6, 0.4))))[2])
 
 
 def test_without_the_defence_every_claim_is_believed():
-    from swarm_agent.states import State
     c = watch_peer(lambda t: (min(0.3 * t, 0.6), 0.4), State.DONE, t_end=5.0, distrust=False)
     assert not c.peers.distrusted and not c.peers.rogue and "fb1" in c.peers.trusted(5.0)
 
@@ -292,7 +286,6 @@ def test_without_the_defence_every_claim_is_believed():
 def _sensors_at(xy, t=10.0):
     from swarm_agent import protocol
     from swarm_agent.controller import BEACON, Reading, Sensors
-    from swarm_agent.states import State
     data = protocol.encode(State.DONE, 0, True, True)
     return Sensors(t, [0.0] * 24, [Reading(BEACON, 0.5, 0.0), Reading("fb1", float(np.hypot(*xy)),
                                                                         float(np.arctan2(xy[1], xy[0])), data)],
@@ -302,7 +295,6 @@ def _sensors_at(xy, t=10.0):
 def test_hold_waits_for_the_others_at_most_hold_timeout():
     from swarm_agent import protocol
     from swarm_agent.controller import BEACON, Controller, Params, Reading, Sensors
-    from swarm_agent.states import State
     c = Controller("fb0", Params(num_robots=2, goal=(0.0, 0.0), hold_then_refine=True, hold_timeout=5.0))
     c.enter(State.HOLD, 0.0)
     late = protocol.encode(State.GOTO_SLOT, 0, False, False)                # a peer that never gets to its slot
@@ -318,7 +310,6 @@ def _first_leave(c, pose_at, beacon_range: float, peers=()):
     """Step a controller in GOTO_SLOT for 30 s at the poses ``pose_at(t)``, the beacon ahead and ``peers`` (readings)
     heard: (when, to which state) it first leaves GOTO_SLOT, or (None, its state)."""
     from swarm_agent.controller import BEACON, Reading, Sensors
-    from swarm_agent.states import State
     for k in range(301):
         t = 0.1 * k
         c.step(Sensors(t, [0.0] * 24, [Reading(BEACON, beacon_range, 0.0), *peers], pose=pose_at(t)))
@@ -332,7 +323,6 @@ def test_a_blocked_slot_is_given_up_for_the_refinement_after_goto_give_up():
     not come 1 cm closer for ``goto_give_up`` s; one that keeps closing in does not; ``oddrugs`` (no refinement)
     keeps trying."""
     from swarm_agent.controller import Controller, Params
-    from swarm_agent.states import State
 
     def first_leave(c, pose_at):
         return _first_leave(c, pose_at, 0.8)
@@ -404,7 +394,6 @@ def test_a_robot_going_round_a_concave_payload_on_the_outline_lane_does_not_give
     from shapely.geometry import Point, Polygon
 
     from swarm_agent.controller import Controller, Params
-    from swarm_agent.states import State
     outline = [(0.0, 0.0), (3.0, 0.0), (3.0, 1.0), (1.0, 1.0), (1.0, 3.0), (0.0, 3.0)]
     goal = (1.085, 2.5)                                                    # on the inner face of the upright
     ring = Polygon(outline).buffer(Params().lane_offset, quad_segs=4).exterior
@@ -432,7 +421,6 @@ def test_a_robot_on_its_way_out_to_the_outline_lane_does_not_give_its_slot_up():
     lane too (before, only the way along it and in: 12 of 80 robots on the machine base at x2.5 gave their slots up
     at 15 s, all from the back of the cluster, and the last of them reached the payload at 220 s)."""
     from swarm_agent.controller import Controller, Params
-    from swarm_agent.states import State
     from swarm_core import footbot
     outline = (0.0, 0.0, 3.0, 0.0, 3.0, 1.0, 0.0, 1.0)
     lane = Params().lane_offset
@@ -449,7 +437,6 @@ def test_a_robot_on_its_way_out_to_the_outline_lane_does_not_give_its_slot_up():
 def hear(c, t, names):
     from swarm_agent import protocol
     from swarm_agent.controller import BEACON, Reading, Sensors
-    from swarm_agent.states import State
     data = protocol.encode(State.HOLD, 0, False, True)
     rab = [Reading(BEACON, 0.5, 0.0)] + [Reading(n, 0.4, 0.3 * i, data) for i, n in enumerate(names)]
     c.step(Sensors(t, [0.0] * 24, rab, pose=(0.6, 0.0, 0.0)))
@@ -483,7 +470,6 @@ def test_a_newcomer_heard_asks_for_a_new_plan():
 
 
 def test_a_new_slot_starts_a_new_cycle_at_goto_slot():
-    from swarm_agent.states import State
     c = planned({"fb0", "fb1", "fb2"})
     c.enter(State.HOLD, 0.0)
     c.set_plan(("fb0", "fb1"), (0.1, -0.4), 5.0)

@@ -91,7 +91,7 @@ class Slots(Behaviour):
             return 0.0, 0.0
         return self._goto(v.sensors, v.beacon, v.robots)
 
-    def _given_up(self, s: Sensors, t: float, robots=()) -> bool:
+    def _given_up(self, s: Sensors, t: float, robots) -> bool:
         """``goto_give_up`` (methods that refine after their slots): no centimetre of progress for that long; the
         clock stands still while the robot is in traffic far from its slot (``goto_give_up_range``)."""
         c = self.c
@@ -108,13 +108,9 @@ class Slots(Behaviour):
         """Held up by traffic that moves on: a robot beside this one (rims within ``TRAFFIC_GAP``) heard this tick
         that is itself on its way to its slot (its broadcast says GOTO_SLOT). Robots that hold, wait or refine do
         not move out of the way before the refinement, and a dead body (silent) never does."""
-        heard = self.c.peers.last_heard
-        for r in robots:
-            peer = heard.get(r.sender)
-            if r.range < 2 * footbot.RADIUS + TRAFFIC_GAP and peer is not None and peer.data is not None \
-                    and peer.data.state == State.GOTO_SLOT:
-                return True
-        return False
+        peers = self.c.peers                  # (every robot read this tick is in its last_heard)
+        return any(r.range < 2 * footbot.RADIUS + TRAFFIC_GAP and (d := peers.data(r.sender)) is not None
+                   and d.state == State.GOTO_SLOT for r in robots)
 
     def on_hold(self, v: Percept):
         if self.c.p.hold_then_refine and self._hold_done(v.t):
