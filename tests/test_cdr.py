@@ -10,7 +10,7 @@ from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import LaserScan
-from swarm_msgs.msg import Actuation, RabData, RabReading, RangeAndBearing
+from swarm_msgs.msg import Actuation, AgentStatus, RabData, RabReading, RangeAndBearing
 
 from swarm_core import cdr
 
@@ -87,6 +87,25 @@ def test_actuation_matches_rclpy(frame, data, gripper):
     theirs = same_wire(ours, m)
     assert cdr.decode_actuation(ours) == cdr.decode_actuation(theirs) == \
         (STAMP, frame, (0.0987654321, 0.0, 0.0), (0.0, 0.0, -0.75), data, gripper)
+
+
+@pytest.mark.parametrize("frame", FRAMES)
+@pytest.mark.parametrize("robot, name, ready, contact, estimate", [
+    ("fb0", "DISPERSE", False, False, math.nan), ("fb12", "GOTO_SLOT", True, False, 0.0123456789),
+    ("a_long_robot", "AT", False, True, -1.5)])
+def test_agent_status_matches_rclpy(frame, robot, name, ready, contact, estimate):
+    """The heartbeat on /swarm/status: strings of every length mod 4 around a byte, two bools, a uint32 and a
+    float64 (8-aligned after them)."""
+    m = header(AgentStatus(), frame)
+    m.robot, m.state, m.state_name, m.ready, m.cycle, m.contact = robot, 3, name, ready, 70001, contact
+    m.com_error_estimate = estimate
+    ours = cdr.encode_agent_status(STAMP, frame, robot, 3, name, ready, 70001, contact, estimate)
+    theirs = serialize_message(m)
+    assert len(ours) in (len(theirs), len(theirs) + (-len(theirs)) % 4)
+    got = deserialize_message(ours, AgentStatus)
+    assert (got.header.frame_id, got.robot, got.state, got.state_name, got.ready, got.cycle, got.contact) == \
+        (frame, robot, 3, name, ready, 70001, contact)
+    assert got.com_error_estimate == estimate or (math.isnan(estimate) and math.isnan(got.com_error_estimate))
 
 
 def test_an_actuation_recorded_before_the_gripper_reads_as_open():

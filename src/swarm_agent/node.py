@@ -27,7 +27,7 @@ import rclpy
 from rclpy.node import Node
 from swarm_msgs.msg import AgentStatus
 
-from swarm_core import actuators, footbot, sensors
+from swarm_core import actuators, cdr, footbot, sensors
 from swarm_core.units import stamp_to_s
 from swarm_ros_util import (
     RELIABLE,
@@ -245,18 +245,11 @@ class AgentNode(Node):
             self.outlet.publisher.publish(raw)
 
     def _publish_status(self, stamp, t):
+        """The heartbeat of the tick of ``stamp`` (AgentStatus, serialized by :mod:`swarm_core.cdr`)."""
         c = self.controller
-        m = AgentStatus()
-        m.header.stamp.sec, m.header.stamp.nanosec = stamp
-        m.header.frame_id = f"{self.robot}/base_link"
-        m.robot = self.robot
-        m.state = int(c.state)
-        m.state_name = c.state.name
-        m.ready = c.ready
-        m.cycle = c.cycle
-        m.contact = c.contact
-        m.com_error_estimate = float(c.com_error_estimate)
-        self.status_pub.publish(m)
+        self.status_pub.publish(cdr.encode_agent_status(
+            stamp, f"{self.robot}/base_link", self.robot, int(c.state), c.state.name, bool(c.ready), int(c.cycle),
+            bool(c.contact), float(c.com_error_estimate)))
         self._last_status, self._last_state = t, c.state
 
 

@@ -301,6 +301,25 @@ def decode_actuation(r: _Reader):
     return (*head, bool(gripper))
 
 
+# ---- swarm_msgs/AgentStatus --------------------------------------------------------------------------------------
+def encode_agent_status(stamp, frame_id: str, robot: str, state: int, state_name: str, ready: bool, cycle: int,
+                        contact: bool, com_error_estimate: float) -> bytes:
+    """An agent's heartbeat, sent once a sim second and on each change of state. Serialized here: at 50 robots,
+    building and publishing rclpy AgentStatus objects took 18 % of an agent process's time (py-spy)."""
+    w = _Writer()
+    w.header(stamp, frame_id)
+    w.string(robot)
+    w.b.append(state & 0xFF)
+    w.string(state_name)
+    w.b.append(1 if ready else 0)
+    w.align(4)
+    w.b += _U32.pack(cycle)
+    w.b.append(1 if contact else 0)
+    w.align(8)
+    w.b += struct.pack("<d", com_error_estimate)
+    return bytes(w.b)
+
+
 # ---- nav_msgs/Odometry --------------------------------------------------------------------------------------------
 _ODOM = struct.Struct("<7d36d6d36d")
 
