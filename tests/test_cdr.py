@@ -63,6 +63,42 @@ def test_range_and_bearing_matches_rclpy(frame, n):
     assert cdr.decode_range_and_bearing(ours) == cdr.decode_range_and_bearing(theirs) == (STAMP, frame, readings)
 
 
+def runs_of_readings(seed: int) -> list:
+    """Readings as a big swarm's are sent: runs of one shape (senders of one length, data of one length: fb10-fb99
+    broadcasting 4 bytes) between single readings of other shapes, in random lengths."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < 150:
+        width, dlen, run = int(rng.integers(1, 9)), int(rng.choice([0, 1, 3, 4, 4, 7, 8, 12])), int(rng.integers(1, 40))
+        for _ in range(run):
+            name = "".join(rng.choice(list("abfz0123456789é"), width))
+            data = rng.integers(0, 256, dlen, dtype=np.uint8).tobytes()
+            out.append((name, float(rng.uniform(0, 3)), float(rng.uniform(-math.pi, math.pi)), data))
+    return out
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_range_and_bearing_runs_read_at_once_are_what_rclpy_reads(seed):
+    """The decoder reads runs of same-shape readings as numpy arrays (cdr.RUN_MIN or more): against rclpy's own
+    deserializer on generated messages of runs and single readings, names of 1-8 characters (some not ASCII), data
+    of 0-12 bytes."""
+    readings = runs_of_readings(seed)
+    frame = FRAMES[seed % len(FRAMES)]
+    ours = cdr.encode_range_and_bearing(STAMP, frame, readings)
+    m = deserialize_message(ours, RangeAndBearing)
+    assert [(x.sender, x.range, x.bearing, bytes(x.data)) for x in m.readings] == readings
+    assert cdr.decode_range_and_bearing(ours) == cdr.decode_range_and_bearing(serialize_message(m)) == \
+        (STAMP, frame, readings)
+
+
+def test_a_range_and_bearing_cut_inside_a_run_is_a_clear_error():
+    readings = [(f"fb{k}", 1.0, 0.5, b"S\x03\x01\x03") for k in range(10, 60)]
+    whole = cdr.encode_range_and_bearing(STAMP, "fb0/base_link", readings)
+    for cut in (len(whole) - 3, len(whole) // 2, 60):
+        with pytest.raises(cdr.CdrError):
+            cdr.decode_range_and_bearing(whole[:cut])
+
+
 @pytest.mark.parametrize("frame", FRAMES)
 def test_twist_stamped_matches_rclpy(frame):
     m = header(TwistStamped(), frame)

@@ -204,34 +204,94 @@ def encode_range_and_bearing(stamp, frame_id: str, readings) -> bytes:
     return bytes(b)
 
 
+class _Interned(dict):
+    """bytes -> their value, made once (``make``) and kept; cleared past ``limit`` entries (foreign bytes)."""
+
+    def __init__(self, make, limit: int = 100_000):
+        super().__init__()
+        self.make, self.limit = make, limit
+
+    def __missing__(self, key):
+        if len(self) > self.limit:
+            self.clear()
+        v = self[key] = self.make(key)
+        return v
+
+
+_SENDERS = _Interned(bytes.decode)                                # a sender's name bytes -> its str
+_DATA4 = _Interned(lambda v: v.to_bytes(4, "little"))             # 4 broadcast bytes as a uint32 -> the bytes
+_RUN_DTYPES: dict = {}
+RUN_MIN = 12     # readings of one shape in a row that numpy decodes at once (fewer: one Python step each, faster)
+
+
+def _run_dtype(k: int, d: int, at: int, size: int) -> np.dtype:
+    """A reading of a ``k``-byte sender and ``d`` bytes of data, its floats ``at`` bytes in, ``size`` bytes long."""
+    key = (k, d, at, size)
+    got = _RUN_DTYPES.get(key)
+    if got is None:
+        fields = [("k", "<u4", 0), ("s", f"S{k - 1}", 4), ("rb", ("<f8", 2), at), ("d", "<u4", at + 16)]
+        if d:
+            fields.append(("x", f"V{d}", at + 20))
+        names, formats, offsets = zip(*fields)
+        got = _RUN_DTYPES[key] = np.dtype({"names": list(names), "formats": list(formats),
+                                           "offsets": list(offsets), "itemsize": size})
+    return got
+
+
 @_decoder("RangeAndBearing")
 def decode_range_and_bearing(r: _Reader):
-    """-> (stamp, frame_id, [(sender, range, bearing, data), ...]). Inlined like the encoder (every agent decodes
-    one reading per robot it hears, per tick)."""
+    """-> (stamp, frame_id, [(sender, range, bearing, data), ...]). A reading is [sender: u32 length, bytes, NUL]
+    [pad to 8][range, bearing: f64][data: u32 length, bytes], 4-aligned. Readings of one shape (sender and data
+    lengths) in a row lie at a fixed stride, and the simulator sends them so (by emitter: fb0-fb9, fb10-fb99, ...):
+    a run of RUN_MIN or more is read by numpy as one structured array, without a Python step per reading (the
+    100-robot messages of a tick: 3.5 against 5.6 ms); the readings between runs one by one."""
     stamp, frame = r.header()
     r.align(4)
     (n,) = r.unpack(_U32)
-    m, p = r.m, r.p
-    raw = bytes(m)
+    p = r.p
+    raw = bytes(r.m)
+    size = len(raw)
     unpack1, unpack2 = _U32.unpack_from, _F64.unpack_from
     out = []
-    names: dict = {}
-    for _ in range(n):
+    i = retry = 0
+    while i < n:
         p += (4 - p) % 4
         (k,) = unpack1(raw, p)
-        key = raw[p + 4:p + 3 + k]
-        sender = names.get(key)
-        if sender is None:
-            sender = names[key] = key.decode()
-        p += 4 + k
-        p += (4 - p) % 8
-        rng, bearing = unpack2(raw, p)
-        (k,) = unpack1(raw, p + 16)
-        p += 20
-        out.append((sender, rng, bearing, raw[p:p + k]))
-        p += k
+        q = p + 4 + k
+        q += (4 - q) % 8                        # (q - 4) aligned to 8
+        (d,) = unpack1(raw, q + 16)
+        e = q + 20 + d
+        if n - i >= RUN_MIN and k > 1 and i >= retry:
+            stride = e + (4 - e) % 4 - p
+            m = min(n - i, (size - p) // stride) if stride % 8 == 0 else 0
+        else:
+            m = 0
+        if m >= RUN_MIN:                        # the next m readings at this stride, if their shape is the same
+            rec = np.frombuffer(raw, _run_dtype(k, d, q - p, stride), m, p)
+            other = (rec["k"] != k) | (rec["d"] != d)
+            run = int(other.argmax()) if other.any() else m
+            rec = rec[:run]
+            senders = map(_SENDERS.__getitem__, rec["s"].tolist())
+            if d == 0:
+                data = [b""] * run
+            elif d == 4:
+                data = map(_DATA4.__getitem__, rec["x"].view("<u4").tolist())
+            else:
+                blob = rec["x"].tobytes()
+                data = [blob[j:j + d] for j in range(0, run * d, d)]
+            rb = rec["rb"]
+            out += zip(senders, rb[:, 0].tolist(), rb[:, 1].tolist(), data)
+            i += run
+            p += run * stride
+            if run < RUN_MIN:                   # shapes that alternate: one by one for a while
+                retry = i + RUN_MIN
+            continue
+        rng, bearing = unpack2(raw, q)
+        out.append((_SENDERS[raw[p + 4:p + 3 + k]], rng, bearing, raw[q + 20:e]))
+        p = e
+        i += 1
     r.p = p
-    if p > len(raw):
+    if p > size:
         raise CdrError("truncated RangeAndBearing")
     return stamp, frame, out
 
