@@ -19,18 +19,32 @@ class Live:
     viable: bool = False
     failed: list = field(default_factory=list)
     active: list | None = None     # robots on the field and driven by their agents (None before the first state)
-    status: dict = field(default_factory=dict)
+    status: dict = field(default_factory=dict)     # robot -> its latest AgentStatus, as of the last refresh
+    status_raw: dict = field(default_factory=dict)  # robot -> its latest AgentStatus as received, not yet decoded
     last_state: object = None
     end_reason: str = ""
     raw: bytes | None = None       # the latest /swarm/state as received (decoded only when it is read: refresh)
     decoded: bytes | None = None
 
+    def heard_status(self, raw: bytes) -> None:
+        """A heartbeat (one a second per robot): only its robot is read now, the rest when a progress line needs it
+        (:meth:`refresh`). Bytes that are no AgentStatus are dropped."""
+        from swarm_core import cdr
+        try:
+            self.status_raw[cdr.agent_status_robot(raw)] = raw
+        except cdr.CdrError:
+            pass
+
     def refresh(self) -> None:
-        """Decode the latest /swarm/state into the fields the progress line and the summary read."""
+        """Decode the latest /swarm/state and each robot's latest /swarm/status into the fields the progress line
+        and the summary read."""
+        from rclpy.serialization import deserialize_message
+        from swarm_msgs.msg import AgentStatus, SwarmState
+        if self.status_raw:
+            raw, self.status_raw = self.status_raw, {}
+            self.status.update((robot, deserialize_message(b, AgentStatus)) for robot, b in raw.items())
         if self.raw is None or self.raw is self.decoded:
             return
-        from rclpy.serialization import deserialize_message
-        from swarm_msgs.msg import SwarmState
 
         from swarm_bags.bag import live_mask
         m = deserialize_message(self.raw, SwarmState)
@@ -63,7 +77,7 @@ def watch(node, supervisor, sim, opts, stop_requested) -> tuple[int, Live]:
             live.refresh()
 
     node.create_subscription(SwarmState, "/swarm/state", on_state, RELIABLE, raw=True)
-    node.create_subscription(AgentStatus, "/swarm/status", lambda m: live.status.__setitem__(m.robot, m), RELIABLE)
+    node.create_subscription(AgentStatus, "/swarm/status", live.heard_status, RELIABLE, raw=True)
     # the events executor, in slices of 0.1 s: one spin_once per message of a SingleThreadedExecutor, and the
     # child checks after each, cost the launcher 3.7 ms of CPU a tick at 50 robots (py-spy: its wait set)
     ex = make_executor("events")

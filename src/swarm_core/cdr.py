@@ -380,6 +380,14 @@ def encode_agent_status(stamp, frame_id: str, robot: str, state: int, state_name
     return bytes(w.b)
 
 
+@_decoder("AgentStatus")
+def agent_status_robot(r: _Reader) -> str:
+    """The robot of a serialized AgentStatus, without decoding the rest (the launcher keeps the latest per robot and
+    decodes it only when its progress line reads it)."""
+    r.header()
+    return r.string()
+
+
 # ---- nav_msgs/Odometry --------------------------------------------------------------------------------------------
 _ODOM = struct.Struct("<7d36d6d36d")
 
