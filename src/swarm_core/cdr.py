@@ -205,7 +205,9 @@ def encode_range_and_bearing(stamp, frame_id: str, readings) -> bytes:
 
 
 class _Interned(dict):
-    """bytes -> their value, made once (``make``) and kept; cleared past ``limit`` entries (foreign bytes)."""
+    """bytes -> their value, made once (``make``) and kept; cleared past ``limit`` entries (foreign bytes). A dict
+    rather than ``functools.lru_cache``: ``map`` over its ``__getitem__`` took 0.39 against 0.83 ms for a 100-robot
+    tick's 9000 senders."""
 
     def __init__(self, make, limit: int = 100_000):
         super().__init__()
@@ -364,8 +366,9 @@ def decode_actuation(r: _Reader):
 # ---- swarm_msgs/AgentStatus --------------------------------------------------------------------------------------
 def encode_agent_status(stamp, frame_id: str, robot: str, state: int, state_name: str, ready: bool, cycle: int,
                         contact: bool, com_error_estimate: float) -> bytes:
-    """An agent's heartbeat, sent once a sim second and on each change of state. Serialized here: at 50 robots,
-    building and publishing rclpy AgentStatus objects took 18 % of an agent process's time (py-spy)."""
+    """An agent's heartbeat, sent once a sim second and on each change of state. Serialized here: 2.7 against 6.3 µs
+    a publish with rclpy's AgentStatus object (no readers). Most of what a heartbeat costs an agent process (py-spy:
+    up to 18 % of its time at 50-100 robots) is DDS delivering it to its readers, which this does not change."""
     w = _Writer()
     w.header(stamp, frame_id)
     w.string(robot)

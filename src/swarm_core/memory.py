@@ -12,7 +12,8 @@ encoder at 100 robots: several arrays of 3 MB; the sensors' n x n arrays past ~1
 mapped fresh from the kernel and unmapped again every tick, and every page of them faults on first touch: measured
 in the simulator node at 100 robots, the readings' encoding took 3.0 ms a tick against 1.1 ms with the heap kept.
 glibc is told to keep such blocks in its heap and not to give the heap's top back: the process keeps its peak
-tick's memory (a few MB at 100 robots), the tick stops paying for pages. Elsewhere than glibc nothing changes.
+tick's memory (measured mid-run at 200 robots: the simulator 179 MB against 162 MB, the agent processes unchanged),
+the tick stops paying for pages. Elsewhere than glibc nothing changes.
 """
 from __future__ import annotations
 
